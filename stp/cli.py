@@ -1,0 +1,62 @@
+"""The ``stp`` command. Each subcommand lives in its own module and is imported only
+when used, so that ``stp compile`` starts fast.
+
+Exit codes: 0 success, 1 errors in the input, 2 usage errors (3 is reserved for
+``stp lint``: the solver could not decide in time).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+__all__ = ["main", "SUBCOMMANDS"]
+
+# name -> (module, help). Each module defines ``add_arguments(parser)`` and ``run(args) -> int``.
+SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "compile": ("stp.lang.cli_compile", "compile a playbook and print its IR"),
+    "fmt": ("stp.lang.cli_fmt", "rewrite native playbooks in the canonical layout"),
+    "sim": ("stp.sim.cli_sim", "run a simulated scenario headless"),
+    "replay": ("stp.sim.cli_replay", "turn a recording into a self-contained HTML replay"),
+    "demo": ("stp.demo", "the main demo (what `make run` shows)"),
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit code."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = _Parser(prog="stp", description="Skills, Tactics and Plays toolkit")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    # Only import the module of the chosen subcommand; the others get a stub parser.
+    chosen = next((a for a in argv if not a.startswith("-")), None)
+    modules = {}
+    for name, (modname, help_text) in SUBCOMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        if name == chosen:
+            mod = importlib.import_module(modname)
+            mod.add_arguments(p)
+            modules[name] = mod
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        return int(modules[args.command].run(args))
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
