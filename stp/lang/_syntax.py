@@ -1,0 +1,378 @@
+"""Shared parsing machinery for every front end (the only module that imports lark).
+
+A front end ships its grammar as ``stp/lang/grammars/<name>.lark`` and calls
+:func:`parse_text` with a function that turns lark's tree into IR. This module
+
+- builds each LALR parser once per process (lazily) and caches its tables on disk,
+  keyed by the grammar's content, the lark version and the Python version
+  (``$STP_CACHE_DIR``, else ``$XDG_CACHE_HOME/stp``, else ``~/.cache/stp``; an
+  unwritable or corrupt cache is ignored);
+- turns lark's ``UnexpectedToken`` / ``UnexpectedCharacters`` / ``UnexpectedEOF``
+  into a :class:`~stp.diagnostics.Diagnostic` with a :class:`~stp.diagnostics.Span`
+  and a message in words (``expected a number or a name, found `)```);
+- unwraps lark's ``VisitError``: a tree-to-IR function reports a problem by raising
+  :class:`SyntaxProblem`, which becomes a diagnostic;
+- reports input nested too deeply for the tree walk (``RecursionError``) as a
+  diagnostic instead of crashing.
+
+Diagnostic codes made here (``check="syntax"``):
+
+- ``E010`` unexpected token (``expected ..., found ...``)
+- ``E011`` unexpected character
+- ``E012`` unexpected end of input
+- ``E013`` input nested too deeply
+- ``E014`` a construct that parses but is malformed (raised by a front end via
+  :class:`SyntaxProblem`, for example an integer bound written as ``1.5``)
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+import os
+import sys
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from importlib import resources
+from pathlib import Path
+from typing import Any, TypeVar
+
+import lark
+from lark import Lark, Token, Tree
+from lark.exceptions import (
+    UnexpectedCharacters,
+    UnexpectedEOF,
+    UnexpectedInput,
+    UnexpectedToken,
+    VisitError,
+)
+
+from stp.diagnostics import Diagnostic, Severity, Span
+
+__all__ = [
+    "SyntaxProblem",
+    "get_parser",
+    "grammar_text",
+    "parse_text",
+    "span_of",
+    "span_between",
+    "lark_error_to_diagnostic",
+    "exception_to_diagnostic",
+    "describe_terminal",
+    "Groups",
+    "cache_dir",
+    "Token",
+    "Tree",
+    "CODE_UNEXPECTED_TOKEN",
+    "CODE_UNEXPECTED_CHAR",
+    "CODE_UNEXPECTED_EOF",
+    "CODE_TOO_DEEP",
+    "CODE_MALFORMED",
+]
+
+CODE_UNEXPECTED_TOKEN = "E010"
+CODE_UNEXPECTED_CHAR = "E011"
+CODE_UNEXPECTED_EOF = "E012"
+CODE_TOO_DEEP = "E013"
+CODE_MALFORMED = "E014"
+
+_CHECK = "syntax"
+
+T = TypeVar("T")
+
+
+class SyntaxProblem(Exception):
+    """Raised by a tree-to-IR function for input that parses but is malformed.
+    :func:`parse_text` turns it into an ``E014`` diagnostic (or ``code``)."""
+
+    def __init__(self, message: str, span: Span | None, code: str = CODE_MALFORMED,
+                 notes: tuple[str, ...] = ()) -> None:
+        super().__init__(message)
+        self.message = message
+        self.span = span
+        self.code = code
+        self.notes = notes
+
+
+# ---------------------------------------------------------------------------
+# Parser construction and caching
+
+
+def cache_dir() -> Path:
+    """Where derived data of shipped files (parser tables) is cached."""
+    env = os.environ.get("STP_CACHE_DIR")
+    if env:
+        return Path(env)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    base = Path(xdg) if xdg else Path.home() / ".cache"
+    return base / "stp"
+
+
+def grammar_text(name: str) -> str:
+    """The text of the packaged grammar ``stp/lang/grammars/<name>.lark``."""
+    return (resources.files("stp.lang") / "grammars" / f"{name}.lark").read_text(encoding="utf-8")
+
+
+_PARSERS: dict[tuple[str, str], Lark] = {}
+
+
+def _cache_file(name: str, text: str, start: str) -> str | None:
+    key = "\0".join((text, start, lark.__version__, str(sys.version_info[:2])))
+    digest = hashlib.sha256(key.encode("utf-8")).hexdigest()[:20]
+    directory = cache_dir()
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    if not os.access(directory, os.W_OK | os.X_OK):
+        return None
+    return str(directory / f"{name}-{start}-{digest}.lark-cache")
+
+
+def get_parser(name: str, start: str = "start") -> Lark:
+    """The LALR parser of grammar ``name`` (built once per process, tables cached
+    on disk when possible). Parsers keep positions (``propagate_positions``)."""
+    key = (name, start)
+    parser = _PARSERS.get(key)
+    if parser is not None:
+        return parser
+    text = grammar_text(name)
+    options: dict[str, Any] = dict(
+        parser="lalr", start=start, propagate_positions=True, maybe_placeholders=False,
+    )
+    lark_logger = logging.getLogger("lark")
+    old_level = lark_logger.level
+    lark_logger.setLevel(logging.CRITICAL + 1)  # a broken cache is not the user's problem
+    try:
+        cache = _cache_file(name, text, start)
+        try:
+            parser = Lark(text, cache=cache if cache else False, **options)
+        except Exception:  # a corrupt or unreadable cache file: build from scratch
+            parser = Lark(text, **options)
+    finally:
+        lark_logger.setLevel(old_level)
+    _PARSERS[key] = parser
+    return parser
+
+
+# ---------------------------------------------------------------------------
+# Spans
+
+
+def span_of(node: Tree | Token | Any, file: str) -> Span | None:
+    """The span of a lark tree (from its ``meta``) or token; ``None`` when the tree
+    covers no tokens."""
+    if isinstance(node, Token):
+        if node.line is None or node.column is None:
+            return None
+        end_line = node.end_line if node.end_line is not None else node.line
+        end_col = node.end_column if node.end_column is not None else node.column + len(node)
+        return Span(file, node.line, node.column, end_line, end_col)
+    if isinstance(node, Tree):
+        meta = node.meta
+        if getattr(meta, "empty", True):
+            return None
+        return Span(file, meta.line, meta.column, meta.end_line, meta.end_column)
+    return None
+
+
+def span_between(first: Span | None, last: Span | None) -> Span | None:
+    """The span from the start of ``first`` to the end of ``last``."""
+    if first is None:
+        return last
+    if last is None:
+        return first
+    return Span(first.file, first.line, first.column, last.end_line, last.end_column)
+
+
+# ---------------------------------------------------------------------------
+# Error messages in words
+
+_WORDS: dict[str, str] = {
+    "NAME": "a name",
+    "CNAME": "a name",
+    "IDENT": "a name",
+    "WORD": "a word",
+    "NUMBER": "a number",
+    "SIGNED_NUMBER": "a number",
+    "INT": "an integer",
+    "DECIMAL": "a number",
+    "FLOAT": "a number",
+    "STRING": "a string",
+    "ESCAPED_STRING": "a string",
+    "SYMBOL": "a symbol",
+    "NEWLINE": "end of line",
+    "_NEWLINE": "end of line",
+    "_NL": "end of line",
+    "NL": "end of line",
+    "COMMENT": "a comment",
+    "$END": "end of file",
+    "_INDENT": "an indented line",
+    "_DEDENT": "the end of an indented block",
+}
+
+
+def describe_terminal(parser: Lark, name: str, words: Mapping[str, str] | None = None) -> str:
+    """A terminal in words: `` `(` `` for fixed strings, ``a number`` for patterns."""
+    if words and name in words:
+        return words[name]
+    if name in _WORDS:
+        return _WORDS[name]
+    try:
+        term = parser.get_terminal(name)
+    except (KeyError, AttributeError):
+        term = None
+    if term is not None and type(term.pattern).__name__ == "PatternStr":
+        return f"`{term.pattern.value}`"
+    return "a " + name.strip("_").lower().replace("_", " ")
+
+
+def _describe_found(token: Token, words: Mapping[str, str] | None) -> str:
+    if token.type == "$END" or token.type == "<EOF>":
+        return "end of file"
+    if words and token.type in words and not str(token).strip():
+        return words[token.type]
+    text = str(token)
+    if not text.strip():
+        return "end of line" if "\n" in text else "whitespace"
+    if len(text) > 30:
+        text = text[:27] + "..."
+    return f"`{text}`"
+
+
+def _join_alternatives(items: list[str]) -> str:
+    if len(items) == 1:
+        return items[0]
+    return ", ".join(items[:-1]) + " or " + items[-1]
+
+
+Groups = Sequence[tuple[str, frozenset[str], frozenset[str]]]
+"""``(word, required, members)``: when every terminal of ``required`` is expected,
+the expected ``members`` are described together as ``word`` (``an expression``)."""
+
+
+def _expected_words(parser: Lark, expected: Iterable[str], words: Mapping[str, str] | None,
+                    groups: Groups = ()) -> list[str]:
+    names = set(expected)
+    described: set[str] = set()
+    for word, required, members in groups:
+        if required <= names:
+            names -= members
+            described.add(word)
+    described |= {describe_terminal(parser, n, words) for n in names}
+    # Classes of tokens ("a name") first, then fixed strings, alphabetically.
+    return sorted(described, key=lambda s: (s.startswith("`"), s))
+
+
+_MAX_LISTED = 6
+
+
+def _expected_clause(alternatives: list[str]) -> tuple[str, tuple[str, ...]]:
+    if not alternatives:
+        return "", ()
+    if len(alternatives) <= _MAX_LISTED + 1:
+        return "expected " + _join_alternatives(alternatives), ()
+    shown = alternatives[:_MAX_LISTED]
+    return (
+        "expected " + ", ".join(shown) + f" or one of {len(alternatives) - len(shown)} more",
+        ("expected one of: " + ", ".join(alternatives),),
+    )
+
+
+def _line_col_after(text: str) -> tuple[int, int]:
+    line = text.count("\n") + 1
+    col = len(text) - (text.rfind("\n") + 1) + 1
+    return line, col
+
+
+def lark_error_to_diagnostic(exc: UnexpectedInput, file: str, text: str, parser: Lark,
+                             words: Mapping[str, str] | None = None,
+                             groups: Groups = ()) -> Diagnostic:
+    """A lark parse error as a diagnostic in words, with its span. ``words`` maps
+    terminal names to words (``NUMBER`` -> ``a number``); ``groups`` describes sets
+    of terminals with one word."""
+    if isinstance(exc, UnexpectedToken):
+        token = exc.token
+        alternatives = _expected_words(parser, exc.accepts or exc.expected, words, groups)
+        clause, notes = _expected_clause(alternatives)
+        found = _describe_found(token, words)
+        if token.type == "$END":
+            line, col = _line_col_after(text.rstrip())
+            span = Span.point(file, line, col)
+            code = CODE_UNEXPECTED_EOF
+            message = f"unexpected end of file, {clause}" if clause else "unexpected end of file"
+        else:
+            span = span_of(token, file) or Span.point(file, exc.line, exc.column)
+            code = CODE_UNEXPECTED_TOKEN
+            message = f"{clause}, found {found}" if clause else f"unexpected {found}"
+        return Diagnostic(code, Severity.ERROR, span, message, check=_CHECK, notes=notes)
+    if isinstance(exc, UnexpectedCharacters):
+        char = exc.char
+        shown = "end of line" if char == "\n" else f"`{char}`"
+        if char in ("\n", "\r"):
+            message = "unexpected end of line"
+        elif not char.isprintable():
+            shown = f"U+{ord(char):04X}"
+            message = f"unexpected character {shown}"
+        else:
+            message = f"unexpected character {shown}"
+        alternatives = _expected_words(parser, exc.allowed or (), words, groups)
+        clause, notes = _expected_clause(alternatives)
+        if clause:
+            message += f"; {clause}"
+        span = Span.point(file, exc.line, exc.column)
+        return Diagnostic(CODE_UNEXPECTED_CHAR, Severity.ERROR, span, message, check=_CHECK, notes=notes)
+    if isinstance(exc, UnexpectedEOF):
+        alternatives = _expected_words(parser, exc.expected, words, groups)
+        clause, notes = _expected_clause(alternatives)
+        line, col = _line_col_after(text.rstrip())
+        message = f"unexpected end of file, {clause}" if clause else "unexpected end of file"
+        return Diagnostic(CODE_UNEXPECTED_EOF, Severity.ERROR, Span.point(file, line, col), message,
+                          check=_CHECK, notes=notes)
+    line = getattr(exc, "line", 1)
+    column = getattr(exc, "column", 1)
+    if not isinstance(line, int) or line < 1:
+        line, column = 1, 1
+    return Diagnostic(CODE_UNEXPECTED_TOKEN, Severity.ERROR, Span.point(file, line, column),
+                      "syntax error", check=_CHECK)
+
+
+def _too_deep(file: str) -> Diagnostic:
+    return Diagnostic(CODE_TOO_DEEP, Severity.ERROR, Span.point(file, 1, 1),
+                      "input is nested too deeply to process", check=_CHECK,
+                      notes=("help: split deeply nested expressions into named predicates",))
+
+
+def exception_to_diagnostic(exc: BaseException, file: str) -> Diagnostic | None:
+    """A :class:`SyntaxProblem`, a ``VisitError`` wrapping one, or a
+    ``RecursionError`` as a diagnostic; ``None`` for anything else."""
+    if isinstance(exc, VisitError):
+        exc = exc.orig_exc
+    if isinstance(exc, SyntaxProblem):
+        return Diagnostic(exc.code, Severity.ERROR, exc.span or Span.point(file, 1, 1), exc.message,
+                          check=_CHECK, notes=exc.notes)
+    if isinstance(exc, RecursionError):
+        return _too_deep(file)
+    return None
+
+
+def parse_text(grammar: str, text: str, file: str, build: Callable[[Tree], T], *,
+               start: str = "start", words: Mapping[str, str] | None = None,
+               groups: Groups = ()) -> tuple[T | None, list[Diagnostic]]:
+    """Parse ``text`` with grammar ``grammar`` and turn the tree into a value with
+    ``build``. Never raises on bad input: returns ``(None, [diagnostic])`` instead.
+    ``build`` may raise :class:`SyntaxProblem` (directly or inside a lark
+    ``Transformer``, which wraps it in ``VisitError``)."""
+    parser = get_parser(grammar, start)
+    try:
+        tree = parser.parse(text)
+    except UnexpectedInput as exc:
+        return None, [lark_error_to_diagnostic(exc, file, text, parser, words, groups)]
+    except RecursionError:
+        return None, [_too_deep(file)]
+    try:
+        return build(tree), []
+    except (SyntaxProblem, VisitError, RecursionError) as exc:
+        diag = exception_to_diagnostic(exc, file)
+        if diag is None:
+            raise
+        return None, [diag]
