@@ -1,0 +1,259 @@
+"""PNG snapshots of one moment of a run, drawn the way the paper's Fig. 4 draws
+an attack: the MSL field (lines, penalty and goal areas, centre circle, goals),
+our robots black, the opponents red, the ball orange, role targets as crosses
+(the AttackerMain's red, the others' blue), zones shaded, and role labels (AM,
+AA, DM, ...) taken from the robots' annotations when present.
+
+The field is drawn landscape: our goal on the left, +y (towards the opponent
+goal) to the right and +x downwards: screen coordinates are ``(y, -x)``, a
+proper rotation of the MSL axes, so nothing is mirrored.
+
+matplotlib is imported lazily, with the Agg backend, only in this module.
+
+Annotation keys this module reads (all optional): ``role`` (role name, e.g.
+``AttackerMain``), ``label`` (text drawn instead of the role's abbreviation),
+``target_x`` / ``target_y`` (the role's target position, drawn as a cross) and
+``zone`` (the name of a header zone the role is bound to, shaded).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from stp.errors import RecordingError
+from stp.geometry import Polygon, Zone
+from stp.sim.recording import DEFAULT_FIELD, Frame, Recording, Scalar
+
+__all__ = ["ROLE_ABBREVIATIONS", "role_label", "render_frame_png", "render_recording_png"]
+
+ROLE_ABBREVIATIONS: dict[str, str] = {
+    "Goalkeeper": "GK",
+    "AttackerMain": "AM",
+    "AttackerAssist": "AA",
+    "DefenderMain": "DM",
+    "DefenderAssist": "DA",
+    "Defender": "D",
+}
+"""The paper's short names for its role types."""
+
+ROBOT_SIZE_M = 0.52
+BALL_DIAMETER_M = 0.22
+
+_FIELD_GREEN = "#3c9a3c"
+_RUNOFF_GREEN = "#348a34"
+_OURS = "#111111"
+_THEIRS = "#d01919"
+_BALL = "#ff8c00"
+_MAIN_TARGET = "#e41a1c"
+_OTHER_TARGET = "#1f5fd1"
+
+
+def role_label(ann: Mapping[str, Scalar]) -> str | None:
+    """The text drawn next to a robot: its ``label`` annotation, else its role's
+    abbreviation (``AttackerMain`` -> ``AM``; unknown names use their capitals)."""
+    label = ann.get("label")
+    if isinstance(label, str) and label:
+        return label
+    role = ann.get("role")
+    if not isinstance(role, str) or not role:
+        return None
+    if role in ROLE_ABBREVIATIONS:
+        return ROLE_ABBREVIATIONS[role]
+    caps = "".join(re.findall(r"[A-Z]", role))
+    return caps if len(caps) >= 2 else role[:3]
+
+
+def _scr(p: tuple[float, float]) -> tuple[float, float]:
+    """MSL world (x across, y along) -> screen (along, up)."""
+    return (p[1], -p[0])
+
+
+def _target(ann: Mapping[str, Scalar]) -> tuple[float, float] | None:
+    x, y = ann.get("target_x"), ann.get("target_y")
+    ok = all(isinstance(v, int | float) and not isinstance(v, bool) for v in (x, y))
+    if ok and math.isfinite(float(x)) and math.isfinite(float(y)):  # type: ignore[arg-type]
+        return (float(x), float(y))  # type: ignore[arg-type]
+    return None
+
+
+def _draw_field(ax: Any, fld: Mapping[str, float]) -> None:
+    from matplotlib.patches import Arc, Circle, Rectangle
+
+    half_l, half_w = fld["length_m"] / 2, fld["width_m"] / 2
+    run = fld["runoff_m"]
+    line: dict[str, Any] = {"fill": False, "edgecolor": "white", "linewidth": 1.6, "zorder": 2}
+    ax.add_patch(
+        Rectangle((-half_l - run, -half_w - run), 2 * (half_l + run), 2 * (half_w + run),
+                  facecolor=_RUNOFF_GREEN, edgecolor="#555555", linewidth=2.0, zorder=0)
+    )
+    ax.add_patch(Rectangle((-half_l, -half_w), 2 * half_l, 2 * half_w, facecolor=_FIELD_GREEN,
+                           edgecolor="none", zorder=0.5))
+    ax.add_patch(Rectangle((-half_l, -half_w), 2 * half_l, 2 * half_w, **line))
+    ax.plot([0, 0], [-half_w, half_w], color="white", linewidth=1.6, zorder=2)
+    r = fld["centre_circle_radius_m"]
+    ax.add_patch(Circle((0, 0), r, **line))
+    ax.add_patch(Circle((0, 0), 0.08, color="white", zorder=2))
+    for side in (-1, 1):
+        for w_key, d_key in (("penalty_area_width_m", "penalty_area_depth_m"),
+                             ("goal_area_width_m", "goal_area_depth_m")):
+            w, d = fld[w_key], fld[d_key]
+            x0 = side * half_l - (d if side > 0 else 0)
+            ax.add_patch(Rectangle((x0, -w / 2), d, w, **line))
+        gw, gd = fld["goal_width_m"], fld["goal_depth_m"]
+        x0 = side * half_l + (0 if side > 0 else -gd)
+        ax.add_patch(Rectangle((x0, -gw / 2), gd, gw, facecolor="#dddddd", edgecolor="white",
+                               linewidth=2.0, hatch="///", zorder=1.5))
+        for y in (-gw / 2, gw / 2):
+            ax.add_patch(Circle((side * half_l, y), 0.06, color="white", zorder=3))
+        # penalty spot, 3 m from the goal line
+        ax.add_patch(Circle((side * (half_l - 3.0), 0), 0.06, color="white", zorder=2))
+        # corner arcs
+        for y in (-half_w, half_w):
+            theta = {(-1, -1): 0, (-1, 1): 270, (1, -1): 90, (1, 1): 180}[(side, 1 if y > 0 else -1)]
+            ax.add_patch(Arc((side * half_l, y), 1.5, 1.5, theta1=theta, theta2=theta + 90,
+                             edgecolor="white", linewidth=1.4, zorder=2))
+
+
+def _draw_zone(ax: Any, zone: Zone, color: str, alpha: float, name: str | None) -> None:
+    from matplotlib.patches import Circle
+    from matplotlib.patches import Polygon as MplPolygon
+
+    if isinstance(zone, Polygon):
+        pts = [_scr(v) for v in zone.vertices]
+        ax.add_patch(MplPolygon(pts, closed=True, facecolor=color, alpha=alpha, edgecolor=color,
+                                linewidth=1.2, zorder=1))
+        corner = (min(p[0] for p in pts) + 0.15, max(p[1] for p in pts) - 0.15)
+    else:
+        c = _scr(zone.center)
+        ax.add_patch(Circle(c, zone.radius, facecolor=color, alpha=alpha, edgecolor=color, zorder=1))
+        corner = (c[0] - zone.radius * 0.7, c[1] + zone.radius * 0.7)
+    if name:  # the name in the zone's top-left corner, out of the robots' way
+        ax.text(corner[0], corner[1], name, color="white", fontsize=8, ha="left", va="top",
+                alpha=0.9, zorder=1.2, fontweight="bold")
+
+
+def _draw_robot(ax: Any, pos: tuple[float, float], heading: float, color: str,
+                label: str | None, rid: int, has_ball: bool) -> None:
+    from matplotlib.patches import Rectangle
+    from matplotlib.transforms import Affine2D
+
+    sx, sy = _scr(pos)
+    s = ROBOT_SIZE_M
+    screen_heading = heading - math.pi / 2  # the same rotation as _scr
+    rect = Rectangle((sx - s / 2, sy - s / 2), s, s, facecolor=color, edgecolor="white",
+                     linewidth=0.8, zorder=5)
+    rect.set_transform(Affine2D().rotate_around(sx, sy, screen_heading) + ax.transData)
+    ax.add_patch(rect)
+    hx, hy = math.cos(screen_heading), math.sin(screen_heading)
+    ax.plot([sx, sx + hx * s * 0.75], [sy, sy + hy * s * 0.75], color="white" if not has_ball
+            else _BALL, linewidth=1.6, zorder=6)
+    ax.text(sx, sy, str(rid), color="white", fontsize=6, ha="center", va="center", zorder=7)
+    if label:
+        ax.text(sx + 0.35, sy + 0.35, label, color=color, fontsize=10, fontweight="bold",
+                ha="left", va="bottom", zorder=8,
+                bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "alpha": 0.8,
+                      "edgecolor": "none"})
+
+
+def render_frame_png(
+    frame: Frame,
+    out_path: str | os.PathLike[str],
+    *,
+    field: Mapping[str, float] | None = None,
+    zones: Mapping[str, Zone] | None = None,
+    title: str | None = None,
+    size_px: tuple[int, int] = (1200, 800),
+    dpi: int = 100,
+) -> Path:
+    """Draw ``frame`` on the field and write a PNG of exactly ``size_px`` pixels.
+    ``zones`` are shaded: zones named in a robot's ``zone`` annotation strongly, the
+    others (e.g. the scenario's ball zones) lightly. Returns the output path."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    from matplotlib.figure import Figure
+
+    fld = dict(DEFAULT_FIELD)
+    fld.update(field or {})
+    zones = dict(zones or {})
+    w, h = size_px
+    if w < 100 or h < 100:
+        raise ValueError(f"a snapshot needs at least 100 x 100 pixels, got {w} x {h}")
+    fig = Figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 0.94 if title else 1.0))
+    ax.set_aspect("equal")
+    ax.axis("off")
+    half_l = fld["length_m"] / 2 + fld["runoff_m"] + 0.3
+    half_w = fld["width_m"] / 2 + fld["runoff_m"] + 0.3
+    ax.set_xlim(-half_l, half_l)
+    ax.set_ylim(-half_w, half_w)
+    fig.set_facecolor("white")
+    _draw_field(ax, fld)
+
+    state = frame.state
+    bound = {v for a in frame.annotations.values() if isinstance(v := a.get("zone"), str)}
+    for name, zone in zones.items():
+        strong = name in bound
+        _draw_zone(ax, zone, _OTHER_TARGET if strong else "#f2f2a0", 0.35 if strong else 0.22, name)
+    for rid, ann in frame.annotations.items():
+        t = _target(ann)
+        if t is None:
+            continue
+        main = ann.get("role") == "AttackerMain"
+        tx, ty = _scr(t)
+        ax.plot([tx], [ty], marker="x", markersize=12, markeredgewidth=3,
+                color=_MAIN_TARGET if main else _OTHER_TARGET, zorder=4)
+        r = state.robot(rid)
+        if r is not None:
+            sx, sy = _scr(r.pos)
+            ax.plot([sx, tx], [sy, ty], color=_MAIN_TARGET if main else _OTHER_TARGET,
+                    linewidth=0.8, linestyle=":", zorder=4)
+    for r in state.own:
+        if r.active:
+            _draw_robot(ax, r.pos, r.heading, _OURS, role_label(frame.annotations.get(r.id, {})),
+                        r.id, r.has_ball)
+    for r in state.opponents:
+        if r.active:
+            _draw_robot(ax, r.pos, r.heading, _THEIRS,
+                        role_label(frame.opponent_annotations.get(r.id, {})), r.id, r.has_ball)
+    from matplotlib.patches import Circle
+
+    bx, by = _scr(state.ball.pos)
+    ax.add_patch(Circle((bx, by), BALL_DIAMETER_M / 2 * 1.6, facecolor=_BALL, edgecolor="black",
+                        linewidth=0.8, zorder=9))
+    ax.text(-half_l + 0.4, -half_w + 0.35,
+            f"t = {state.t_s:.2f} s   possession: {state.possession.value}   {state.game.value}",
+            color="white", fontsize=9, zorder=10)
+    if title:
+        fig.text(0.5, 0.97, title, ha="center", va="center", fontsize=12)
+    out = Path(out_path)
+    try:
+        fig.savefig(out, dpi=dpi, format="png", facecolor=fig.get_facecolor())
+    except OSError as exc:
+        raise RecordingError(f"{out}: cannot write the PNG: {exc.strerror or exc}") from None
+    return out
+
+
+def render_recording_png(
+    recording: Recording,
+    out_path: str | os.PathLike[str],
+    *,
+    time_s: float | None = None,
+    size_px: tuple[int, int] = (1200, 800),
+    dpi: int = 100,
+) -> Path:
+    """Draw the frame of ``recording`` at ``time_s`` (default: the last frame), with
+    the header's field and zones."""
+    if not recording.frames:
+        raise RecordingError(f"{recording.source}: the recording has no frames to draw")
+    frame = recording.frames[-1] if time_s is None else recording.frame_at(time_s)
+    h = recording.header
+    seed = "" if h.seed is None else f", seed {h.seed}"
+    title = f"{h.scenario}{seed}, t = {frame.t_s:.2f} s"
+    return render_frame_png(frame, out_path, field=h.field, zones=h.zones, title=title,
+                            size_px=size_px, dpi=dpi)
