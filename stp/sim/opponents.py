@@ -1,0 +1,235 @@
+"""Scripted opponents: the defenders of the paper's Section 5 and an optional keeper.
+
+The paper's defenders "defend in between the ball and home goal. They follow the
+ball and try to block and intercept passes from the attackers." Here, every
+control tick, on the opponents' own view of the world (mirrored so that *their*
+goal is at ``y = -half_length``, which lets them reuse our skill code):
+
+* a defender holding the ball clears it upfield;
+* while a ball is rolling fast (a pass or shot in flight), the defender that can
+  reach its path first goes for the interception, if it can get there before the
+  ball stops or leaves the horizon;
+* otherwise the *presser*, the defender nearest the ball (with hysteresis), closes
+  the ball down from the goal side: it stands between the ball and its goal and,
+  once within ``tackle_radius_m``, drives at the ball to tackle the carrier or take
+  a loose ball;
+* the other defenders stand in the passing lane from the ball to the most
+  dangerous attacker (the one nearest their goal, not at the ball) or, with no
+  such attacker, between the ball and the goal;
+* the keeper (optional) keeps goal.
+
+The parameters are physically sensible values, documented where they are
+defined, and they are **not tuned to produce any expected experimental result**:
+nobody has adjusted them to make attacks succeed or fail more often.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field, replace
+
+from stp.robot import Command
+from stp.sim.skills._common import (
+    SkillConfig,
+    angle_to,
+    ball_stop_time,
+    drive_velocity,
+    face_omega,
+    wrap_angle,
+)
+from stp.sim.skills.ball import approach_ball, intercept_point
+from stp.sim.skills.defence import block_point, keeper_point
+from stp.world import GameState, Possession, RobotState, Vec, WorldState
+
+__all__ = ["OpponentConfig", "ScriptedOpponents", "mirror_world", "mirror_command",
+           "opponent_commands_in_world_frame"]
+
+
+@dataclass(frozen=True, slots=True)
+class OpponentConfig:
+    """Scripted defender parameters (the robots' physical limits are the simulator's,
+    the same as ours). None of these is tuned towards an experimental outcome."""
+
+    skills: SkillConfig = field(default_factory=SkillConfig)
+    """Motion, ball and kick parameters: the same controllers as our robots."""
+    tackle_radius_m: float = 1.5
+    """The presser drives at the ball once this close (about three robot widths:
+    closer than that a carrier cannot turn away in time)."""
+    cover_distance_m: float = 0.7
+    """The presser's goal-side stand-off from the ball before it tackles."""
+    press_hysteresis_m: float = 0.5
+    """Another defender takes over pressing only when it is this much closer to the
+    ball (stops two defenders swapping every tick)."""
+    intercept_min_ball_speed_mps: float = 1.0
+    """A ball rolling faster than this, not held by the defenders, is treated as a
+    pass or shot in flight."""
+    lane_fraction: float = 0.5
+    """A lane blocker stands this fraction of the way from the ball to the attacker
+    it blocks (mid-lane: reachable, and it cuts both short and long passes)."""
+    clear_speed_mps: float = 6.0
+    """A defender that wins the ball kicks it upfield at this speed."""
+    clear_aim_tolerance_rad: float = 0.3
+    """Clearing needs little precision: kick once facing upfield within this."""
+
+
+_FLIP_GAME = {g: g for g in GameState}
+for _g in GameState:
+    if _g.name.startswith("OUR_"):
+        _FLIP_GAME[_g] = GameState["THEIR_" + _g.name[4:]]
+        _FLIP_GAME[GameState["THEIR_" + _g.name[4:]]] = _g
+_FLIP_POSS = {Possession.OURS: Possession.THEIRS, Possession.THEIRS: Possession.OURS,
+              Possession.NONE: Possession.NONE}
+
+
+def _mirror_robot(r: RobotState) -> RobotState:
+    return RobotState(id=r.id, pos=(-r.pos[0], -r.pos[1]),
+                      heading=wrap_angle(r.heading + math.pi), vel=(-r.vel[0], -r.vel[1]),
+                      omega=r.omega, active=r.active, has_ball=r.has_ball)
+
+
+def mirror_world(world: WorldState) -> WorldState:
+    """The same world seen by the other team: teams swapped, rotated by 180 degrees
+    about the centre spot (so the viewer's goal is at ``-y``), possession and game
+    states flipped. Its own inverse."""
+    b = world.ball
+    ball = replace(b, pos=(-b.pos[0], -b.pos[1]), vel=(-b.vel[0], -b.vel[1]))
+    return WorldState(t_s=world.t_s, ball=ball,
+                      own=tuple(_mirror_robot(r) for r in world.opponents),
+                      opponents=tuple(_mirror_robot(r) for r in world.own),
+                      possession=_FLIP_POSS[world.possession], game=_FLIP_GAME[world.game])
+
+
+def mirror_command(cmd: Command) -> Command:
+    """A command computed in the mirrored frame, in the original frame (velocities
+    negated; turn rate and kick unchanged, as a half-turn keeps orientation)."""
+    return Command(vel=(-cmd.vel[0], -cmd.vel[1]), omega=cmd.omega,
+                   kick_speed_mps=cmd.kick_speed_mps, dribble=cmd.dribble)
+
+
+class ScriptedOpponents:
+    """The scripted defending team. ``robot_ids`` are the ids it controls (its own
+    team's ids in its view); ``keeper_id``, if given, keeps goal.
+
+    :meth:`commands` takes the team's view *in its own frame* (``own`` = these
+    defenders, their goal at ``-y``; use :func:`mirror_world` on a world given in
+    the other team's frame) and returns commands in the same frame
+    (:func:`mirror_command` maps them back)."""
+
+    def __init__(self, robot_ids: Iterable[int], cfg: OpponentConfig | None = None,
+                 keeper_id: int | None = None) -> None:
+        self.robot_ids = tuple(sorted(robot_ids))
+        self.cfg = cfg if cfg is not None else OpponentConfig()
+        self.keeper_id = keeper_id
+        self._presser: int | None = None
+
+    def commands(self, view: WorldState) -> dict[int, Command]:
+        """One control tick for every controlled robot that is active in ``view``."""
+        sc = self.cfg.skills
+        out: dict[int, Command] = {}
+        mine = [r for r in view.own if r.id in self.robot_ids and r.active]
+        field_players = [r for r in mine if r.id != self.keeper_id]
+        for r in mine:
+            if r.id == self.keeper_id and not r.has_ball:
+                target = keeper_point(view, sc)
+                out[r.id] = Command(vel=drive_velocity(view, r, target, sc.motion, avoid=False),
+                                    omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+        holder = next((r for r in mine if r.has_ball), None)
+        if holder is not None:
+            out[holder.id] = self._clear(holder)
+        free = [r for r in field_players if r is not holder]
+        chaser = self._chaser(view, free)
+        if chaser is not None:
+            out[chaser.id] = approach_ball(view, chaser, sc)
+            free = [r for r in free if r is not chaser]
+        elif holder is None:
+            presser = self._pick_presser(view, free)
+            if presser is not None:
+                out[presser.id] = self._press(view, presser)
+                free = [r for r in free if r is not presser]
+        for r, target in zip(free, self._cover_targets(view, len(free)), strict=True):
+            out[r.id] = Command(vel=drive_velocity(view, r, target, sc.motion),
+                                omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+        return out
+
+    # ------------------------------------------------------------------ pieces
+
+    def _clear(self, r: RobotState) -> Command:
+        target = (r.pos[0] * 0.5, self.cfg.skills.pitch.half_length_m)
+        heading = angle_to(r.pos, target)
+        lim = self.cfg.skills.handling.dribble_omega_radps
+        omega = max(-lim, min(lim, face_omega(r, heading, self.cfg.skills.motion)))
+        if abs(wrap_angle(heading - r.heading)) <= self.cfg.clear_aim_tolerance_rad:
+            return Command(kick_speed_mps=self.cfg.clear_speed_mps, dribble=False)
+        return Command(omega=omega)
+
+    def _chaser(self, view: WorldState, free: list[RobotState]) -> RobotState | None:
+        """The defender that reaches a fast ball's path first, if any can."""
+        bv = view.ball.vel
+        speed = math.hypot(bv[0], bv[1])
+        if (speed < self.cfg.intercept_min_ball_speed_mps or not free
+                or view.possession is Possession.OURS):
+            return None
+        sc = self.cfg.skills
+        horizon = min(sc.handling.predict_horizon_s, ball_stop_time(speed, sc.ball.rolling_decel_mps2))
+        best, best_t = None, math.inf
+        for r in free:
+            q = intercept_point(view, r, sc)
+            t = (max(0.0, math.hypot(q[0] - r.pos[0], q[1] - r.pos[1]) - sc.motion.mouth_offset_m)
+                 / sc.motion.max_speed_mps + sc.handling.reaction_s)
+            if t < horizon and t < best_t:
+                best, best_t = r, t
+        return best
+
+    def _pick_presser(self, view: WorldState, free: list[RobotState]) -> RobotState | None:
+        if not free:
+            return None
+        b = view.ball.pos
+
+        def d(r: RobotState) -> float:
+            return math.hypot(r.pos[0] - b[0], r.pos[1] - b[1])
+
+        nearest = min(free, key=lambda r: (d(r), r.id))
+        current = next((r for r in free if r.id == self._presser), None)
+        if current is not None and d(current) <= d(nearest) + self.cfg.press_hysteresis_m:
+            nearest = current
+        self._presser = nearest.id
+        return nearest
+
+    def _press(self, view: WorldState, r: RobotState) -> Command:
+        sc = self.cfg.skills
+        b = view.ball.pos
+        if math.hypot(r.pos[0] - b[0], r.pos[1] - b[1]) <= self.cfg.tackle_radius_m:
+            return approach_ball(view, r, sc)
+        gx, gy = sc.pitch.our_goal
+        dx, dy = gx - b[0], gy - b[1]
+        n = math.hypot(dx, dy) or 1.0
+        target = (b[0] + dx / n * self.cfg.cover_distance_m, b[1] + dy / n * self.cfg.cover_distance_m)
+        return Command(vel=drive_velocity(view, r, target, sc.motion),
+                       omega=face_omega(r, angle_to(r.pos, b), sc.motion))
+
+    def _cover_targets(self, view: WorldState, n: int) -> list[Vec]:
+        """Targets for ``n`` covering defenders: passing lanes to the most dangerous
+        attackers first, then the ball-goal line."""
+        if n == 0:
+            return []
+        sc = self.cfg.skills
+        b = view.ball.pos
+        gy = sc.pitch.our_goal[1]
+        threats = sorted(
+            (o for o in view.opponents
+             if o.active and math.hypot(o.pos[0] - b[0], o.pos[1] - b[1]) > 1.0),
+            key=lambda o: (o.pos[1] - gy, o.id))
+        f = self.cfg.lane_fraction
+        targets: list[Vec] = [(b[0] + (o.pos[0] - b[0]) * f, b[1] + (o.pos[1] - b[1]) * f)
+                              for o in threats[:n]]
+        while len(targets) < n:
+            targets.append(block_point(b, sc))
+        return targets
+
+
+def opponent_commands_in_world_frame(opponents: ScriptedOpponents,
+                                     world: WorldState) -> Mapping[int, Command]:
+    """Convenience: ``world`` in *our* frame (own = our team); returns the defenders'
+    commands in our frame."""
+    return {k: mirror_command(c) for k, c in opponents.commands(mirror_world(world)).items()}

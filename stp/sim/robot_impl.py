@@ -1,0 +1,211 @@
+"""``SimRobot``: the :class:`stp.robot.Robot` interface implemented on the simulator.
+
+A SimRobot holds one robot id and that robot's current world model (its belief,
+from the simulator's sensing), dispatches :meth:`SimRobot.run_skill` to the skill
+controllers of :mod:`stp.sim.skills` and keeps the resulting
+:class:`~stp.robot.Command`, which the environment applies from its next physics
+step on (until the next control tick replaces it).
+
+Typical loop (what :mod:`stp.sim.scripted` and the runtime do)::
+
+    robot.observe(world_model_of(robot.robot_id))
+    status = robot.run_skill("go_to_target", {"target": (1.0, 2.0)})
+    env.step({robot.robot_id: robot.command, ...})
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+
+from stp.errors import RobotInterfaceError
+from stp.geometry import Disc, Polygon
+from stp.robot import Command, SkillStatus, Value
+from stp.sim.skills import DECISIONS, SKILLS, RobotMemory, SkillConfig, SkillController
+from stp.world import WorldState
+
+__all__ = ["SimRobot", "check_args", "catalogue"]
+
+_KIND_DESCRIPTIONS = {
+    "point": "a point (x, y) in metres",
+    "zone": "a zone (Polygon or Disc)",
+    "role": "a robot id (int)",
+    "real": "a number",
+    "symbol": "a symbol (str)",
+}
+
+
+def catalogue() -> dict[str, tuple[str, tuple[tuple[str, str], ...]]]:
+    """Every implemented skill and decision function: name -> (``"skill"`` or
+    ``"decision"``, parameters as (name, kind))."""
+    out: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {}
+    for name, cls in SKILLS.items():
+        out[name] = ("skill", cls.params)
+    for name, spec in DECISIONS.items():
+        out[name] = ("decision", spec.params)
+    return out
+
+
+def _coerce(what: str, pname: str, kind: str, v: object) -> Value:
+    ok: Value | None = None
+    if kind == "point":
+        if (isinstance(v, (tuple, list)) and len(v) == 2
+                and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in v)):
+            p = (float(v[0]), float(v[1]))
+            if math.isfinite(p[0]) and math.isfinite(p[1]):
+                ok = p
+    elif kind == "zone":
+        if isinstance(v, (Polygon, Disc)):
+            ok = v
+    elif kind == "role":
+        if isinstance(v, int) and not isinstance(v, bool):
+            ok = v
+    elif kind == "real":
+        if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v):
+            ok = float(v)
+    elif kind == "symbol" and isinstance(v, str):
+        ok = v
+    if ok is None:
+        raise RobotInterfaceError(
+            f"{what}: parameter `{pname}` expects {_KIND_DESCRIPTIONS.get(kind, kind)}, "
+            f"got {v!r} ({type(v).__name__})")
+    return ok
+
+
+def check_args(what: str, params: tuple[tuple[str, str], ...],
+               args: Mapping[str, object]) -> dict[str, Value]:
+    """Validate ``args`` against ``params`` (names and kinds) and return them
+    normalised (points as float tuples, reals as floats). Raises
+    :class:`RobotInterfaceError` naming the skill, the parameter, what was expected
+    and what was given."""
+    names = [p for p, _ in params]
+    extra = [k for k in args if k not in names]
+    missing = [p for p in names if p not in args]
+    if extra or missing:
+        sig = ", ".join(f"{p}: {k}" for p, k in params)
+        parts = []
+        if missing:
+            parts.append("missing " + ", ".join(f"`{m}`" for m in missing))
+        if extra:
+            parts.append("unknown " + ", ".join(f"`{e}`" for e in extra))
+        raise RobotInterfaceError(f"{what}({sig}): {'; '.join(parts)} argument(s)")
+    return {p: _coerce(what, p, k, args[p]) for p, k in params}
+
+
+def _suggest(name: str, known: list[str]) -> str:
+    import difflib
+
+    close = difflib.get_close_matches(name, known, n=1)
+    return f"; did you mean `{close[0]}`?" if close else ""
+
+
+class SimRobot:
+    """One simulated robot behind the :class:`stp.robot.Robot` interface.
+
+    ``source``, when given, is called to get the robot's current world model;
+    otherwise the world model is the last one passed to :meth:`observe`.
+    Decision results are cached for ``decision_refresh_s`` of world time per
+    (decision, arguments), because open-position search is the costliest call and
+    tactics ask for it every tick.
+    """
+
+    def __init__(self, robot_id: int, cfg: SkillConfig | None = None, *,
+                 source: Callable[[], WorldState] | None = None,
+                 decision_refresh_s: float = 0.25) -> None:
+        self._id = robot_id
+        self.cfg = cfg if cfg is not None else SkillConfig()
+        self._source = source
+        self._world: WorldState | None = None
+        self._skill: str | None = None
+        self._ctrl: SkillController | None = None
+        self._command = Command(vel=(0.0, 0.0))
+        self.memory = RobotMemory()
+        self._had_ball = False
+        self._decision_cache: dict[tuple[object, ...], tuple[float, Value]] = {}
+        self.decision_refresh_s = decision_refresh_s
+        self.last_status: SkillStatus | None = None
+
+    @property
+    def robot_id(self) -> int:
+        """This robot's id."""
+        return self._id
+
+    @property
+    def command(self) -> Command:
+        """The command from the last control tick (what the environment applies)."""
+        return self._command
+
+    @property
+    def skill(self) -> str | None:
+        """The skill of the current activation, if any."""
+        return self._skill
+
+    def observe(self, world: WorldState) -> None:
+        """Set this robot's current world model (its belief)."""
+        self._world = world
+        me = world.robot(self._id)
+        has = me is not None and me.has_ball
+        if has and not self._had_ball and me is not None:
+            self.memory.carry_start = me.pos
+        elif not has:
+            self.memory.carry_start = None
+        self._had_ball = has
+
+    def world(self) -> WorldState:
+        """This robot's current belief about the world."""
+        if self._source is not None:
+            self.observe(self._source())
+        if self._world is None:
+            raise RobotInterfaceError(f"robot {self._id}: no world model observed yet")
+        return self._world
+
+    def run_skill(self, skill: str, args: Mapping[str, Value]) -> SkillStatus:
+        """Run one control tick of ``skill``; the command is kept in :attr:`command`.
+        A different skill name than last tick starts a new activation (fresh
+        controller memory); :meth:`reset_skill` forces one."""
+        cls = SKILLS.get(skill)
+        if cls is None:
+            if skill in DECISIONS:
+                raise RobotInterfaceError(f"`{skill}` is a decision function, not a skill; "
+                                          "call decide()")
+            raise RobotInterfaceError(f"unknown skill `{skill}`{_suggest(skill, list(SKILLS))}")
+        checked = check_args(skill, cls.params, args)
+        world = self.world()
+        if skill != self._skill or self._ctrl is None:
+            if self._ctrl is not None:
+                self._ctrl.terminate()
+            self._ctrl = cls(self.cfg, self._id)
+            self._skill = skill
+        cmd, status = self._ctrl.tick(world, checked, self.memory)
+        self._command = cmd
+        self.last_status = status
+        return status
+
+    def reset_skill(self) -> None:
+        """End the current activation: the next run_skill starts afresh."""
+        if self._ctrl is not None:
+            self._ctrl.terminate()
+        self._ctrl, self._skill = None, None
+
+    def decide(self, decision: str, args: Mapping[str, Value]) -> Value:
+        """Evaluate a decision function on this robot's world model."""
+        spec = DECISIONS.get(decision)
+        if spec is None:
+            if decision in SKILLS:
+                raise RobotInterfaceError(f"`{decision}` is a skill, not a decision function; "
+                                          "call run_skill()")
+            raise RobotInterfaceError(
+                f"unknown decision function `{decision}`{_suggest(decision, list(DECISIONS))}")
+        checked = check_args(decision, spec.params, args)
+        world = self.world()
+        key = (decision, *[checked[p] for p, _ in spec.params])
+        hit = self._decision_cache.get(key)
+        if hit is not None and 0.0 <= world.t_s - hit[0] < self.decision_refresh_s:
+            return hit[1]
+        value = spec.fn(world, self._id, checked, self.cfg)
+        self._decision_cache[key] = (world.t_s, value)
+        return value
+
+    def set_command(self, command: Command) -> None:
+        """Override the command directly (scripted behaviours may compose skills)."""
+        self._command = command

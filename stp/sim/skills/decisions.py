@@ -1,0 +1,110 @@
+"""Decision functions (Algorithm 2 of the paper): choose a pass receiver and find an
+open position. Pure functions of the robot's world model.
+
+Openness is measured the same way in both: how far the nearest opponent is from a
+point (capped), and how far the nearest opponent is from the lanes that matter
+(ball to point for a pass, point to the goal for a shot), also capped so that one
+very open lane does not outweigh a closed one.
+"""
+
+from __future__ import annotations
+
+import math
+
+from stp.geometry import Disc, Polygon, Zone
+from stp.sim.skills._common import SkillConfig, dist_point_segment
+from stp.world import RobotState, Vec, WorldState
+
+__all__ = ["choose_pass_receiver", "find_optimal_position", "lane_clearance", "open_points"]
+
+
+def lane_clearance(a: Vec, b: Vec, opponents: tuple[RobotState, ...], cap_m: float) -> float:
+    """Distance from the segment ``a``-``b`` to the nearest active opponent, capped at
+    ``cap_m``."""
+    best = cap_m
+    for o in opponents:
+        if o.active:
+            d = dist_point_segment(o.pos, a, b)
+            if d < best:
+                best = d
+    return best
+
+
+def _nearest(p: Vec, robots: tuple[RobotState, ...], cap_m: float, skip_id: int = -1) -> float:
+    best = cap_m
+    for r in robots:
+        if r.active and r.id != skip_id:
+            d = math.hypot(r.pos[0] - p[0], r.pos[1] - p[1])
+            if d < best:
+                best = d
+    return best
+
+
+def choose_pass_receiver(world: WorldState, me_id: int, cfg: SkillConfig) -> int:
+    """The teammate with the most open passing lane from the ball.
+
+    Score: lane clearance (capped at ``position.lane_cap_m``) plus the distance
+    from the receiver to its nearest opponent (capped at ``position.opponent_cap_m``),
+    plus ``position.goal_weight`` per metre upfield. Teammates in our penalty area
+    (the goalkeeper) and teammates closer than 1 m are not considered. Returns our
+    own id when there is no candidate."""
+    pc = cfg.position
+    ball = world.ball.pos
+    best_id, best_score = me_id, -math.inf
+    for r in world.own:
+        if not r.active or r.id == me_id or cfg.pitch.in_our_penalty_area(r.pos):
+            continue
+        if math.hypot(r.pos[0] - ball[0], r.pos[1] - ball[1]) < 1.0:
+            continue
+        lane = lane_clearance(ball, r.pos, world.opponents, pc.lane_cap_m)
+        free = _nearest(r.pos, world.opponents, pc.opponent_cap_m)
+        score = 2.0 * lane + free + pc.goal_weight * r.pos[1]
+        if score > best_score or (score == best_score and r.id < best_id):
+            best_id, best_score = r.id, score
+    return best_id
+
+
+def open_points(zone: Zone, n: int) -> list[Vec]:
+    """Candidate points of ``zone``: an ``n`` x ``n`` grid over its bounding box, kept if
+    inside, plus its centroid."""
+    if isinstance(zone, Disc):
+        cx, cy = zone.center
+        x0, x1, y0, y1 = cx - zone.radius, cx + zone.radius, cy - zone.radius, cy + zone.radius
+    else:
+        assert isinstance(zone, Polygon)
+        xs = [v[0] for v in zone.vertices]
+        ys = [v[1] for v in zone.vertices]
+        x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+    pts = [zone.centroid()]
+    if n >= 2:
+        for i in range(n):
+            for j in range(n):
+                # Inset grid: cell centres, so that points keep off the zone's edges.
+                p = (x0 + (x1 - x0) * (i + 0.5) / n, y0 + (y1 - y0) * (j + 0.5) / n)
+                if zone.contains(p):
+                    pts.append(p)
+    return pts
+
+
+def find_optimal_position(world: WorldState, me_id: int, zone: Zone, cfg: SkillConfig,
+                          target: Vec | None = None) -> Vec:
+    """An open point of ``zone``: far from opponents, with an open lane from the ball
+    and an open lane to the goal we attack, away from teammates, and (when
+    ``target`` is given) near ``target``. Deterministic: ties go to the first
+    candidate (the centroid, then the grid in order)."""
+    pc = cfg.position
+    ball = world.ball.pos
+    goal = cfg.pitch.their_goal
+    opps = world.opponents
+    best, best_score = zone.centroid(), -math.inf
+    for p in open_points(zone, pc.grid_n):
+        free = _nearest(p, opps, pc.opponent_cap_m)
+        mates = _nearest(p, world.own, pc.opponent_cap_m, skip_id=me_id)
+        lane_ball = lane_clearance(ball, p, opps, pc.lane_cap_m)
+        lane_goal = lane_clearance(p, goal, opps, pc.lane_cap_m)
+        score = free + 0.5 * mates + 2.0 * lane_ball + lane_goal + pc.goal_weight * p[1]
+        if target is not None:
+            score -= pc.target_weight * math.hypot(p[0] - target[0], p[1] - target[1])
+        if score > best_score:
+            best, best_score = p, score
+    return best

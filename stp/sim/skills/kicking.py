@@ -1,0 +1,144 @@
+"""Kicking: pass_to (a teammate, leading a moving one), pass_to_point, shoot_at_target.
+
+All three turn on the spot with the ball until the heading is within the aim
+tolerance, then fire the kicker once. The kick leaves along the robot's heading,
+so the aim is the line from the robot's centre through the target (the mouth lies
+on that line). SUCCEEDED on the tick that fires the kicker, and on every later tick
+of the same activation.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from stp.robot import Command, SkillStatus, Value
+from stp.sim.skills._common import (
+    RobotMemory,
+    SkillConfig,
+    SkillController,
+    angle_to,
+    face_omega,
+    wrap_angle,
+)
+from stp.sim.skills.ball import approach_ball
+from stp.world import RobotState, Vec, WorldState
+
+__all__ = ["PassTo", "PassToPoint", "ShootAtTarget", "pass_speed", "lead_point"]
+
+
+def pass_speed(distance_m: float, cfg: SkillConfig) -> float:
+    """Kick speed for a pass over ``distance_m``: the ball should still roll at
+    ``kick.pass_arrival_speed_mps`` there under the rolling deceleration,
+    ``v0 = sqrt(v_arrive^2 + 2 a d)``, clamped to the pass speed range."""
+    k = cfg.kick
+    v0 = math.sqrt(k.pass_arrival_speed_mps ** 2 + 2.0 * cfg.ball.rolling_decel_mps2 * distance_m)
+    return max(k.min_pass_speed_mps, min(k.max_pass_speed_mps, v0))
+
+
+def _travel_time(d: float, v0: float, a: float) -> float:
+    disc = v0 * v0 - 2.0 * a * d
+    if a <= 0.0:
+        return d / v0
+    if disc < 0.0:
+        return v0 / a
+    return (v0 - math.sqrt(disc)) / a
+
+
+def lead_point(me: RobotState, receiver: RobotState, cfg: SkillConfig) -> tuple[Vec, float]:
+    """Aim point and kick speed for a pass to a (possibly moving) receiver: where the
+    receiver will be when the ball gets there, by fixed-point iteration on the
+    ball's travel time."""
+    rx, ry = receiver.pos
+    vx, vy = receiver.vel
+    aim = (rx, ry)
+    speed = pass_speed(math.hypot(rx - me.pos[0], ry - me.pos[1]), cfg)
+    if math.hypot(vx, vy) < 0.2:
+        return aim, speed
+    for _ in range(cfg.kick.lead_iterations):
+        d = math.hypot(aim[0] - me.pos[0], aim[1] - me.pos[1])
+        speed = pass_speed(d, cfg)
+        t = _travel_time(d, speed, cfg.ball.rolling_decel_mps2)
+        aim = (rx + vx * t, ry + vy * t)
+    return aim, speed
+
+
+class _Kick(SkillController):
+    def __init__(self, cfg: SkillConfig, robot_id: int) -> None:
+        super().__init__(cfg, robot_id)
+        self._kicked = False
+
+    def aim(self, world: WorldState, me: RobotState,
+            args: Mapping[str, Value]) -> tuple[Vec, float, float] | None:
+        """(aim point, kick speed, heading tolerance), or None when the kick is
+        impossible (the skill then FAILS)."""
+        raise NotImplementedError
+
+    def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
+               mem: RobotMemory) -> tuple[Command, SkillStatus]:
+        if self._kicked:
+            return Command(), SkillStatus.SUCCEEDED
+        if not me.has_ball:
+            bp = world.ball.pos
+            if math.hypot(bp[0] - me.pos[0], bp[1] - me.pos[1]) <= self.cfg.kick.regain_radius_m:
+                return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
+            return Command(), SkillStatus.FAILED
+        aimed = self.aim(world, me, args)
+        if aimed is None:
+            return Command(), SkillStatus.FAILED
+        target, speed, tol = aimed
+        heading = angle_to(me.pos, target)
+        omega = face_omega(me, heading, self.cfg.motion)
+        lim = self.cfg.handling.dribble_omega_radps
+        omega = max(-lim, min(lim, omega))
+        if abs(wrap_angle(heading - me.heading)) <= tol:
+            self._kicked = True
+            return Command(kick_speed_mps=min(speed, self.cfg.kick.max_kick_speed_mps),
+                           dribble=False), SkillStatus.SUCCEEDED
+        return Command(omega=omega), SkillStatus.RUNNING
+
+
+class PassTo(_Kick):
+    """Pass to the teammate ``receiver`` (a robot id), aiming where a moving receiver
+    will be when the ball arrives; speed from :func:`pass_speed`. FAILS if the
+    receiver is not an active teammate other than this robot."""
+
+    name = "pass_to"
+    params = (("receiver", "role"),)
+
+    def aim(self, world: WorldState, me: RobotState,
+            args: Mapping[str, Value]) -> tuple[Vec, float, float] | None:
+        rid = args["receiver"]
+        assert isinstance(rid, int)
+        r = world.robot(rid)
+        if r is None or not r.active or r.id == me.id:
+            return None
+        aim, speed = lead_point(me, r, self.cfg)
+        return aim, speed, self.cfg.kick.pass_aim_tolerance_rad
+
+
+class PassToPoint(_Kick):
+    """Pass to the point ``target`` at pass speed (:func:`pass_speed`)."""
+
+    name = "pass_to_point"
+    params = (("target", "point"),)
+
+    def aim(self, world: WorldState, me: RobotState,
+            args: Mapping[str, Value]) -> tuple[Vec, float, float] | None:
+        t = args["target"]
+        assert isinstance(t, tuple)
+        d = math.hypot(t[0] - me.pos[0], t[1] - me.pos[1])
+        return t, pass_speed(d, self.cfg), self.cfg.kick.pass_aim_tolerance_rad
+
+
+class ShootAtTarget(_Kick):
+    """Turn and kick at ``target`` at shooting speed (``kick.shoot_speed_mps``)."""
+
+    name = "shoot_at_target"
+    params = (("target", "point"),)
+
+    def aim(self, world: WorldState, me: RobotState,
+            args: Mapping[str, Value]) -> tuple[Vec, float, float] | None:
+        t = args["target"]
+        assert isinstance(t, tuple)
+        return t, self.cfg.kick.shoot_speed_mps, self.cfg.kick.shoot_aim_tolerance_rad

@@ -1,0 +1,90 @@
+"""Moving without the ball: go_to_target, position_in_zone, stop."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from stp.geometry import Zone
+from stp.robot import Command, SkillStatus, Value
+from stp.sim.skills._common import (
+    STOP,
+    RobotMemory,
+    SkillConfig,
+    SkillController,
+    angle_to,
+    drive_velocity,
+    face_omega,
+)
+from stp.sim.skills.decisions import find_optimal_position
+from stp.world import RobotState, Vec, WorldState
+
+__all__ = ["GoToTarget", "PositionInZone", "Stop"]
+
+
+def _point(args: Mapping[str, Value], name: str) -> Vec:
+    v = args[name]
+    assert isinstance(v, tuple)
+    return v
+
+
+class GoToTarget(SkillController):
+    """Drive to ``target`` at full speed, braking in time, steering round robots in
+    the way; face the ball while driving. SUCCEEDED within
+    ``motion.arrive_tolerance_m`` (0.1 m)."""
+
+    name = "go_to_target"
+    params = (("target", "point"),)
+
+    def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
+               mem: RobotMemory) -> tuple[Command, SkillStatus]:
+        target = _point(args, "target")
+        m = self.cfg.motion
+        omega = face_omega(me, angle_to(me.pos, world.ball.pos), m)
+        if math.hypot(target[0] - me.pos[0], target[1] - me.pos[1]) <= m.arrive_tolerance_m:
+            return Command(vel=(0.0, 0.0), omega=omega), SkillStatus.SUCCEEDED
+        vel = drive_velocity(world, me, target, m)
+        return Command(vel=vel, omega=omega), SkillStatus.RUNNING
+
+
+class PositionInZone(SkillController):
+    """Go to the best open point of ``zone`` near ``target`` (see
+    :func:`find_optimal_position`), re-searching every ``position.refresh_s``
+    seconds; faces the ball. Always RUNNING (positioning has no end)."""
+
+    name = "position_in_zone"
+    params = (("zone", "zone"), ("target", "point"))
+
+    def __init__(self, cfg: SkillConfig, robot_id: int) -> None:
+        super().__init__(cfg, robot_id)
+        self._spot: Vec | None = None
+        self._spot_t = -math.inf
+        self._key: tuple[object, object] | None = None
+
+    def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
+               mem: RobotMemory) -> tuple[Command, SkillStatus]:
+        zone = args["zone"]
+        target = _point(args, "target")
+        key = (zone, target)
+        if (self._spot is None or key != self._key
+                or world.t_s - self._spot_t >= self.cfg.position.refresh_s):
+            assert not isinstance(zone, (bool, int, float, str, tuple))
+            z: Zone = zone
+            self._spot = find_optimal_position(world, self.robot_id, z, self.cfg, target)
+            self._spot_t, self._key = world.t_s, key
+        m = self.cfg.motion
+        omega = face_omega(me, angle_to(me.pos, world.ball.pos), m)
+        if math.hypot(self._spot[0] - me.pos[0], self._spot[1] - me.pos[1]) <= m.arrive_tolerance_m:
+            return Command(vel=(0.0, 0.0), omega=omega), SkillStatus.RUNNING
+        return Command(vel=drive_velocity(world, me, self._spot, m), omega=omega), SkillStatus.RUNNING
+
+
+class Stop(SkillController):
+    """Stand still (zero velocity and turn rate). Always SUCCEEDED."""
+
+    name = "stop"
+    params = ()
+
+    def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
+               mem: RobotMemory) -> tuple[Command, SkillStatus]:
+        return STOP, SkillStatus.SUCCEEDED
