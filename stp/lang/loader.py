@@ -1,0 +1,368 @@
+"""The compiler driver: read, parse (any dialect), follow imports, link, type-check, lower.
+
+>>> r = compile_text('const A = 1\\npred p = A > 2 && bogus\\n', "demo.stp")  # doctest: +SKIP
+>>> [d.code for d in r.diagnostics]  # doctest: +SKIP
+['E101']
+
+Imports are relative paths (``import "tactics.stp"``; ``.stp`` may be left off) or
+prelude names (:data:`PRELUDES`), shipped as package data in ``stp/lang/prelude``.
+A file imported twice is loaded once; an import cycle is ``E021``.
+
+What is derived from shipped files (the parsed preludes) is cached as JSON keyed
+by the SHA-256 of their text and of the parser's own sources, in
+``$STP_CACHE_DIR`` (else ``$XDG_CACHE_HOME/stp``, else ``~/.cache/stp``). An
+unwritable or corrupt cache is ignored; ``STP_NO_CACHE=1`` turns it off.
+Nothing heavy is imported here: no numpy, z3, scipy or matplotlib.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import json
+import os
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from stp.diagnostics import Diagnostic, Severity, Span, has_errors
+from stp.lang import ir
+from stp.lang._types import suggest
+from stp.lang.check import check_program, lower_module
+from stp.lang.dialects import DIALECTS, FRONT_ENDS, detect, is_playbook_file
+from stp.lang.program import Program, link
+from stp.lang.source import read_source
+
+__all__ = ["CompileResult", "compile_file", "compile_text", "parse_source", "PRELUDES", "PRELUDE_DIR",
+           "prelude_path", "cache_dir"]
+
+PRELUDE_DIR = Path(__file__).resolve().parent / "prelude"
+"""Where the shipped vocabularies live (package data)."""
+
+PRELUDES = ("msl", "msl18", "tu", "cmd", "cmd02")
+"""Import names that refer to shipped vocabularies rather than files."""
+
+_PRELUDE_DISPLAY = "<stp>/prelude/"
+
+
+def prelude_path(name: str) -> Path:
+    """The file of prelude ``name``."""
+    return PRELUDE_DIR / f"{name}.stp"
+
+
+def cache_dir() -> Path:
+    """The cache folder (may not exist, may be unwritable)."""
+    env = os.environ.get("STP_CACHE_DIR")
+    if env:
+        return Path(env)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "stp"
+
+
+@dataclass(slots=True)
+class CompileResult:
+    """The outcome of one compilation.
+
+    ``modules`` are the lowered modules in dependency order (imports first, the
+    root last); ``root`` is the root module exactly as its front end produced it
+    (what ``--format stp`` prints); ``program`` links the lowered modules;
+    ``sources`` maps each file name used in spans to its text, for rendering.
+    """
+
+    path: str
+    dialect: str
+    program: Program
+    modules: tuple[ir.Module, ...] = ()
+    root: ir.Module | None = None
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    sources: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        """No error diagnostics."""
+        return not has_errors(self.diagnostics)
+
+    @property
+    def plays(self) -> tuple[ir.Play, ...]:
+        """Every play of the program, in declaration order."""
+        return tuple(self.program.plays.values())
+
+    @property
+    def tactics(self) -> tuple[ir.Tactic, ...]:
+        """Every tactic of the program."""
+        return tuple(self.program.tactics.values())
+
+    @property
+    def playbooks(self) -> tuple[ir.Playbook, ...]:
+        """Every playbook of the program."""
+        return tuple(self.program.playbooks.values())
+
+    @property
+    def vocabulary(self) -> dict[str, Any]:
+        """The vocabulary declarations by name."""
+        return dict(self.program.vocabulary)
+
+    def play(self, name: str) -> ir.Play:
+        """The play called ``name`` (``KeyError`` if none)."""
+        return self.program.plays[name]
+
+    def render_diagnostics(self) -> str:
+        """The diagnostics as rustc-style text with source lines."""
+        from stp.lang.render import render_all
+
+        return render_all(self.diagnostics, self.sources)
+
+
+def _diag(code: str, span: Span | None, message: str, *notes: str) -> Diagnostic:
+    return Diagnostic(code, Severity.ERROR, span, message, check="loader", notes=tuple(notes))
+
+
+class _Loader:
+    def __init__(self, use_cache: bool) -> None:
+        self.use_cache = use_cache and os.environ.get("STP_NO_CACHE", "") in ("", "0")
+        self.diags: list[Diagnostic] = []
+        self.sources: dict[str, str] = {}
+        self.done: dict[str, ir.Module | None] = {}
+        self.stack: list[tuple[str, str]] = []
+        self.order: list[ir.Module] = []
+
+    # -- front ends --------------------------------------------------------------------
+    def parse(self, text: str, display: str, real: str | None, dialect: str) -> ir.Module | None:
+        try:
+            mod = importlib.import_module(FRONT_ENDS[dialect])
+        except ImportError:
+            self.diags.append(_diag("E005", Span.point(display, 1, 1),
+                                    f"the `{dialect}` front end is not available in this installation"))
+            return None
+        try:
+            if dialect == "cmd02" and is_playbook_file(display, text):
+                module, diags = mod.parse_playbook(text, display, self._reader(display, real))
+            else:
+                module, diags = mod.parse(text, display)
+        except RecursionError:
+            self.diags.append(_diag("E004", Span.point(display, 1, 1),
+                                    "the input is nested too deeply to parse"))
+            return None
+        except Exception as exc:  # noqa: BLE001 - a front-end bug must not become a traceback
+            self.diags.append(_internal(exc, display))
+            return None
+        self.diags.extend(diags)
+        return module if isinstance(module, ir.Module) else None
+
+    def _reader(self, display: str, real: str | None) -> Callable[[str], str | None]:
+        base_real = os.path.dirname(real) if real else os.getcwd()
+        base_disp = os.path.dirname(display)
+
+        def read(name: str) -> str | None:
+            path = os.path.join(base_real, f"{name}.ply")
+            if not os.path.isfile(path):
+                return None
+            src, diags = read_source(path)
+            disp = os.path.join(base_disp, f"{name}.ply")
+            if src.text is None:
+                self.diags.extend(diags)
+                return None
+            self.sources[disp] = src.text
+            return src.text
+
+        return read
+
+    # -- cache -------------------------------------------------------------------------
+    def cached_parse(self, text: str, display: str, real: str, dialect: str) -> ir.Module | None:
+        if not self.use_cache:
+            return self.parse(text, display, real, dialect)
+        key = _cache_key(text, display, dialect)
+        file = cache_dir() / f"prelude-{key}.json"
+        try:
+            with open(file, encoding="utf-8") as fh:
+                data = json.load(fh)
+            from stp.lang._ircodec import decode_diagnostics, decode_module
+
+            cached = decode_module(data["module"])
+            self.diags.extend(decode_diagnostics(data["diagnostics"]))
+            return cached
+        except Exception:  # noqa: BLE001 - missing, unreadable or corrupt: parse again
+            pass
+        before = len(self.diags)
+        module = self.parse(text, display, real, dialect)
+        if module is not None:
+            _write_cache(file, module, self.diags[before:])
+        return module
+
+    # -- imports -----------------------------------------------------------------------
+    def load(self, text: str, display: str, real: str | None, dialect: str, prelude: bool) -> None:
+        key = real or display
+        self.stack.append((key, display))
+        self.sources[display] = text
+        if prelude and real is not None:
+            module = self.cached_parse(text, display, real, dialect)
+        else:
+            module = self.parse(text, display, real, dialect)
+        self.done[key] = module
+        if module is not None:
+            for imp in module.of_type(ir.Import):
+                self.follow(imp, display, real)
+            self.order.append(module)
+        self.stack.pop()
+
+    def follow(self, imp: ir.Import, importer_display: str, importer_real: str | None) -> None:
+        span = imp.span or Span.point(importer_display, 1, 1)
+        target = _resolve(imp.path, importer_real)
+        if target is None:
+            base = Path(os.path.dirname(importer_real) if importer_real else os.getcwd())
+            try:
+                files = [p.stem for p in base.iterdir() if p.suffix in (".stp", ".tu", ".cmd", ".ply")]
+            except OSError:
+                files = []
+            near = suggest(imp.path, list(PRELUDES) + files)
+            self.diags.append(_diag("E020", span, f"cannot find the import `{imp.path}`",
+                                    *((f"help: did you mean `{near}`?",) if near else ()),
+                                    "note: an import is a prelude name "
+                                    f"({', '.join(PRELUDES)}) or a path relative to the importing file"))
+            return
+        real, is_prelude = target
+        if any(k == real for k, _ in self.stack):
+            chain = [d for k, d in self.stack[[k for k, _ in self.stack].index(real):]]
+            chain.append(chain[0])
+            self.diags.append(_diag("E021", span, "import cycle: " + " -> ".join(chain),
+                                    "help: move the shared declarations into a file both can import"))
+            return
+        if real in self.done:
+            return
+        display = _PRELUDE_DISPLAY + os.path.basename(real) if is_prelude else _display(
+            real, importer_display, imp.path)
+        src, diags = read_source(real)
+        if src.text is None:
+            self.diags.extend(diags)
+            self.done[real] = None
+            return
+        self.load(src.text, display, real, detect(real, src.text), is_prelude)
+
+
+def _display(real: str, importer_display: str, rel: str) -> str:
+    if importer_display.startswith("<"):
+        return os.path.relpath(real)
+    joined = os.path.normpath(os.path.join(os.path.dirname(importer_display), rel))
+    return joined if os.path.exists(joined) else os.path.relpath(real)
+
+
+def _resolve(path: str, importer_real: str | None) -> tuple[str, bool] | None:
+    if "/" not in path and "\\" not in path and not os.path.splitext(path)[1]:
+        cand = prelude_path(path)
+        if path in PRELUDES or cand.is_file():
+            return (str(cand), True) if cand.is_file() else None
+    base = os.path.dirname(importer_real) if importer_real else os.getcwd()
+    cand_path = os.path.normpath(os.path.join(base, path))
+    if os.path.isfile(cand_path):
+        return os.path.realpath(cand_path), cand_path.startswith(str(PRELUDE_DIR))
+    if not os.path.splitext(path)[1] and os.path.isfile(cand_path + ".stp"):
+        return os.path.realpath(cand_path + ".stp"), cand_path.startswith(str(PRELUDE_DIR))
+    return None
+
+
+_KEY_FILES = ("native.py", "_syntax.py", "grammars/stp.lark", "ir.py", "_ircodec.py")
+
+
+def _cache_key(text: str, display: str, dialect: str) -> str:
+    h = hashlib.sha256()
+    h.update(f"{ir.IR_VERSION}\0{dialect}\0{display}\0".encode())
+    here = Path(__file__).resolve().parent
+    for name in _KEY_FILES:
+        try:
+            h.update((here / name).read_bytes())
+        except OSError:
+            h.update(b"-")
+    h.update(text.encode("utf-8"))
+    return h.hexdigest()[:32]
+
+
+def _write_cache(file: Path, module: ir.Module, diags: list[Diagnostic]) -> None:
+    from stp.lang._ircodec import encode_diagnostics, encode_module
+
+    try:
+        data = json.dumps({"module": encode_module(module), "diagnostics": encode_diagnostics(diags)})
+        file.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=file.parent, prefix=".tmp-", suffix=".json")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(data)
+        os.replace(tmp, file)
+    except Exception:  # noqa: BLE001 - the cache is an optimisation only
+        pass
+
+
+def _internal(exc: BaseException, file: str) -> Diagnostic:
+    return _diag("E009", Span.point(file, 1, 1),
+                 f"internal compiler error: {type(exc).__name__}: {exc}",
+                 "note: this is a bug in stp, not in your file; please report it with the input")
+
+
+def _finish(ld: _Loader, path: str, dialect: str, root: ir.Module | None) -> CompileResult:
+    result = CompileResult(path, dialect, Program(), diagnostics=ld.diags, sources=ld.sources,
+                           root=root)
+    modules = tuple(ld.order)
+    if has_errors(ld.diags):
+        result.program, _ = link(modules)
+        result.modules = modules
+        return result
+    try:
+        prog, diags = link(modules)
+        ld.diags.extend(diags)
+        ld.diags.extend(check_program(prog))
+        from stp.lang._check_expr import BARE_INT_SETTING
+
+        setting = prog.settings.get(BARE_INT_SETTING)
+        target = setting.value.id if setting is not None and isinstance(setting.value, ir.Name) else None
+        lowered = tuple(lower_module(m, target) for m in modules)
+        result.program, _ = link(lowered)
+        result.modules = lowered
+    except RecursionError:
+        ld.diags.append(_diag("E004", Span.point(path, 1, 1),
+                              "the input is nested too deeply to check"))
+    except Exception as exc:  # noqa: BLE001 - never a traceback for user input
+        ld.diags.append(_internal(exc, path))
+    return result
+
+
+def _check_dialect(dialect: str) -> None:
+    if dialect != "auto" and dialect not in DIALECTS:
+        raise ValueError(f"unknown dialect {dialect!r}; expected auto or one of {', '.join(DIALECTS)}")
+
+
+def parse_source(text: str, path: str = "<input>", dialect: str = "auto"
+                 ) -> tuple[ir.Module | None, list[Diagnostic]]:
+    """Parse one text with the front end of ``dialect`` (detected if ``auto``):
+    no imports followed, no type checking. ``None`` if the front end gave up."""
+    _check_dialect(dialect)
+    d = detect(path, text) if dialect == "auto" else dialect
+    ld = _Loader(use_cache=False)
+    real = os.path.realpath(path) if os.path.exists(path) else None
+    module = ld.parse(text, path, real, d)
+    return module, ld.diags
+
+
+def compile_text(text: str, path: str = "<input>", dialect: str = "auto", *,
+                 use_cache: bool = True) -> CompileResult:
+    """Compile ``text`` as if read from ``path`` (used for spans, dialect detection
+    and relative imports). Never raises on bad input; see ``diagnostics``."""
+    _check_dialect(dialect)
+    d = detect(path, text) if dialect == "auto" else dialect
+    ld = _Loader(use_cache)
+    real = os.path.realpath(path) if os.path.exists(path) else None
+    ld.load(text, path, real, d, prelude=False)
+    root = ld.order[-1] if ld.order and ld.done.get(real or path) is ld.order[-1] else None
+    return _finish(ld, path, d, root)
+
+
+def compile_file(path: str | os.PathLike[str], dialect: str = "auto", *,
+                 use_cache: bool = True) -> CompileResult:
+    """Read and compile the file at ``path``; missing, unreadable and non-UTF-8
+    files become diagnostics (``E002``, ``E001``), never exceptions."""
+    _check_dialect(dialect)
+    p = os.fspath(path)
+    src, diags = read_source(p)
+    if src.text is None:
+        return CompileResult(p, dialect, Program(), diagnostics=list(diags))
+    return compile_text(src.text, p, dialect, use_cache=use_cache)
+
