@@ -1,0 +1,132 @@
+"""Helpers shared by the legacy front ends (``tu``, ``cmd``, ``cmd02``).
+
+- :class:`ExprBuilder` turns the condition/position sub-trees of ``tu.lark`` and
+  ``cmd.lark`` (they share their expression rules) into IR expressions;
+- :func:`number` / :func:`negated` build exact numeric literals the way the
+  native parser reads them back (a negative number is ``Neg(NumLit(k))``, so that
+  printing a legacy IR natively and parsing it again gives the same IR);
+- small diagnostic helpers with the codes the legacy front ends use.
+
+Diagnostic codes made by the legacy front ends (``check="legacy"``):
+
+- ``E020`` a ``.plb`` playbook names a play that has no ``.ply`` file
+- ``E021`` a malformed ``.plb`` line (weight or name missing, weight not a number)
+- ``E022`` a malformed header line (unknown DONE outcome, duplicate PRECOND,
+  NUMROBOTS out of order, role numbers out of sequence ...)
+- ``E023`` a malformed cmd02 tactic parameter (coordinate, region, number)
+- ``W020`` a cmd02 play without APPLICABLE lines (it is never selected)
+- ``W021`` a cmd02 role block not ended by ``none``
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+from stp.diagnostics import Diagnostic, Severity, Span
+from stp.lang import ir
+from stp.lang._syntax import SyntaxProblem, Token, Tree, span_of
+
+__all__ = [
+    "ExprBuilder",
+    "number",
+    "negated",
+    "ensure_final_newline",
+    "error",
+    "warning",
+    "fraction_of",
+    "CHECK",
+]
+
+CHECK = "legacy"
+
+
+def ensure_final_newline(text: str) -> str:
+    """The line grammars want every line, the last one too, to end with a newline."""
+    return text if text.endswith("\n") else text + "\n"
+
+
+def error(code: str, span: Span | None, message: str, *notes: str) -> Diagnostic:
+    """An error diagnostic of a legacy front end."""
+    return Diagnostic(code, Severity.ERROR, span, message, check=CHECK, notes=tuple(notes))
+
+
+def warning(code: str, span: Span | None, message: str, *notes: str) -> Diagnostic:
+    """A warning diagnostic of a legacy front end."""
+    return Diagnostic(code, Severity.WARNING, span, message, check=CHECK, notes=tuple(notes))
+
+
+def fraction_of(text: str, span: Span | None) -> Fraction:
+    """The exact value of a decimal literal (never via float)."""
+    try:
+        return Fraction(text)
+    except (ValueError, ZeroDivisionError):
+        raise SyntaxProblem(f"`{text}` is not a number", span, "E023") from None
+
+
+def number(value: Fraction, span: Span | None = None) -> ir.Expr:
+    """An exact numeric literal; negative values become ``Neg(NumLit(-value))``."""
+    if value < 0:
+        return ir.Neg(ir.NumLit(-value, span=span), span=span)
+    return ir.NumLit(value, span=span)
+
+
+def negated(expr: ir.Expr, span: Span | None = None) -> ir.Expr:
+    """``-expr``."""
+    return ir.Neg(expr, span=span)
+
+
+_CMP = {op.value: op for op in ir.CmpOp}
+_ARITH = {"add": ir.ArithOp.ADD, "sub": ir.ArithOp.SUB, "mul": ir.ArithOp.MUL,
+          "div": ir.ArithOp.DIV}
+
+
+class ExprBuilder:
+    """Builds IR expressions from the shared expression rules of the line grammars."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+
+    def span(self, node: Tree | Token) -> Span | None:
+        """The span of a tree or token in this file."""
+        return span_of(node, self.path)
+
+    def expr(self, node: Tree | Token) -> ir.Expr:
+        """The IR of one expression sub-tree."""
+        sp = self.span(node)
+        if isinstance(node, Token):
+            if node.type == "NUMBER" or node.type == "INT":
+                return ir.NumLit(fraction_of(str(node), sp), span=sp)
+            return ir.Name(str(node), span=sp)
+        kind = node.data
+        kids = [c for c in node.children if c is not None]
+        if kind == "number":
+            return ir.NumLit(fraction_of(str(kids[0]), sp), span=sp)
+        if kind == "negnumber":
+            return ir.Neg(ir.NumLit(fraction_of(str(kids[0]), sp), span=sp), span=sp)
+        if kind == "true":
+            return ir.BoolLit(True, span=sp)
+        if kind == "false":
+            return ir.BoolLit(False, span=sp)
+        if kind == "name":
+            return ir.Name(str(kids[0]), span=sp)
+        if kind == "call":
+            func = str(kids[0])
+            return ir.Call(func, tuple(self.expr(k) for k in kids[1:]), span=sp)
+        if kind == "point":
+            return ir.PointLit(self.expr(kids[0]), self.expr(kids[1]), span=sp)
+        if kind == "or_":
+            return ir.BoolOp(ir.BoolOperator.OR, tuple(self.expr(k) for k in kids), span=sp)
+        if kind == "and_":
+            return ir.BoolOp(ir.BoolOperator.AND, tuple(self.expr(k) for k in kids), span=sp)
+        if kind == "not_":
+            return ir.Not(self.expr(kids[0]), span=sp)
+        if kind == "neg":
+            return ir.Neg(self.expr(kids[0]), span=sp)
+        if kind == "compare":
+            left, op, right = kids
+            return ir.Compare(_CMP[str(op)], self.expr(left), self.expr(right), span=sp)
+        if kind == "in_zone":
+            return ir.InZone(self.expr(kids[0]), self.expr(kids[1]), span=sp)
+        if kind in _ARITH:
+            return ir.Arith(_ARITH[kind], self.expr(kids[0]), self.expr(kids[1]), span=sp)
+        raise SyntaxProblem(f"unexpected `{kind}` in an expression", sp)
