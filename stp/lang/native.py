@@ -580,7 +580,7 @@ def leading_comments(text: str, spans: list[Span | None]) -> tuple[list[tuple[st
             c = _comment_text(lines[n - 1])
             if c is not None:
                 found.append(c)
-        for n in range(sp.line, min(sp.end_line, len(lines)) + 1):
+        for n in range(max(sp.line, prev_end + 1), min(sp.end_line, len(lines)) + 1):
             line = lines[n - 1]
             if n == sp.line:
                 line = line[sp.column - 1:]
