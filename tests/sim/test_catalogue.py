@@ -1,0 +1,69 @@
+"""The skills and decision functions the simulator implements are exactly the ones
+the vocabulary declares (names, parameter names and kinds)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from stp.sim.robot_impl import catalogue
+
+# The catalogue of /work/notes/skills.md (the contract between vocabulary and simulator).
+EXPECTED = {
+    "go_to_target": ("skill", (("target", "point"),)),
+    "intercept_ball": ("skill", ()),
+    "dribble_to": ("skill", (("target", "point"),)),
+    "pass_to": ("skill", (("receiver", "role"),)),
+    "pass_to_point": ("skill", (("target", "point"),)),
+    "shoot_at_target": ("skill", (("target", "point"),)),
+    "receive_pass": ("skill", ()),
+    "block": ("skill", ()),
+    "keep_goal": ("skill", ()),
+    "mark": ("skill", (("opponent", "real"),)),
+    "position_in_zone": ("skill", (("zone", "zone"), ("target", "point"))),
+    "stop": ("skill", ()),
+    "choose_pass_receiver": ("decision", ()),
+    "find_optimal_position": ("decision", (("zone", "zone"),)),
+}
+
+MSL = Path(__file__).resolve().parents[2] / "stp" / "lang" / "prelude" / "msl.stp"
+
+
+def test_registry_matches_the_catalogue() -> None:
+    assert catalogue() == EXPECTED
+
+
+def _kind(t: object) -> str:
+    from stp.lang import ir
+
+    if t is None:
+        return "symbol"
+    if isinstance(t, ir.PointType):
+        return "point"
+    if isinstance(t, ir.ZoneType):
+        return "zone"
+    if isinstance(t, (ir.RoleRefType, ir.RobotType)):
+        return "role"
+    if isinstance(t, (ir.RealType, ir.IntType)):
+        return "real"
+    return type(t).__name__
+
+
+def test_registry_matches_the_vocabulary() -> None:
+    if not MSL.exists():
+        pytest.skip(f"{MSL} does not exist yet (written by the native-language helper)")
+    try:
+        from stp.lang import ir
+        from stp.lang.native import parse
+    except ImportError as e:  # pragma: no cover - depends on another helper's progress
+        pytest.skip(f"native front end not importable: {e}")
+    module, diags = parse(MSL.read_text(encoding="utf-8"), str(MSL))
+    assert not diags, [d.message for d in diags]
+    declared: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {}
+    for item in module.items:
+        if isinstance(item, ir.SkillDecl):
+            declared[item.name] = ("skill", tuple((p.name, _kind(p.type)) for p in item.params))
+        elif isinstance(item, ir.DecisionDecl):
+            declared[item.name] = ("decision", tuple((p.name, _kind(p.type)) for p in item.params))
+    assert declared == catalogue()
