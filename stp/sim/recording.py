@@ -419,10 +419,20 @@ def _sniff(head: bytes) -> str | None:
     return None
 
 
+def _is_text(head: bytes) -> bool:
+    try:
+        text = head.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        if exc.start < len(head) - 3:  # only a multi-byte character cut at the end is fine
+            return False
+        text = head[: exc.start].decode("utf-8")
+    return all(c.isprintable() or c in "\t\r\n" for c in text)
+
+
 def _open_lines(path: Path) -> Iterator[tuple[int, str]]:
     try:
         with open(path, "rb") as raw:
-            head = raw.read(4)
+            head = raw.read(512)
     except OSError as exc:
         raise RecordingError(f"{path}: cannot read the recording: {exc.strerror}") from None
     if not head:
@@ -432,12 +442,12 @@ def _open_lines(path: Path) -> Iterator[tuple[int, str]]:
         raise RecordingError(f"{path}: not a recording: this file is {what}")
     if head.startswith(b"\x1f\x8b"):
         stream: IO[bytes] = gzip.open(path, "rb")  # type: ignore[assignment]  # noqa: SIM115
-    elif head.lstrip()[:1] in (b"{", b""):
+    elif _is_text(head):
         stream = open(path, "rb")  # noqa: SIM115 -- uncompressed JSON Lines are accepted too
     else:
         raise RecordingError(
             f"{path}: not a recording: expected gzip-compressed JSON Lines "
-            f"(an {FORMAT_NAME} file), found bytes {head!r}"
+            f"(an {FORMAT_NAME} file), found binary data starting {head[:8]!r}"
         )
     lineno = 0
     try:
