@@ -71,7 +71,8 @@ def check_vocabulary(prog: Program) -> list[Diagnostic]:
             _params(ec, decl.params, decl.span)
             _check_type(ec, decl.returns, decl.span)
         elif isinstance(decl, ir.EnumDecl):
-            _dup_names(ec, [(m, decl.span) for m in decl.members], f"member of enum `{decl.name}`")
+            _dup_names(ec, [(m, decl.span) for m in decl.members], "member",
+                       owner=f"of enum `{decl.name}`")
     for c in prog.constraints.values():
         ec.expect_bool(c.expr, {}, c.span)
     for rt in prog.role_types.values():
@@ -119,11 +120,11 @@ def _params(ec: ExprChecker, params: Sequence[ir.Param], ctx: Span | None) -> Sc
 
 
 def _dup_names(ec: ExprChecker, names: Sequence[tuple[str, Span | None]], what: str,
-               code: str = "E106") -> None:
+               code: str = "E106", owner: str = "") -> None:
     seen: dict[str, Span | None] = {}
     for name, span in names:
         if name in seen:
-            ec.error(code, span, f"duplicate {what} `{name}`",
+            ec.error(code, span, f"{what} `{name}`{' ' + owner if owner else ''} is declared twice",
                      related=(Related(seen[name], "first declared here"),))
         else:
             seen[name] = span
@@ -170,8 +171,8 @@ def check_tactics(prog: Program) -> list[Diagnostic]:
     for t in prog.tactics.values():
         scope = _params(ec, t.params, t.span)
         names = [s.name for s in t.states]
-        _dup_names(ec, [(s.name, s.span or t.span) for s in t.states], f"state of tactic `{t.name}`",
-                   code="E111")
+        _dup_names(ec, [(s.name, s.span or t.span) for s in t.states], "state", code="E111",
+                   owner=f"of tactic `{t.name}`")
         if t.initial not in names:
             near = suggest(t.initial, names)
             ec.error("E113", t.span, f"initial state `{t.initial}` of tactic `{t.name}` is not "
@@ -256,8 +257,8 @@ def _roles(ec: ExprChecker, play: ir.Play, scope: Scope) -> None:
             ec.error("E108", role.span or span, f"role index {role.index} where {expected} was "
                      f"expected: the roles of play `{play.name}` must be numbered 0..{n - 1} in order")
             break
-    _dup_names(ec, [(r.name, r.span or span) for r in play.roles], f"role of play `{play.name}`",
-               code="E107")
+    _dup_names(ec, [(r.name, r.span or span) for r in play.roles], "role", code="E107",
+               owner=f"of play `{play.name}`")
     if play.min_robots > play.max_robots or play.min_robots < 0:
         ec.error("E109", span, f"empty robot-count range {play.min_robots}..{play.max_robots} "
                  f"in play `{play.name}`")

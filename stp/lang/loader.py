@@ -337,7 +337,7 @@ def parse_source(text: str, path: str = "<input>", dialect: str = "auto"
     _check_dialect(dialect)
     d = detect(path, text) if dialect == "auto" else dialect
     ld = _Loader(use_cache=False)
-    real = os.path.realpath(path) if os.path.exists(path) else None
+    real = None if path.startswith("<") else os.path.realpath(path)
     module = ld.parse(text, path, real, d)
     return module, ld.diags
 
@@ -349,7 +349,7 @@ def compile_text(text: str, path: str = "<input>", dialect: str = "auto", *,
     _check_dialect(dialect)
     d = detect(path, text) if dialect == "auto" else dialect
     ld = _Loader(use_cache)
-    real = os.path.realpath(path) if os.path.exists(path) else None
+    real = None if path.startswith("<") else os.path.realpath(path)
     ld.load(text, path, real, d, prelude=False)
     root = ld.order[-1] if ld.order and ld.done.get(real or path) is ld.order[-1] else None
     return _finish(ld, path, d, root)
