@@ -1,0 +1,315 @@
+"""``SimEnv``: the simulator in the Gymnasium / PettingZoo shape.
+
+``reset(*, seed=None, options=None)`` starts a run; ``step(commands)`` advances one
+fixed physics step (``dt_s``, default 10 ms, split into sub-steps when the ball is
+fast). Control runs at a lower rate: every ``control_every`` steps (default 5,
+i.e. 20 Hz) the world models are refreshed and the team policies are asked for
+commands. Commands passed to :meth:`SimEnv.step` are applied at once and stay in
+force until replaced (a robot keeps its last command).
+
+Randomness: one seed per run. ``numpy.random.SeedSequence(seed).spawn`` gives
+independent streams for, in this order: placement, sensing (one child per robot),
+our policy, the opponents' policy, and a spare for the network. The same seed and
+the same calls give the same trajectory bit for bit (:mod:`stp.sim.check`).
+
+Frames: our commands and world models are in the field frame; the opponents' are
+in their mirrored frame (see :mod:`stp.sim.sensing`), so both teams' controllers
+can assume their own goal is at ``y = -L/2``.
+"""
+
+from __future__ import annotations
+
+import math
+import secrets
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from stp.errors import ConfigError
+from stp.robot import Command
+from stp.sim.physics import Physics, PhysicsConfig, RobotSetup, RobotSpec
+from stp.sim.policy import TeamPolicy, make_policy
+from stp.sim.referee import Event, Referee, RefereeConfig
+from stp.sim.scenarios import Attack, Placement, Scenario
+from stp.sim.sensing import Sensing, SensingConfig, Snapshot, world_from_snapshot
+from stp.sim.teams import Team
+from stp.world import WorldState
+
+__all__ = ["SimConfig", "StepResult", "SimEnv"]
+
+_NO_EVENTS: tuple[Event, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class SimConfig:
+    """Everything configurable about a run except the scenario."""
+
+    physics: PhysicsConfig = field(default_factory=PhysicsConfig)
+    robot: RobotSpec = field(default_factory=RobotSpec)
+    sensing: SensingConfig = field(default_factory=SensingConfig)
+    referee: RefereeConfig = field(default_factory=RefereeConfig)
+    control_every: int = 5
+    """Control (world models, policies) runs every this many physics steps."""
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.control_every, int) or self.control_every < 1:
+            raise ConfigError(f"control_every must be a positive integer, got {self.control_every!r}")
+        if not self.physics.dt_s > 0:
+            raise ConfigError(f"dt_s must be positive, got {self.physics.dt_s!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class StepResult:
+    """What one step produced. ``state`` (the true state, our view) and
+    ``observations`` (each robot's world model, by ``(team, id)``) are filled only
+    when requested from :meth:`SimEnv.step`."""
+
+    t_s: float
+    step: int
+    events: tuple[Event, ...]
+    terminated: bool
+    truncated: bool
+    outcome: str | None
+    state: WorldState | None = None
+    observations: Mapping[tuple[Team, int], WorldState] | None = None
+
+
+class SimEnv:
+    """One simulated MSL game. ``own_policy`` / ``opp_policy`` override the
+    scenario's policy names (``None``: nobody drives that team; the robots keep the
+    commands given to :meth:`step`); a :class:`~stp.sim.policy.TeamPolicy` object
+    may be passed instead of a name."""
+
+    def __init__(self, scenario: Scenario | None = None, config: SimConfig | None = None, *,
+                 own_policy: str | TeamPolicy | None | object = ...,
+                 opp_policy: str | TeamPolicy | None | object = ...) -> None:
+        self.scenario = scenario if scenario is not None else Attack()
+        self.config = config if config is not None else SimConfig()
+        self.field = self.scenario.field
+        self.dt_s = self.config.physics.dt_s
+        self.control_every = self.config.control_every
+        own = self.scenario.own_policy if own_policy is ... else own_policy
+        opp = self.scenario.opp_policy if opp_policy is ... else opp_policy
+        self._policies: dict[Team, TeamPolicy] = {}
+        for team, p in ((Team.OURS, own), (Team.THEIRS, opp)):
+            if isinstance(p, str):
+                self._policies[team] = make_policy(p)
+            elif p is not None:
+                self._policies[team] = p  # type: ignore[assignment]
+        self.robots: tuple[tuple[Team, int], ...] = (
+            tuple((Team.OURS, i) for i in self.scenario.own_ids)
+            + tuple((Team.THEIRS, i) for i in self.scenario.opp_ids))
+        if len(set(self.robots)) != len(self.robots):
+            raise ConfigError("robot ids must be unique within a team")
+        self.index: dict[tuple[Team, int], int] = {k: i for i, k in enumerate(self.robots)}
+        self._ids: dict[Team, tuple[int, ...]] = {Team.OURS: tuple(self.scenario.own_ids),
+                                                  Team.THEIRS: tuple(self.scenario.opp_ids)}
+        self._mirror = [t is Team.THEIRS for t, _ in self.robots]
+        self.physics: Physics | None = None
+        self.referee = Referee(self.field, self.robots, self.config.physics.ball.radius_m,
+                               self.config.physics.ball.rolling_decel_mps2, self.config.referee)
+        self.sensing: Sensing | None = None
+        self.seed: int | None = None
+        self.placement: Placement | None = None
+        self._step = 0
+        self._outcome: str | None = None
+        self._terminated = False
+
+    # ------------------------------------------------------------------ lifecycle
+
+    def reset(self, *, seed: int | None = None, options: Mapping[str, Any] | None = None,
+              ) -> tuple[WorldState, dict[str, Any]]:
+        """Start a run. ``options`` may hold ``"placement"`` (a
+        :class:`~stp.sim.scenarios.Placement` used instead of the scenario's draw).
+        Returns our true state and an info dict (seed, placement)."""
+        opts = dict(options or {})
+        unknown = set(opts) - {"placement"}
+        if unknown:
+            raise ConfigError(f"unknown reset option(s): {', '.join(sorted(unknown))}")
+        if seed is None:
+            seed = secrets.randbits(63)  # a fresh seed, recorded in self.seed
+        self.seed = int(seed)
+        root = np.random.SeedSequence(self.seed)
+        s_place, s_sense, s_own, s_opp, _s_net = root.spawn(5)
+        self.rng_placement = np.random.default_rng(s_place)
+        placement = opts.get("placement")
+        if placement is None:
+            placement = self.scenario.place(self.rng_placement)
+        elif not isinstance(placement, Placement):
+            raise ConfigError("reset option 'placement' must be a Placement")
+        self.placement = placement
+        by_key = {(r.team, r.id): r for r in placement.robots}
+        missing = [k for k in self.robots if k not in by_key]
+        if missing:
+            raise ConfigError(f"placement has no position for robot(s) {missing}")
+        setups = [RobotSetup(t, i, by_key[(t, i)].pos, by_key[(t, i)].heading, self.config.robot)
+                  for t, i in self.robots]
+        self.physics = ph = Physics(self.field, setups, self.config.physics)
+        ph.place_ball(placement.ball_pos, placement.ball_vel)
+        holder = -1
+        if placement.holder is not None:
+            if placement.holder not in self.index:
+                raise ConfigError(f"ball holder {placement.holder} is not in the scenario")
+            holder = self.index[placement.holder]
+            ph.give_ball(holder)
+        ph.events.clear()
+        self._step = 0
+        self._outcome = None
+        self._terminated = False
+        self.referee.reset(holder)
+        sense_rngs = [np.random.default_rng(s) for s in s_sense.spawn(len(self.robots))]
+        self.sensing = Sensing(self.config.sensing, self.robots, self.dt_s, sense_rngs)
+        self.sensing.reset(0, self._snapshot())
+        self.policy_rngs = {Team.OURS: np.random.default_rng(s_own),
+                            Team.THEIRS: np.random.default_rng(s_opp)}
+        for team, pol in self._policies.items():
+            pol.reset(self, team, self.policy_rngs[team])
+        return self.true_state(), {"seed": self.seed, "placement": placement}
+
+    def step(self, commands: Mapping[int, Command] | None = None,
+             opponent_commands: Mapping[int, Command] | None = None, *,
+             with_state: bool = False, observe: bool = False) -> StepResult:
+        """Advance one physics step. ``commands`` (ours) and ``opponent_commands``
+        (theirs, in their frame) are by robot id and override the policies'."""
+        ph, sensing = self.physics, self.sensing
+        if ph is None or sensing is None:
+            raise RuntimeError("call reset() before step()")
+        n = self._step
+        log = self.referee.log
+        n_log = len(log)
+        if sensing.wants(n, self.control_every):
+            sensing.push(n, self._snapshot())
+        if n % self.control_every == 0:
+            self._control_tick(n)
+        if commands:
+            for rid, c in commands.items():
+                self._apply(self._key(Team.OURS, rid), c)
+        if opponent_commands:
+            for rid, c in opponent_commands.items():
+                self._apply(self._key(Team.THEIRS, rid), c)
+        if ph.events:
+            self._drain(n * self.dt_s)
+        ph.step()
+        self._step = n = n + 1
+        t = n * self.dt_s
+        if ph.events:
+            self._drain(t)
+        x, y = ph.ball.position
+        self.referee.check_ball(t, x, y)
+        events = _NO_EVENTS
+        if len(log) != n_log:
+            events = tuple(log[n_log:])
+            if self._outcome is None:
+                self._outcome = self.scenario.outcome(log)
+                if self._outcome is not None:
+                    self._terminated = True
+        limit = self.scenario.time_limit_s
+        truncated = limit is not None and t >= limit - 1e-9
+        return StepResult(t, n, events, self._terminated, truncated, self._outcome,
+                          self.true_state() if with_state else None,
+                          self.observations() if observe else None)
+
+    # ------------------------------------------------------------------ internals
+
+    def _key(self, team: Team, rid: int) -> int:
+        i = self.index.get((team, rid))
+        if i is None:
+            raise ConfigError(f"no robot {rid} in team {team.value}")
+        return i
+
+    def _apply(self, i: int, c: Command) -> None:
+        assert self.physics is not None
+        vx, vy = c.vel
+        if self._mirror[i]:
+            vx, vy = -vx, -vy
+        self.physics.set_command(i, vx, vy, c.omega, c.kick_speed_mps, c.dribble)
+
+    def _control_tick(self, n: int) -> None:
+        ph, sensing = self.physics, self.sensing
+        assert ph is not None and sensing is not None
+        t = n * self.dt_s
+        ph.control_tick()
+        if ph.events:
+            self._drain(t)
+        vx, vy = ph.ball.velocity
+        self.referee.on_tick(t, math.hypot(vx, vy))
+        sensing.tick(n)
+        for team, pol in self._policies.items():
+            for rid, c in pol.act(self, team).items():
+                self._apply(self._key(team, rid), c)
+        if ph.events:
+            self._drain(t)
+
+    def _drain(self, t: float) -> None:
+        ph = self.physics
+        assert ph is not None
+        evs = list(ph.events)
+        ph.events.clear()
+        ball = ph.ball_state()
+        positions = [tuple(b.position) for b in ph.bodies]
+        for ev in evs:
+            self.referee.on_physics(t, ev, ball, positions)  # type: ignore[arg-type]
+
+    def _snapshot(self) -> Snapshot:
+        ph = self.physics
+        assert ph is not None
+        robots = tuple(ph.robot_state(i) for i in range(len(self.robots)))
+        return Snapshot(self._step * self.dt_s, ph.ball_state(), robots, ph.holder,
+                        self.referee.possession.team)
+
+    # ------------------------------------------------------------------ views
+
+    @property
+    def t_s(self) -> float:
+        """Simulated time since reset."""
+        return self._step * self.dt_s
+
+    @property
+    def step_count(self) -> int:
+        """Physics steps since reset."""
+        return self._step
+
+    @property
+    def events(self) -> list[Event]:
+        """The run's event log so far."""
+        return self.referee.log
+
+    @property
+    def outcome(self) -> str | None:
+        """The scenario's outcome, once reached."""
+        return self._outcome
+
+    def robot_ids(self, team: Team) -> tuple[int, ...]:
+        """The ids of ``team``'s robots."""
+        return self._ids[team]
+
+    def true_state(self) -> WorldState:
+        """The true state, our view (field frame)."""
+        return world_from_snapshot(self._snapshot(), Team.OURS, self.robots)
+
+    def opponents_view(self) -> WorldState:
+        """The true state, the opponents' view (their mirrored frame)."""
+        return world_from_snapshot(self._snapshot(), Team.THEIRS, self.robots)
+
+    def observe(self, robot_id: int, team: Team = Team.OURS) -> WorldState:
+        """That robot's world model (noisy, delayed; in its team's frame), as of the
+        last control tick."""
+        if self.sensing is None:
+            raise RuntimeError("call reset() before observe()")
+        return self.sensing.view(self._key(team, robot_id))
+
+    def observations(self) -> dict[tuple[Team, int], WorldState]:
+        """Every robot's world model, by ``(team, id)``."""
+        return {k: self.observe(k[1], k[0]) for k in self.robots}
+
+    def holder(self) -> tuple[Team, int] | None:
+        """The robot holding the ball, if any."""
+        if self.physics is None or self.physics.holder < 0:
+            return None
+        return self.robots[self.physics.holder]
+
+    def carry_distance_m(self) -> float:
+        """How far the current holder has carried the ball (the rules allow 3 m)."""
+        return 0.0 if self.physics is None else self.physics.carry_distance_m()

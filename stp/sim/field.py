@@ -1,0 +1,209 @@
+"""Field geometry of the Middle Size League, in metres.
+
+Axes as everywhere in the toolkit: origin at the centre spot, +y towards the
+opponent goal (the goal *we* attack), x across the field. The field's length runs
+along y and its width along x, so the 22 x 14 m field spans
+``x in [-7, 7]``, ``y in [-11, 11]``.
+
+The default numbers are the MSL rules' field table (22 x 14 m field, penalty
+area 6.5 x 2.25 m, goal area 3.5 x 0.75 m, goals 2 m wide, centre circle radius
+2 m, at least 1 m of run-off area, here 1.5 m as at recent RoboCups). The
+vocabulary (``stp/lang/prelude/msl.stp``) states the same numbers as constants;
+:meth:`FieldGeometry.from_constants` builds a geometry from them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, fields, replace
+
+from stp.errors import ConfigError
+from stp.geometry import Disc, Polygon, rect
+from stp.world import Vec
+
+__all__ = ["FieldGeometry", "MSL_22x14", "MSL_18x12", "CONSTANT_NAMES"]
+
+
+@dataclass(frozen=True, slots=True)
+class FieldGeometry:
+    """The dimensions of one field (metres). Frozen; compare with ``==``."""
+
+    length_m: float = 22.0
+    """Touch-line length, along y (goal line to goal line)."""
+    width_m: float = 14.0
+    """Goal-line length, along x."""
+    penalty_area_width_m: float = 6.5
+    """Penalty area extent along x."""
+    penalty_area_depth_m: float = 2.25
+    """Penalty area extent from the goal line into the field (along y)."""
+    goal_area_width_m: float = 3.5
+    """Goal area extent along x."""
+    goal_area_depth_m: float = 0.75
+    """Goal area extent from the goal line into the field."""
+    centre_circle_radius_m: float = 2.0
+    """Radius of the centre circle."""
+    goal_width_m: float = 2.0
+    """Inner width of a goal, between the posts."""
+    goal_depth_m: float = 0.6
+    """Depth of a goal behind the goal line (where the net back stands)."""
+    post_radius_m: float = 0.0625
+    """Goal posts are modelled as discs of this radius (0.125 m posts)."""
+    penalty_mark_distance_m: float = 3.5
+    """Distance of the penalty mark from the goal line."""
+    runoff_m: float = 1.5
+    """Width of the run-off area between the field lines and the wall."""
+    line_width_m: float = 0.125
+    """Width of the painted lines (drawing only)."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or not v > 0:
+                raise ConfigError(f"field geometry: {f.name} must be a positive number, got {v!r}")
+        if self.goal_width_m >= self.width_m or self.penalty_area_width_m >= self.width_m:
+            raise ConfigError("field geometry: goal and penalty area must be narrower than the field")
+        if self.goal_area_width_m > self.penalty_area_width_m:
+            raise ConfigError("field geometry: the goal area must fit in the penalty area")
+        if self.penalty_area_depth_m * 2 >= self.length_m:
+            raise ConfigError("field geometry: penalty areas overlap")
+
+    # ------------------------------------------------------------------ derived numbers
+
+    @property
+    def half_length_m(self) -> float:
+        """Half the length: the goal lines are at ``y = +-half_length_m``."""
+        return self.length_m / 2
+
+    @property
+    def half_width_m(self) -> float:
+        """Half the width: the touch lines are at ``x = +-half_width_m``."""
+        return self.width_m / 2
+
+    @property
+    def wall_half_extents(self) -> Vec:
+        """Half extents ``(x, y)`` of the rectangle bounded by the run-off wall."""
+        return (self.half_width_m + self.runoff_m, self.half_length_m + self.runoff_m)
+
+    def goal_centre(self, side: int) -> Vec:
+        """Centre of the goal line on ``side`` (+1: the goal we attack, -1: ours)."""
+        return (0.0, _side(side) * self.half_length_m)
+
+    def post_centres(self, side: int) -> tuple[Vec, Vec]:
+        """Centres of the two posts of the goal on ``side`` (left, right)."""
+        y = _side(side) * self.half_length_m
+        x = self.goal_width_m / 2 + self.post_radius_m
+        return ((-x, y), (x, y))
+
+    def penalty_area(self, side: int) -> Polygon:
+        """The penalty area in front of the goal on ``side``."""
+        return self._box(side, self.penalty_area_width_m, self.penalty_area_depth_m)
+
+    def goal_area(self, side: int) -> Polygon:
+        """The goal area in front of the goal on ``side``."""
+        return self._box(side, self.goal_area_width_m, self.goal_area_depth_m)
+
+    def goal_box(self, side: int) -> Polygon:
+        """The inside of the goal on ``side``, behind the goal line."""
+        s = _side(side)
+        y0 = s * self.half_length_m
+        return rect(-self.goal_width_m / 2, y0, self.goal_width_m / 2, y0 + s * self.goal_depth_m)
+
+    def centre_circle(self) -> Disc:
+        """The centre circle."""
+        return Disc((0.0, 0.0), self.centre_circle_radius_m)
+
+    def field_rect(self) -> Polygon:
+        """The field inside its lines."""
+        return rect(-self.half_width_m, -self.half_length_m, self.half_width_m, self.half_length_m)
+
+    def half(self, side: int) -> Polygon:
+        """Our half (``side=-1``, y <= 0) or theirs (``side=+1``)."""
+        s = _side(side)
+        return rect(-self.half_width_m, 0.0, self.half_width_m, s * self.half_length_m)
+
+    def penalty_mark(self, side: int) -> Vec:
+        """The penalty mark in front of the goal on ``side``."""
+        s = _side(side)
+        return (0.0, s * (self.half_length_m - self.penalty_mark_distance_m))
+
+    def in_field(self, p: Vec, margin_m: float = 0.0) -> bool:
+        """True if ``p`` is inside the field lines grown by ``margin_m``."""
+        return (abs(p[0]) <= self.half_width_m + margin_m
+                and abs(p[1]) <= self.half_length_m + margin_m)
+
+    def to_dict(self) -> dict[str, float]:
+        """All dimensions by field name (what a recording header stores)."""
+        return {f.name: float(getattr(self, f.name)) for f in fields(self)}
+
+    def _box(self, side: int, width: float, depth: float) -> Polygon:
+        s = _side(side)
+        y0 = s * self.half_length_m
+        return rect(-width / 2, y0, width / 2, y0 - s * depth)
+
+    # ------------------------------------------------------------------ construction
+
+    @classmethod
+    def from_constants(cls, consts: Mapping[str, float], *, base: FieldGeometry | None = None,
+                       ) -> FieldGeometry:
+        """Build a geometry from the vocabulary's constants (``FIELD_LENGTH``,
+        ``FIELD_WIDTH``, ... see :data:`CONSTANT_NAMES`). ``FIELD_LENGTH`` and
+        ``FIELD_WIDTH`` are required; the others default to ``base`` (the 22 x 14 m
+        field's numbers). Unknown constants are ignored (a vocabulary defines many
+        more than geometry); a constant with a non-numeric value is a
+        :class:`~stp.errors.ConfigError`."""
+        for req in ("FIELD_LENGTH", "FIELD_WIDTH"):
+            if req not in consts:
+                raise ConfigError(f"field constants: {req} is missing")
+        values: dict[str, float] = {}
+        for name, attr in CONSTANT_NAMES.items():
+            if name not in consts:
+                continue
+            v = consts[name]
+            if isinstance(v, bool):
+                raise ConfigError(f"field constants: {name} must be a number, got {v!r}")
+            try:
+                fv = float(v)
+            except (TypeError, ValueError):
+                raise ConfigError(f"field constants: {name} must be a number, got {v!r}") from None
+            if attr in values and values[attr] != fv:
+                raise ConfigError(f"field constants: {name} = {fv} contradicts another name for {attr}")
+            values[attr] = fv
+        return replace(base if base is not None else cls(), **values)
+
+
+CONSTANT_NAMES: dict[str, str] = {
+    "FIELD_LENGTH": "length_m",
+    "FIELD_WIDTH": "width_m",
+    "PENALTY_AREA_WIDTH": "penalty_area_width_m",
+    "PENALTY_AREA_LENGTH": "penalty_area_depth_m",
+    "PENALTY_AREA_DEPTH": "penalty_area_depth_m",
+    "GOAL_AREA_WIDTH": "goal_area_width_m",
+    "GOAL_AREA_LENGTH": "goal_area_depth_m",
+    "GOAL_AREA_DEPTH": "goal_area_depth_m",
+    "CIRCLERADIUS": "centre_circle_radius_m",
+    "CENTER_CIRCLE_RADIUS": "centre_circle_radius_m",
+    "CENTRE_CIRCLE_RADIUS": "centre_circle_radius_m",
+    "GOAL_WIDTH": "goal_width_m",
+    "GOAL_DEPTH": "goal_depth_m",
+    "GOAL_POST_RADIUS": "post_radius_m",
+    "PENALTY_MARK_DISTANCE": "penalty_mark_distance_m",
+    "RUNOFF": "runoff_m",
+    "RUNOFF_WIDTH": "runoff_m",
+    "FIELD_BORDER": "runoff_m",
+    "LINE_WIDTH": "line_width_m",
+}
+"""Vocabulary constant name -> :class:`FieldGeometry` attribute. Several spellings
+map to one attribute (the MSL rules and team code use both)."""
+
+
+def _side(side: int) -> int:
+    if side not in (1, -1):
+        raise ValueError(f"side must be +1 (their goal) or -1 (our goal), got {side!r}")
+    return side
+
+
+MSL_22x14 = FieldGeometry()
+"""The current MSL field: 22 x 14 m."""
+
+MSL_18x12 = FieldGeometry(length_m=18.0, width_m=12.0, penalty_mark_distance_m=3.0, runoff_m=1.0)
+"""The smaller MSL field: 18 x 12 m (same areas and goals)."""

@@ -1,0 +1,441 @@
+"""The pymunk (Chipmunk2D) world: field walls, goals, the ball and the robots.
+
+Design for speed: every per-physics-step effect runs inside Chipmunk, in C.
+
+- **Robots are velocity controlled** the way Chipmunk's top-down "tank" example
+  does it: each robot is a dynamic body tied to an invisible kinematic *control
+  body* by a pivot joint and a gear joint with ``max_bias = 0``. Setting the
+  control body's velocity sets the commanded velocity; the joints' ``max_force``
+  (mass x acceleration limit, moment x turn-acceleration limit) make the robot
+  reach it with bounded acceleration and push realistically against other robots
+  and walls. Python only writes the command, at the control rate.
+- **Rolling resistance** is a pivot joint between the ball and the static body
+  with ``max_bias = 0`` and ``max_force = m a``: exactly a constant deceleration
+  ``a`` that stops at rest (no Python per step).
+- **Ball handler**: a pre-solve callback runs only while the ball touches a
+  robot. A ball meeting the front (the mouth) slower than ``catch_speed_mps`` is
+  absorbed (restitution 0) and, once slow relative to the robot, held by a
+  pivot joint to the mouth point. Holding caps the robot's speed. The distance
+  driven while holding is tracked for the rules' 3 m limit.
+- **Kicker**: sets the ball's velocity along the robot's heading, at most
+  ``max_kick_speed_mps``.
+- **Sub-steps**: a physics step of ``dt_s`` is split so that the ball moves at
+  most ``max_ball_travel_m`` (relative to a robot at full speed) per sub-step;
+  a 10 m/s shot at ``dt_s = 10 ms`` therefore takes two 5 ms sub-steps and never
+  tunnels through a post (radius 0.0625 m), a wall or a robot.
+
+Default numbers and where they come from are given on each field below.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import pymunk
+
+from stp.sim.field import FieldGeometry
+from stp.sim.teams import Team
+from stp.world import Vec
+
+__all__ = ["RobotLimits", "RobotSpec", "BallSpec", "HandlerSpec", "PhysicsConfig", "RobotSetup",
+           "PhysicsEvent", "Physics"]
+
+_CT_BALL, _CT_ROBOT, _CT_STATIC = 1, 2, 3
+
+
+@dataclass(frozen=True, slots=True)
+class RobotLimits:
+    """Motion limits of one robot. Defaults: about 2 m/s and 3 m/s^2 as published MSL
+    team configurations use for normal play (the figures the issue cites); 6 rad/s
+    turn rate and 20 rad/s^2 turn acceleration are in the range omni-wheel MSL
+    platforms reach."""
+
+    max_speed_mps: float = 2.0
+    max_accel_mps2: float = 3.0
+    max_turn_rate_radps: float = 6.0
+    max_turn_accel_radps2: float = 20.0
+    holding_speed_mps: float = 1.5
+    """Speed cap while holding the ball (a dribbling robot must drive slower)."""
+    max_kick_speed_mps: float = 10.0
+    """Kicker limit: ball speed along the heading (MSL kickers reach about 10 m/s)."""
+
+
+@dataclass(frozen=True, slots=True)
+class RobotSpec:
+    """One robot's body: a square footprint (MSL maximum 0.52 m), mass 30-40 kg."""
+
+    size_m: float = 0.52
+    mass_kg: float = 35.0
+    limits: RobotLimits = field(default_factory=RobotLimits)
+    elasticity: float = 0.3
+    friction: float = 0.5
+
+
+@dataclass(frozen=True, slots=True)
+class BallSpec:
+    """The ball: FIFA size 5 (diameter 0.22 m, 0.43 kg).
+
+    ``rolling_decel_mps2`` = 0.4 m/s^2: rolling resistance as a constant
+    deceleration ``mu g`` with ``mu ~ 0.04``. The FIFA quality test for artificial
+    turf (ball rolled off a 1 m ramp must roll 4-10 m) implies 0.6-1.5 m/s^2 on
+    long-pile turf; an MSL field is short-pile carpet, on which a ball rolls
+    further, so we take the lower value 0.4 m/s^2 (a 4 m/s pass rolls 20 m)."""
+
+    radius_m: float = 0.11
+    mass_kg: float = 0.43
+    rolling_decel_mps2: float = 0.4
+    elasticity: float = 1.0
+    """Multiplied by the other shape's elasticity (Chipmunk multiplies)."""
+    friction: float = 0.3
+
+
+@dataclass(frozen=True, slots=True)
+class HandlerSpec:
+    """Ball handler (dribbler) and carrying rules."""
+
+    mouth_half_width_m: float = 0.15
+    """A ball touching the front face within this lateral offset is in the mouth."""
+    capture_speed_mps: float = 1.5
+    """The ball is taken when in the mouth and slower than this relative to the robot."""
+    catch_speed_mps: float = 7.0
+    """A ball hitting the mouth slower than this is absorbed; faster ones bounce off."""
+    release_distance_m: float = 0.15
+    """The ball is lost when pushed this far from the mouth point."""
+    grip_force_n: float = 30.0
+    """Force with which the handler keeps the ball in the mouth."""
+    tackle_time_s: float = 0.5
+    """An opponent keeping the held ball in its own mouth this long takes it."""
+    carry_limit_m: float = 3.0
+    """The rules' limit on the distance a robot may carry the ball (reported)."""
+
+
+@dataclass(frozen=True, slots=True)
+class PhysicsConfig:
+    """The world's physical constants and solver settings."""
+
+    dt_s: float = 0.01
+    """Physics step (pymunk recommends a fixed step)."""
+    max_ball_travel_m: float = 0.06
+    """Sub-steps are chosen so the ball moves at most this far per sub-step relative
+    to a robot at full speed (half the smallest obstacle plus the ball's radius)."""
+    iterations: int = 10
+    """Chipmunk solver iterations (its default)."""
+    ball: BallSpec = field(default_factory=BallSpec)
+    handler: HandlerSpec = field(default_factory=HandlerSpec)
+    wall_elasticity: float = 0.6
+    post_elasticity: float = 0.5
+    net_elasticity: float = 0.1
+    """The net absorbs most of the ball's energy."""
+    wall_radius_m: float = 0.05
+
+
+@dataclass(frozen=True, slots=True)
+class RobotSetup:
+    """Where one robot starts."""
+
+    team: Team
+    id: int
+    pos: Vec
+    heading: float = 0.0
+    spec: RobotSpec = field(default_factory=RobotSpec)
+
+
+@dataclass(frozen=True, slots=True)
+class PhysicsEvent:
+    """Something the ball handler did: ``capture``, ``release`` (``reason`` says
+    why), ``kick`` (``speed_mps``), ``tackle``, ``carry_limit``; ``robot`` is the
+    robot's index in the world (see :attr:`Physics.setups`)."""
+
+    kind: str
+    robot: int
+    value: float = 0.0
+    reason: str = ""
+
+
+class Physics:
+    """The pymunk space with the field, the ball and the robots. Robots are
+    addressed by their index in ``setups``."""
+
+    def __init__(self, geometry: FieldGeometry, setups: Sequence[RobotSetup],
+                 config: PhysicsConfig | None = None) -> None:
+        self.geometry = geometry
+        self.config = cfg = config if config is not None else PhysicsConfig()
+        self.setups = tuple(setups)
+        self.space = space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        space.iterations = cfg.iterations
+        self._build_field()
+        b = cfg.ball
+        self.ball = pymunk.Body(b.mass_kg, math.inf)
+        self._ball_shape = bs = pymunk.Circle(self.ball, b.radius_m)
+        bs.elasticity, bs.friction, bs.collision_type = b.elasticity, b.friction, _CT_BALL
+        space.add(self.ball, bs)
+        roll = pymunk.PivotJoint(space.static_body, self.ball, (0.0, 0.0), (0.0, 0.0))
+        roll.max_bias = 0.0
+        roll.max_force = b.mass_kg * b.rolling_decel_mps2
+        space.add(roll)
+        self.bodies: list[pymunk.Body] = []
+        self._ctrl: list[pymunk.Body] = []
+        self._front: list[float] = []
+        self._shape_index: dict[pymunk.Shape, int] = {}
+        for i, s in enumerate(self.setups):
+            sp = s.spec
+            body = pymunk.Body(sp.mass_kg, pymunk.moment_for_box(sp.mass_kg, (sp.size_m, sp.size_m)))
+            body.position, body.angle = s.pos, s.heading
+            shape = pymunk.Poly.create_box(body, (sp.size_m, sp.size_m))
+            shape.elasticity, shape.friction, shape.collision_type = (sp.elasticity, sp.friction,
+                                                                      _CT_ROBOT)
+            ctrl = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            ctrl.position = s.pos
+            pivot = pymunk.PivotJoint(ctrl, body, (0.0, 0.0), (0.0, 0.0))
+            pivot.max_bias, pivot.max_force = 0.0, sp.mass_kg * sp.limits.max_accel_mps2
+            gear = pymunk.GearJoint(ctrl, body, 0.0, 1.0)
+            gear.max_bias, gear.max_force = 0.0, body.moment * sp.limits.max_turn_accel_radps2
+            space.add(body, shape, ctrl, pivot, gear)
+            self.bodies.append(body)
+            self._ctrl.append(ctrl)
+            self._front.append(sp.size_m / 2)
+            self._shape_index[shape] = i
+        n = len(self.setups)
+        self.dribble = [True] * n
+        self.holder = -1
+        """Index of the robot holding the ball, or -1."""
+        self._hold_joint: pymunk.PivotJoint | None = None
+        self.carry_start: Vec = (0.0, 0.0)
+        self.carry_flagged = False
+        self.last_touch = -1
+        """Index of the last robot that touched the ball (or -1)."""
+        self.events: list[PhysicsEvent] = []
+        """Handler events since the owner last cleared this list."""
+        self._touch: list[int] = []
+        self._contest: dict[int, float] = {}
+        self.substeps = 1
+        self._sub_dt = cfg.dt_s
+        space.on_collision(_CT_BALL, _CT_ROBOT, pre_solve=self._ball_robot)
+
+    # ------------------------------------------------------------------ building
+
+    def _build_field(self) -> None:
+        g, cfg, space = self.geometry, self.config, self.space
+        st = space.static_body
+        wx, wy = g.wall_half_extents
+        corners = [(-wx, -wy), (wx, -wy), (wx, wy), (-wx, wy)]
+        shapes: list[pymunk.Shape] = []
+        for k in range(4):
+            seg = pymunk.Segment(st, corners[k], corners[(k + 1) % 4], cfg.wall_radius_m)
+            seg.elasticity = cfg.wall_elasticity
+            shapes.append(seg)
+        gw, depth, hl = g.goal_width_m / 2, g.goal_depth_m, g.half_length_m
+        for side in (1, -1):
+            for c in g.post_centres(side):
+                post = pymunk.Circle(st, g.post_radius_m, c)
+                post.elasticity = cfg.post_elasticity
+                shapes.append(post)
+            yb = side * (hl + depth)
+            net = [((-gw - g.post_radius_m, side * hl), (-gw - g.post_radius_m, yb)),
+                   ((-gw - g.post_radius_m, yb), (gw + g.post_radius_m, yb)),
+                   ((gw + g.post_radius_m, yb), (gw + g.post_radius_m, side * hl))]
+            for a, b in net:
+                seg = pymunk.Segment(st, a, b, 0.02)
+                seg.elasticity = cfg.net_elasticity
+                shapes.append(seg)
+        for s in shapes:
+            s.friction = 0.2
+            s.collision_type = _CT_STATIC
+        space.add(*shapes)
+
+    # ------------------------------------------------------------------ callbacks
+
+    def _ball_robot(self, arb: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        i = self._shape_index[arb.shapes[1]]
+        body = self.bodies[i]
+        self.last_touch = i
+        lx, ly = body.world_to_local(self.ball.position)
+        if lx > self._front[i] and abs(ly) <= self.config.handler.mouth_half_width_m:
+            bv, rv = self.ball.velocity, body.velocity
+            c, s = math.cos(body.angle), math.sin(body.angle)
+            closing = -((bv[0] - rv[0]) * c + (bv[1] - rv[1]) * s)
+            if self.dribble[i] and closing <= self.config.handler.catch_speed_mps:
+                arb.restitution = 0.0
+            self._touch.append(i)
+
+    # ------------------------------------------------------------------ commands
+
+    def set_command(self, i: int, vx: float, vy: float, omega: float,
+                    kick_mps: float = 0.0, dribble: bool = True) -> None:
+        """Command robot ``i``: world-frame velocity (capped by its speed limit, lower
+        while it holds the ball), turn rate, kick and dribbler. The physics reaches
+        the velocity with the robot's acceleration limits."""
+        lim = self.setups[i].spec.limits
+        cap = lim.holding_speed_mps if self.holder == i else lim.max_speed_mps
+        sp2 = vx * vx + vy * vy
+        if sp2 > cap * cap:
+            k = cap / math.sqrt(sp2)
+            vx, vy = vx * k, vy * k
+        if omega > lim.max_turn_rate_radps:
+            omega = lim.max_turn_rate_radps
+        elif omega < -lim.max_turn_rate_radps:
+            omega = -lim.max_turn_rate_radps
+        ctrl = self._ctrl[i]
+        ctrl.velocity = (vx, vy)
+        ctrl.angular_velocity = omega
+        self.dribble[i] = dribble
+        if not dribble and self.holder == i:
+            self._release("dribbler off")
+        if kick_mps > 0.0:
+            self._kick(i, min(kick_mps, lim.max_kick_speed_mps))
+
+    def _kick(self, i: int, speed: float) -> None:
+        body = self.bodies[i]
+        if self.holder != i and not self.in_mouth(i, slack_m=0.03):
+            return
+        if self.holder == i:
+            self._release("kick")
+        c, s = math.cos(body.angle), math.sin(body.angle)
+        d = self._front[i] + self.config.ball.radius_m + 0.005
+        x, y = body.position
+        self.ball.position = (x + c * d, y + s * d)
+        self.ball.velocity = (c * speed, s * speed)
+        self.last_touch = i
+        self.events.append(PhysicsEvent("kick", i, speed))
+        self._update_substeps()
+
+    # ------------------------------------------------------------------ the handler
+
+    def in_mouth(self, i: int, slack_m: float = 0.0) -> bool:
+        """True if the ball touches (within ``slack_m``) robot ``i``'s front, inside the mouth."""
+        lx, ly = self.bodies[i].world_to_local(self.ball.position)
+        r = self.config.ball.radius_m
+        return (self._front[i] < lx <= self._front[i] + r + slack_m + 0.01
+                and abs(ly) <= self.config.handler.mouth_half_width_m)
+
+    def _grab(self, i: int) -> None:
+        if self.holder >= 0:
+            self._release("tackled")
+        body = self.bodies[i]
+        d = self._front[i] + self.config.ball.radius_m
+        j = pymunk.PivotJoint(body, self.ball, (d, 0.0), (0.0, 0.0))
+        j.max_force = self.config.handler.grip_force_n
+        j.collide_bodies = False
+        self.space.add(j)
+        self._hold_joint = j
+        self.holder = i
+        self.last_touch = i
+        self._contest.clear()
+        x, y = body.position
+        self.carry_start = (x, y)
+        self.carry_flagged = False
+        self.events.append(PhysicsEvent("capture", i))
+
+    def _release(self, reason: str) -> None:
+        if self._hold_joint is not None:
+            self.space.remove(self._hold_joint)
+            self._hold_joint = None
+        i, self.holder = self.holder, -1
+        self._contest.clear()
+        self.events.append(PhysicsEvent("release", i, reason=reason))
+
+    def _after_substep(self) -> None:
+        touched, self._touch = self._touch, []
+        hs = self.config.handler
+        seen: set[int] = set()
+        for i in touched:
+            if i in seen or not self.dribble[i]:
+                continue
+            seen.add(i)
+            if self.holder < 0:
+                bv, rv = self.ball.velocity, self.bodies[i].velocity
+                if math.hypot(bv[0] - rv[0], bv[1] - rv[1]) < hs.capture_speed_mps:
+                    self._grab(i)
+            elif self.holder != i and self.setups[i].team is not self.setups[self.holder].team:
+                t = self._contest.get(i, 0.0) + self._sub_dt
+                self._contest[i] = t
+                if t >= hs.tackle_time_s:
+                    self.events.append(PhysicsEvent("tackle", i, float(self.holder)))
+                    self._grab(i)
+        if self._contest:
+            for k in [k for k in self._contest if k not in seen]:
+                del self._contest[k]
+
+    def carry_distance_m(self) -> float:
+        """Straight-line distance the holder has moved since it took the ball (0 if
+        nobody holds it)."""
+        if self.holder < 0:
+            return 0.0
+        x, y = self.bodies[self.holder].position
+        return math.hypot(x - self.carry_start[0], y - self.carry_start[1])
+
+    def control_tick(self) -> None:
+        """Checks done at the control rate: the held ball pushed out of the mouth is
+        lost; the 3 m carry limit; the sub-step count for the ball's speed."""
+        if self.holder >= 0:
+            i = self.holder
+            body = self.bodies[i]
+            d = self._front[i] + self.config.ball.radius_m
+            mx, my = body.local_to_world((d, 0.0))
+            bx, by = self.ball.position
+            if math.hypot(bx - mx, by - my) > self.config.handler.release_distance_m:
+                self._release("lost")
+            elif not self.carry_flagged:
+                dist = self.carry_distance_m()
+                if dist > self.config.handler.carry_limit_m:
+                    self.carry_flagged = True
+                    self.events.append(PhysicsEvent("carry_limit", i, dist))
+        self._update_substeps()
+
+    def _update_substeps(self) -> None:
+        vx, vy = self.ball.velocity
+        rel = math.hypot(vx, vy) + 2.5
+        n = max(1, math.ceil(rel * self.config.dt_s / self.config.max_ball_travel_m - 1e-9))
+        self.substeps = n
+        self._sub_dt = self.config.dt_s / n
+
+    # ------------------------------------------------------------------ stepping and state
+
+    def step(self) -> None:
+        """Advance ``dt_s``, in :attr:`substeps` sub-steps."""
+        space, sub = self.space, self._sub_dt
+        for _ in range(self.substeps):
+            space.step(sub)
+            if self._touch:
+                self._after_substep()
+
+    def place_ball(self, pos: Vec, vel: Vec = (0.0, 0.0)) -> None:
+        """Put the ball somewhere (releases it if held)."""
+        if self.holder >= 0:
+            self._release("placed")
+        self.ball.position, self.ball.velocity = pos, vel
+        self._update_substeps()
+
+    def give_ball(self, i: int) -> None:
+        """Put the ball in robot ``i``'s mouth, held."""
+        if self.holder >= 0:
+            self._release("placed")
+        body = self.bodies[i]
+        d = self._front[i] + self.config.ball.radius_m
+        self.ball.position = body.local_to_world((d, 0.0))
+        self.ball.velocity = body.velocity
+        self._grab(i)
+
+    def place_robot(self, i: int, pos: Vec, heading: float) -> None:
+        """Put robot ``i`` somewhere, at rest."""
+        body, ctrl = self.bodies[i], self._ctrl[i]
+        body.position, body.angle = pos, heading
+        body.velocity, body.angular_velocity = (0.0, 0.0), 0.0
+        ctrl.position, ctrl.velocity, ctrl.angular_velocity = pos, (0.0, 0.0), 0.0
+        self.space.reindex_shapes_for_body(body)
+
+    def ball_state(self) -> tuple[float, float, float, float]:
+        """``(x, y, vx, vy)`` of the ball."""
+        x, y = self.ball.position
+        vx, vy = self.ball.velocity
+        return (x, y, vx, vy)
+
+    def robot_state(self, i: int) -> tuple[float, float, float, float, float, float]:
+        """``(x, y, heading, vx, vy, omega)`` of robot ``i``."""
+        b = self.bodies[i]
+        x, y = b.position
+        vx, vy = b.velocity
+        return (x, y, b.angle, vx, vy, b.angular_velocity)

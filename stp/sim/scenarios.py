@@ -1,0 +1,263 @@
+"""Scenarios: who plays, where everything starts (from seeded distributions), which
+policies drive the teams, and when a run has an outcome.
+
+- :class:`Attack` — the paper's Section 5: the ball in our zone 1 or 2 (exactly the
+  tu vocabulary's ``ballZone1`` = x in [-7, 7], y in [-8, -3] and ``ballZone2`` =
+  x in [-7, 7], y in [-2, 4]), four attackers (robot 1 the goalkeeper) against two
+  scripted defenders. Outcome as in the paper: ``goal``; ``possession`` after four
+  completed passes; otherwise, when the ball is lost to the defenders or leaves
+  the field, ``attempt`` if we shot and ``lost`` if not.
+- :class:`Match` — N v N (default 5 v 5) from a kick-off formation; no outcome,
+  runs to its time limit.
+- :func:`eleven_v_eleven` — 11 v 11 on the 22 x 14 m field (the benchmark's crowd).
+- :class:`FreeSetup` — a set-up read from a JSON file (:mod:`stp.sim.setup_file`).
+
+A scenario's :meth:`place` draws from the run's placement stream only, so paired
+runs (same seed, different policies) start identically.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from stp.errors import ConfigError
+from stp.geometry import Polygon, rect
+from stp.sim.field import FieldGeometry, MSL_22x14
+from stp.sim.referee import Event, EventKind
+from stp.sim.teams import Team
+from stp.world import Vec
+
+__all__ = ["RobotPlacement", "Placement", "Scenario", "Attack", "Match", "FreeSetup",
+           "eleven_v_eleven", "ZONE_1", "ZONE_2", "attack_zone", "make_scenario", "SCENARIO_NAMES"]
+
+ZONE_1: Polygon = rect(-7.0, -8.0, 7.0, -3.0)
+"""Ball zone 1 of the paper's Fig. 4a (the tu vocabulary's ``ballZone1``)."""
+ZONE_2: Polygon = rect(-7.0, -2.0, 7.0, 4.0)
+"""Ball zone 2 of the paper's Fig. 4a (the tu vocabulary's ``ballZone2``)."""
+
+
+@dataclass(frozen=True, slots=True)
+class RobotPlacement:
+    """One robot's start: pose in the field frame."""
+
+    team: Team
+    id: int
+    pos: Vec
+    heading: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class Placement:
+    """Where a run starts: the ball (position, velocity, optionally held by a robot
+    given as ``(team, id)``) and every robot."""
+
+    ball_pos: Vec
+    robots: tuple[RobotPlacement, ...]
+    ball_vel: Vec = (0.0, 0.0)
+    holder: tuple[Team, int] | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Base scenario: teams, field, policies, time limit. Subclasses define
+    :meth:`place` and may define :meth:`outcome`."""
+
+    name: str = "scenario"
+    field: FieldGeometry = MSL_22x14
+    own_ids: tuple[int, ...] = (1, 2, 3, 4, 5)
+    opp_ids: tuple[int, ...] = (1, 2, 3, 4, 5)
+    own_policy: str | None = "scripted"
+    opp_policy: str | None = "defenders"
+    time_limit_s: float | None = None
+
+    def place(self, rng: np.random.Generator) -> Placement:
+        """Draw a start from ``rng`` (the run's placement stream)."""
+        raise NotImplementedError
+
+    def outcome(self, log: Sequence[Event]) -> str | None:
+        """The run's outcome so far, from its event log (``None``: undecided)."""
+        return None
+
+
+def _heading_to(p: Vec, q: Vec) -> float:
+    return math.atan2(q[1] - p[1], q[0] - p[0])
+
+
+def _sample_free(rng: np.random.Generator, lo: Vec, hi: Vec, taken: list[Vec],
+                 min_gap_m: float) -> Vec:
+    """A uniform point of the box ``lo``-``hi`` at least ``min_gap_m`` from every taken
+    point (rejection sampling; the boxes used here are roomy)."""
+    for _ in range(200):
+        p = (float(rng.uniform(lo[0], hi[0])), float(rng.uniform(lo[1], hi[1])))
+        if all(math.dist(p, q) >= min_gap_m for q in taken):
+            taken.append(p)
+            return p
+    raise ConfigError(f"could not place a robot in [{lo}, {hi}] with {min_gap_m} m clearance")
+
+
+@dataclass(frozen=True)
+class Attack(Scenario):
+    """An attack from ball zone 1 or 2 (paper, Section 5)."""
+
+    name: str = "attack"
+    zone: int = 1
+    own_ids: tuple[int, ...] = (1, 2, 3, 4)
+    opp_ids: tuple[int, ...] = (1, 2)
+    time_limit_s: float | None = 60.0
+    passes_for_possession: int = 4
+    """Completed passes after which the attack counts as ``possession`` (paper: 4)."""
+
+    def __post_init__(self) -> None:
+        if self.zone not in (1, 2):
+            raise ConfigError(f"attack zone must be 1 or 2, got {self.zone!r}")
+        if len(self.own_ids) < 1 or len(self.opp_ids) < 1:
+            raise ConfigError("an attack needs robots on both teams")
+
+    def place(self, rng: np.random.Generator) -> Placement:
+        """Ball uniform in the zone; our keeper on our goal line; the attackers
+        uniform in the band from our penalty area to 2 m beyond the ball; the
+        defenders uniform between the ball and their goal, 2-6 m goal-side of the
+        ball. Robots keep 0.8 m from each other and the ball."""
+        g = self.field
+        zone = attack_zone(self.zone)
+        (x0, y0), (x1, y1) = zone.vertices[0], zone.vertices[2]
+        hw, hl = g.half_width_m - 0.5, g.half_length_m
+        ball = (float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
+        taken: list[Vec] = [ball]
+        robots: list[RobotPlacement] = []
+        keeper = (0.0, -hl + 0.5)
+        taken.append(keeper)
+        robots.append(RobotPlacement(Team.OURS, self.own_ids[0], keeper, math.pi / 2))
+        lo_y = -hl + g.penalty_area_depth_m + 0.5
+        for rid in self.own_ids[1:]:
+            p = _sample_free(rng, (-hw, lo_y), (hw, min(ball[1] + 2.0, hl - 3.0)), taken, 0.8)
+            robots.append(RobotPlacement(Team.OURS, rid, p, _heading_to(p, ball)))
+        for rid in self.opp_ids:
+            lo = (max(-hw, ball[0] - 4.0), ball[1] + 2.0)
+            hi = (min(hw, ball[0] + 4.0), min(ball[1] + 6.0, hl - 1.0))
+            p = _sample_free(rng, lo, hi, taken, 0.8)
+            robots.append(RobotPlacement(Team.THEIRS, rid, p, _heading_to(p, ball)))
+        return Placement(ball, tuple(robots))
+
+    def outcome(self, log: Sequence[Event]) -> str | None:
+        """``goal`` / ``possession`` / ``attempt`` / ``lost`` (paper, Section 5)."""
+        passes = 0
+        shot = False
+        for e in log:
+            if e.kind is EventKind.GOAL:
+                return "goal" if e.team == Team.OURS.value else ("attempt" if shot else "lost")
+            if e.kind is EventKind.SHOT and e.team == Team.OURS.value:
+                shot = True
+            elif e.kind is EventKind.PASS_COMPLETED and e.team == Team.OURS.value:
+                passes += 1
+                if passes >= self.passes_for_possession:
+                    return "possession"
+            elif (e.kind is EventKind.OUT
+                  or (e.kind is EventKind.POSSESSION and e.team == Team.THEIRS.value)):
+                return "attempt" if shot else "lost"
+        return None
+
+
+def attack_zone(zone: int) -> Polygon:
+    """Ball zone 1 or 2."""
+    if zone == 1:
+        return ZONE_1
+    if zone == 2:
+        return ZONE_2
+    raise ConfigError(f"attack zone must be 1 or 2, got {zone!r}")
+
+
+_FORMATION: tuple[Vec, ...] = ((0.0, -10.5), (-2.5, -7.0), (2.5, -7.0), (-3.0, -2.5), (3.0, -2.5),
+                               (0.0, -4.5), (-5.0, -5.0), (5.0, -5.0), (-1.5, -1.0), (1.5, -1.0),
+                               (0.0, -8.5))
+"""Kick-off formation for our half of the 22 x 14 field (keeper first), scaled to
+other fields."""
+
+
+@dataclass(frozen=True)
+class Match(Scenario):
+    """N v N from a kick-off formation, each robot jittered by up to 0.5 m; the
+    ball at the centre spot (jittered by up to 0.1 m). Both teams run the scripted
+    team behaviour by default."""
+
+    name: str = "match"
+    opp_policy: str | None = "scripted"
+    time_limit_s: float | None = 600.0
+
+    def __post_init__(self) -> None:
+        if not 1 <= len(self.own_ids) <= len(_FORMATION) or not 1 <= len(self.opp_ids) <= len(
+                _FORMATION):
+            raise ConfigError(f"a match has 1 to {len(_FORMATION)} robots per team")
+
+    def place(self, rng: np.random.Generator) -> Placement:
+        """Formation plus jitter (see the class docstring)."""
+        g = self.field
+        sx, sy = g.half_width_m / 7.0, g.half_length_m / 11.0
+        robots: list[RobotPlacement] = []
+        for team, ids in ((Team.OURS, self.own_ids), (Team.THEIRS, self.opp_ids)):
+            m = team.sign
+            for k, rid in enumerate(ids):
+                fx, fy = _FORMATION[k]
+                jx, jy = rng.uniform(-0.5, 0.5, size=2).tolist() if k else (0.0, 0.0)
+                p = (m * (fx * sx + jx), m * (fy * sy + jy))
+                robots.append(RobotPlacement(team, rid, p, m * math.pi / 2))
+        b = rng.uniform(-0.1, 0.1, size=2).tolist()
+        return Placement((b[0], b[1]), tuple(robots))
+
+
+def eleven_v_eleven(field: FieldGeometry = MSL_22x14) -> Match:
+    """An 11 v 11 match scene (for the benchmark)."""
+    ids = tuple(range(1, 12))
+    return Match(name="11v11", field=field, own_ids=ids, opp_ids=ids)
+
+
+@dataclass(frozen=True)
+class FreeSetup(Scenario):
+    """A fixed set-up (typically read from a file by :func:`stp.sim.setup_file.load_setup`),
+    optionally jittered: every robot and the ball move by up to ``jitter_m``."""
+
+    name: str = "file"
+    placement: Placement = field(default_factory=lambda: Placement((0.0, 0.0), ()))
+    jitter_m: float = 0.0
+    own_policy: str | None = "scripted"
+    opp_policy: str | None = "defenders"
+
+    def place(self, rng: np.random.Generator) -> Placement:
+        """The set-up's placement, jittered if configured."""
+        p = self.placement
+        if self.jitter_m <= 0:
+            return p
+        j = self.jitter_m
+        robots = []
+        for r in p.robots:
+            dx, dy = rng.uniform(-j, j, size=2).tolist()
+            robots.append(RobotPlacement(r.team, r.id, (r.pos[0] + dx, r.pos[1] + dy), r.heading))
+        bx, by = rng.uniform(-j, j, size=2).tolist()
+        ball = p.ball_pos if p.holder is not None else (p.ball_pos[0] + bx, p.ball_pos[1] + by)
+        return Placement(ball, tuple(robots), p.ball_vel, p.holder)
+
+
+SCENARIO_NAMES = ("attack", "5v5", "11v11", "file")
+"""Names accepted by :func:`make_scenario`."""
+
+
+def make_scenario(name: str, *, zone: int = 1, setup: str | None = None,
+                  field: FieldGeometry = MSL_22x14) -> Scenario:
+    """A scenario by name: ``attack`` (with ``zone``), ``5v5``, ``11v11`` or ``file``
+    (with ``setup``, a JSON set-up path)."""
+    if name == "attack":
+        return Attack(zone=zone, field=field)
+    if name == "5v5":
+        return Match(name="5v5", field=field)
+    if name == "11v11":
+        return eleven_v_eleven(field)
+    if name == "file":
+        if setup is None:
+            raise ConfigError("scenario 'file' needs a set-up file")
+        from stp.sim.setup_file import load_setup
+        return load_setup(setup)
+    raise ConfigError(f"unknown scenario {name!r} (known: {', '.join(SCENARIO_NAMES)})")

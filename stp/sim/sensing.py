@@ -1,0 +1,183 @@
+"""What each robot senses: a per-robot world model from the true state, with
+seeded noise and latency.
+
+- **Latency** is a delay line: a robot's world model at time ``t`` is built from
+  the true state at ``t - latency`` (rounded to whole physics steps).
+- **Noise** is Gaussian, drawn at every control tick from that robot's own
+  random stream (so two robots see slightly different worlds, and a robot's noise
+  does not depend on whether others were observed). Every observed robot's pose
+  and velocity, and the ball's position and velocity, get independent noise.
+- **Frames**: a world model is in its team's frame. Ours are in the field frame;
+  the opponents' are mirrored (``x, y -> -x, -y``, heading ``+ pi``), so that in
+  every world model the robot's own goal is at ``y = -L/2`` and the skills and
+  decision functions work unchanged for both teams. Commands from the opponents'
+  frame are mirrored back by :class:`~stp.sim.env.SimEnv`.
+
+Team possession and who holds the ball are not noisy (robots share them over the
+team's network, and the handler's ball sensor is reliable).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from stp.sim.teams import Team
+from stp.world import BallState, Possession, RobotState, WorldState
+
+__all__ = ["SensingConfig", "Snapshot", "Sensing", "world_from_snapshot"]
+
+_PI = math.pi
+
+
+@dataclass(frozen=True, slots=True)
+class SensingConfig:
+    """Noise (standard deviations) and latency of every robot's world model.
+    Defaults are of the order of MSL vision and localisation errors (a few cm, a
+    degree); ``SensingConfig.exact()`` turns everything off."""
+
+    pos_noise_m: float = 0.02
+    heading_noise_rad: float = 0.01
+    vel_noise_mps: float = 0.05
+    ball_pos_noise_m: float = 0.03
+    ball_vel_noise_mps: float = 0.1
+    latency_s: float = 0.02
+
+    @classmethod
+    def exact(cls) -> SensingConfig:
+        """No noise, no latency: every world model is the true state."""
+        return cls(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+    @property
+    def noisy(self) -> bool:
+        """True if any noise is configured."""
+        return any(v > 0 for v in (self.pos_noise_m, self.heading_noise_rad, self.vel_noise_mps,
+                                   self.ball_pos_noise_m, self.ball_vel_noise_mps))
+
+
+@dataclass(frozen=True, slots=True)
+class Snapshot:
+    """The true state at one moment, as raw numbers: ball ``(x, y, vx, vy)``, each
+    robot ``(x, y, heading, vx, vy, omega)`` by world index, the holder's index
+    (-1: nobody) and the team in possession."""
+
+    t_s: float
+    ball: tuple[float, float, float, float]
+    robots: tuple[tuple[float, float, float, float, float, float], ...]
+    holder: int
+    possession: Team | None
+
+
+def _wrap(a: float) -> float:
+    return (a + _PI) % (2 * _PI) - _PI
+
+
+def world_from_snapshot(snap: Snapshot, team: Team, robots: Sequence[tuple[Team, int]],
+                        noise: Sequence[float] | None = None,
+                        scales: tuple[float, float, float, float, float] = (0, 0, 0, 0, 0),
+                        ) -> WorldState:
+    """``team``'s world model from ``snap`` (mirrored for the opponents). ``noise``
+    holds ``5 * len(robots) + 4`` standard normal draws, scaled by ``scales`` =
+    (position, heading, velocity, ball position, ball velocity)."""
+    m = -1.0 if team is Team.THEIRS else 1.0
+    own: list[RobotState] = []
+    opp: list[RobotState] = []
+    sp, sh, sv, sbp, sbv = scales
+    for i, (tm, rid) in enumerate(robots):
+        x, y, h, vx, vy, w = snap.robots[i]
+        if noise is not None:
+            k = 5 * i
+            x += sp * noise[k]
+            y += sp * noise[k + 1]
+            h += sh * noise[k + 2]
+            vx += sv * noise[k + 3]
+            vy += sv * noise[k + 4]
+        if m < 0:
+            x, y, vx, vy, h = -x, -y, -vx, -vy, h + _PI
+        rs = RobotState(rid, (x, y), _wrap(h), (vx, vy), w, True, snap.holder == i)
+        (own if tm is team else opp).append(rs)
+    bx, by, bvx, bvy = snap.ball
+    if noise is not None:
+        k = 5 * len(robots)
+        bx += sbp * noise[k]
+        by += sbp * noise[k + 1]
+        bvx += sbv * noise[k + 2]
+        bvy += sbv * noise[k + 3]
+    ball = BallState((m * bx, m * by), (m * bvx, m * bvy))
+    own.sort(key=_by_id)
+    opp.sort(key=_by_id)
+    pos = Possession.NONE if snap.possession is None else snap.possession.possession(team)
+    return WorldState(snap.t_s, ball, tuple(own), tuple(opp), pos)
+
+
+def _by_id(r: RobotState) -> int:
+    return r.id
+
+
+class Sensing:
+    """Per-robot world models for one run. ``robots`` lists ``(team, id)`` by world
+    index; ``rngs`` gives each robot its own random stream."""
+
+    def __init__(self, config: SensingConfig, robots: Sequence[tuple[Team, int]], dt_s: float,
+                 rngs: Sequence[np.random.Generator]) -> None:
+        if len(rngs) != len(robots):
+            raise ValueError("one random stream per robot is needed")
+        for name in ("pos_noise_m", "heading_noise_rad", "vel_noise_mps", "ball_pos_noise_m",
+                     "ball_vel_noise_mps", "latency_s"):
+            v = getattr(config, name)
+            if not (isinstance(v, (int, float)) and v >= 0 and math.isfinite(v)):
+                from stp.errors import ConfigError
+                raise ConfigError(f"sensing: {name} must be a non-negative number, got {v!r}")
+        self.config = config
+        self.robots = tuple(robots)
+        self.rngs = list(rngs)
+        self.latency_steps = int(round(config.latency_s / dt_s))
+        self._scales = (config.pos_noise_m, config.heading_noise_rad, config.vel_noise_mps,
+                        config.ball_pos_noise_m, config.ball_vel_noise_mps)
+        self._noisy = config.noisy
+        self._k = 5 * len(self.robots) + 4
+        self._line: deque[tuple[int, Snapshot]] = deque()
+        self._current: Snapshot | None = None
+        self._noise: list[list[float] | None] = [None] * len(self.robots)
+        self._views: list[WorldState | None] = [None] * len(self.robots)
+
+    def reset(self, step: int, snap: Snapshot) -> None:
+        """Start with ``snap`` as the only (and oldest) known state."""
+        self._line.clear()
+        self._line.append((step, snap))
+        self._current = snap
+
+    def wants(self, step: int, control_every: int) -> bool:
+        """True if the state at ``step`` will be needed by a later control tick."""
+        return (step + self.latency_steps) % control_every == 0
+
+    def push(self, step: int, snap: Snapshot) -> None:
+        """Record the true state at ``step`` in the delay line."""
+        self._line.append((step, snap))
+
+    def tick(self, step: int) -> None:
+        """A control tick at ``step``: pick the delayed state and draw every robot's noise."""
+        want = step - self.latency_steps
+        line = self._line
+        while len(line) > 1 and line[1][0] <= want:
+            line.popleft()
+        self._current = line[0][1]
+        if self._noisy:
+            k = self._k
+            self._noise = [g.standard_normal(k).tolist() for g in self.rngs]
+        self._views = [None] * len(self.robots)
+
+    def view(self, i: int) -> WorldState:
+        """The world model of the robot with world index ``i`` at the last tick."""
+        v = self._views[i]
+        if v is None:
+            if self._current is None:
+                raise RuntimeError("sensing used before reset")
+            v = world_from_snapshot(self._current, self.robots[i][0], self.robots,
+                                    self._noise[i] if self._noisy else None, self._scales)
+            self._views[i] = v
+        return v
