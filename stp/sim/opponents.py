@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from stp.robot import Command
 from stp.sim.skills._common import (
@@ -40,10 +41,10 @@ from stp.sim.skills._common import (
 )
 from stp.sim.skills.ball import approach_ball, intercept_point
 from stp.sim.skills.defence import block_point, keeper_point
-from stp.world import GameState, Possession, RobotState, Vec, WorldState
+from stp.world import GameState, Possession, RobotState, WorldState
 
 __all__ = ["OpponentConfig", "ScriptedOpponents", "mirror_world", "mirror_command",
-           "opponent_commands_in_world_frame"]
+           "opponent_commands_in_world_frame", "DefendersPolicy", "make_policy"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,34 +124,68 @@ class ScriptedOpponents:
         self.keeper_id = keeper_id
         self._presser: int | None = None
 
-    def commands(self, view: WorldState) -> dict[int, Command]:
-        """One control tick for every controlled robot that is active in ``view``."""
-        sc = self.cfg.skills
-        out: dict[int, Command] = {}
+    def assign(self, view: WorldState) -> dict[int, tuple[str, int]]:
+        """The team's plan on ``view``: robot id -> (task, argument). Tasks: ``keep``,
+        ``clear``, ``chase`` (a ball in flight), ``press``, ``cover`` (argument: the
+        id of the attacker whose lane to block, -1 for the ball-goal line)."""
         mine = [r for r in view.own if r.id in self.robot_ids and r.active]
-        field_players = [r for r in mine if r.id != self.keeper_id]
-        for r in mine:
-            if r.id == self.keeper_id and not r.has_ball:
-                target = keeper_point(view, sc)
-                out[r.id] = Command(vel=drive_velocity(view, r, target, sc.motion, avoid=False),
-                                    omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+        plan: dict[int, tuple[str, int]] = {}
         holder = next((r for r in mine if r.has_ball), None)
         if holder is not None:
-            out[holder.id] = self._clear(holder)
-        free = [r for r in field_players if r is not holder]
+            plan[holder.id] = ("clear", -1)
+        keeper = next((r for r in mine if r.id == self.keeper_id), None)
+        if keeper is not None and keeper is not holder:
+            plan[keeper.id] = ("keep", -1)
+        free = [r for r in mine if r.id not in plan]
         chaser = self._chaser(view, free)
         if chaser is not None:
-            out[chaser.id] = approach_ball(view, chaser, sc)
+            plan[chaser.id] = ("chase", -1)
             free = [r for r in free if r is not chaser]
         elif holder is None:
             presser = self._pick_presser(view, free)
             if presser is not None:
-                out[presser.id] = self._press(view, presser)
+                plan[presser.id] = ("press", -1)
                 free = [r for r in free if r is not presser]
-        for r, target in zip(free, self._cover_targets(view, len(free)), strict=True):
-            out[r.id] = Command(vel=drive_velocity(view, r, target, sc.motion),
-                                omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
-        return out
+        threats = self._threats(view)
+        for k, r in enumerate(free):
+            plan[r.id] = ("cover", threats[k] if k < len(threats) else -1)
+        return plan
+
+    def command(self, view: WorldState, robot_id: int, task: tuple[str, int]) -> Command:
+        """The command for one robot doing ``task``, on its own ``view``."""
+        sc = self.cfg.skills
+        r = view.robot(robot_id)
+        if r is None:
+            return Command()
+        kind, arg = task
+        if kind == "clear":
+            return self._clear(r)
+        if kind == "chase":
+            return approach_ball(view, r, sc)
+        if kind == "press":
+            return self._press(view, r)
+        if kind == "keep":
+            target = keeper_point(view, sc)
+            return Command(vel=drive_velocity(view, r, target, sc.motion, avoid=False),
+                           omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+        b = view.ball.pos
+        threat = next((o for o in view.opponents if o.id == arg and o.active), None)
+        if threat is None:
+            target = block_point(b, sc)
+        else:
+            f = self.cfg.lane_fraction
+            target = (b[0] + (threat.pos[0] - b[0]) * f, b[1] + (threat.pos[1] - b[1]) * f)
+        return Command(vel=drive_velocity(view, r, target, sc.motion),
+                       omega=face_omega(r, angle_to(r.pos, b), sc.motion))
+
+    def commands(self, view: WorldState, views: Mapping[int, WorldState] | None = None,
+                 ) -> dict[int, Command]:
+        """One control tick for every controlled robot active in ``view``: the plan is
+        made on ``view``; each robot then acts on its own world model from ``views``
+        (``view`` where none is given)."""
+        plan = self.assign(view)
+        own = views if views is not None else {}
+        return {rid: self.command(own.get(rid, view), rid, task) for rid, task in plan.items()}
 
     # ------------------------------------------------------------------ pieces
 
@@ -160,7 +195,7 @@ class ScriptedOpponents:
         lim = self.cfg.skills.handling.dribble_omega_radps
         omega = max(-lim, min(lim, face_omega(r, heading, self.cfg.skills.motion)))
         if abs(wrap_angle(heading - r.heading)) <= self.cfg.clear_aim_tolerance_rad:
-            return Command(kick_speed_mps=self.cfg.clear_speed_mps, dribble=False)
+            return Command(kick_speed_mps=self.cfg.clear_speed_mps)
         return Command(omega=omega)
 
     def _chaser(self, view: WorldState, free: list[RobotState]) -> RobotState | None:
@@ -208,24 +243,15 @@ class ScriptedOpponents:
         return Command(vel=drive_velocity(view, r, target, sc.motion),
                        omega=face_omega(r, angle_to(r.pos, b), sc.motion))
 
-    def _cover_targets(self, view: WorldState, n: int) -> list[Vec]:
-        """Targets for ``n`` covering defenders: passing lanes to the most dangerous
-        attackers first, then the ball-goal line."""
-        if n == 0:
-            return []
-        sc = self.cfg.skills
+    def _threats(self, view: WorldState) -> list[int]:
+        """Attackers away from the ball, most dangerous (nearest our goal) first."""
         b = view.ball.pos
-        gy = sc.pitch.our_goal[1]
+        gy = self.cfg.skills.pitch.our_goal[1]
         threats = sorted(
             (o for o in view.opponents
              if o.active and math.hypot(o.pos[0] - b[0], o.pos[1] - b[1]) > 1.0),
             key=lambda o: (o.pos[1] - gy, o.id))
-        f = self.cfg.lane_fraction
-        targets: list[Vec] = [(b[0] + (o.pos[0] - b[0]) * f, b[1] + (o.pos[1] - b[1]) * f)
-                              for o in threats[:n]]
-        while len(targets) < n:
-            targets.append(block_point(b, sc))
-        return targets
+        return [o.id for o in threats]
 
 
 def opponent_commands_in_world_frame(opponents: ScriptedOpponents,
@@ -233,3 +259,35 @@ def opponent_commands_in_world_frame(opponents: ScriptedOpponents,
     """Convenience: ``world`` in *our* frame (own = our team); returns the defenders'
     commands in our frame."""
     return {k: mirror_command(c) for k, c in opponents.commands(mirror_world(world)).items()}
+
+
+class DefendersPolicy:
+    """The scripted defenders as a :class:`stp.sim.policy.TeamPolicy` (the
+    ``"defenders"`` policy). The plan is made on the world model of the team's
+    lowest active id (the defenders' shared picture); each robot then acts on its
+    own world model. With ``keeper`` true the team's first id keeps goal (the
+    paper's experiment has no keeper: two defenders)."""
+
+    def __init__(self, keeper: bool = False, cfg: OpponentConfig | None = None) -> None:
+        self.keeper = keeper
+        self.cfg = cfg
+        self.team: ScriptedOpponents | None = None
+
+    def reset(self, env: Any, team: Any, rng: Any) -> None:
+        """Set up for a new run (deterministic: ``rng`` is not used)."""
+        from stp.sim.robot_impl import skill_config_for
+
+        ids = tuple(env.robot_ids(team))
+        cfg = self.cfg if self.cfg is not None else OpponentConfig(skills=skill_config_for(env))
+        self.team = ScriptedOpponents(ids, cfg, keeper_id=ids[0] if self.keeper and ids else None)
+
+    def act(self, env: Any, team: Any) -> dict[int, Command]:
+        """Plan on the shared picture, act on each robot's own world model."""
+        assert self.team is not None, "reset() first"
+        views = {rid: env.observe(rid, team) for rid in self.team.robot_ids}
+        return self.team.commands(views[self.team.robot_ids[0]], views)
+
+
+def make_policy(**options: Any) -> DefendersPolicy:
+    """Factory used by :func:`stp.sim.policy.make_policy` (options: ``keeper``, ``cfg``)."""
+    return DefendersPolicy(**options)

@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
+from dataclasses import replace
+from typing import Any
 
 from stp.errors import RobotInterfaceError
 from stp.geometry import Disc, Polygon
@@ -24,7 +26,7 @@ from stp.robot import Command, SkillStatus, Value
 from stp.sim.skills import DECISIONS, SKILLS, RobotMemory, SkillConfig, SkillController
 from stp.world import WorldState
 
-__all__ = ["SimRobot", "check_args", "catalogue"]
+__all__ = ["SimRobot", "SkillPolicy", "SkillPlan", "check_args", "catalogue", "skill_config_for"]
 
 _KIND_DESCRIPTIONS = {
     "point": "a point (x, y) in metres",
@@ -209,3 +211,63 @@ class SimRobot:
     def set_command(self, command: Command) -> None:
         """Override the command directly (scripted behaviours may compose skills)."""
         self._command = command
+
+
+def skill_config_for(env: Any) -> SkillConfig:
+    """Skill parameters matching a :class:`~stp.sim.env.SimEnv`'s field, robots and
+    ball (duck-typed on ``env.field`` and ``env.config``), so that the controllers'
+    predictions (braking, rolling ball, mouth position) fit the physics."""
+    from stp.sim.skills import BallModel, MotionConfig, Pitch
+
+    base = SkillConfig()
+    spec = env.config.robot
+    lim = spec.limits
+    ball = env.config.physics.ball
+    motion = replace(base.motion, max_speed_mps=float(lim.max_speed_mps),
+                     max_accel_mps2=float(lim.max_accel_mps2),
+                     max_omega_radps=float(lim.max_turn_rate_radps),
+                     robot_radius_m=float(spec.size_m) / 2,
+                     mouth_offset_m=float(spec.size_m) / 2 + float(ball.radius_m))
+    assert isinstance(motion, MotionConfig)
+    handling = replace(base.handling, dribble_speed_mps=min(base.handling.dribble_speed_mps,
+                                                            float(lim.holding_speed_mps)))
+    kick = replace(base.kick, max_kick_speed_mps=float(lim.max_kick_speed_mps),
+                   shoot_speed_mps=min(base.kick.shoot_speed_mps, float(lim.max_kick_speed_mps)))
+    return replace(base, pitch=Pitch.from_field(env.field), motion=motion, handling=handling,
+                   kick=kick, ball=BallModel(rolling_decel_mps2=float(ball.rolling_decel_mps2),
+                                             radius_m=float(ball.radius_m)))
+
+
+SkillPlan = Callable[[SimRobot, WorldState], tuple[str, Mapping[str, Value]]]
+"""Chooses, per control tick, the skill and arguments one robot runs."""
+
+
+class SkillPolicy:
+    """A team policy (:class:`stp.sim.policy.TeamPolicy`) running skills through
+    SimRobots: ``plan`` maps robot ids to a fixed ``(skill, args)`` or to a callable
+    ``(robot, world) -> (skill, args)``. Robots without a plan stand still. The last
+    status of each robot is kept in :attr:`status` (tests read it)."""
+
+    def __init__(self, plan: Mapping[int, tuple[str, Mapping[str, Value]] | SkillPlan],
+                 cfg: SkillConfig | None = None) -> None:
+        self.plan = dict(plan)
+        self.cfg = cfg
+        self.robots: dict[int, SimRobot] = {}
+        self.status: dict[int, SkillStatus] = {}
+
+    def reset(self, env: Any, team: Any, rng: Any) -> None:
+        """Make one SimRobot per planned robot of ``team``."""
+        cfg = self.cfg if self.cfg is not None else skill_config_for(env)
+        self.robots = {rid: SimRobot(rid, cfg) for rid in env.robot_ids(team) if rid in self.plan}
+        self.status = {}
+
+    def act(self, env: Any, team: Any) -> dict[int, Command]:
+        """Observe, run each robot's skill, return the commands."""
+        out: dict[int, Command] = {}
+        for rid, robot in self.robots.items():
+            robot.observe(env.observe(rid, team))
+            p = self.plan[rid]
+            skill, args = p(robot, robot.world()) if callable(p) else p
+            self.status[rid] = robot.run_skill(skill, args)
+            out[rid] = robot.command
+        return out

@@ -20,14 +20,17 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from stp.geometry import Zone, rect
 from stp.robot import Command, SkillStatus
-from stp.sim.robot_impl import SimRobot
+from stp.sim.robot_impl import SimRobot, skill_config_for
+from stp.sim.skills import SkillConfig
 from stp.sim.skills.decisions import lane_clearance
 from stp.world import RobotState, Vec, WorldState
 
-__all__ = ["ScriptedConfig", "ScriptedTeam", "DEFAULT_SUPPORT_ZONES"]
+__all__ = ["ScriptedConfig", "ScriptedTeam", "ScriptedPolicy", "make_policy",
+           "DEFAULT_SUPPORT_ZONES"]
 
 DEFAULT_SUPPORT_ZONES: tuple[Zone, ...] = (
     rect(-6.0, 2.0, -1.0, 8.0),
@@ -177,3 +180,39 @@ class ScriptedTeam:
         k = players.index(me.id) if me.id in players else 0
         zone = self.support_zones[k % len(self.support_zones)]
         return robot.run_skill("position_in_zone", {"zone": zone, "target": zone.centroid()})
+
+
+class ScriptedPolicy:
+    """The scripted team as a :class:`stp.sim.policy.TeamPolicy` (the ``"scripted"``
+    policy of :mod:`stp.sim.policy`): one :class:`SimRobot` per robot of the team,
+    each observing its own world model. The team's first id keeps goal when
+    ``keeper`` is true (the scenarios put the goalkeeper first)."""
+
+    def __init__(self, keeper: bool = True, cfg: ScriptedConfig | None = None,
+                 skills: SkillConfig | None = None) -> None:
+        self.keeper = keeper
+        self.cfg = cfg
+        self.skills = skills
+        self.team: ScriptedTeam | None = None
+
+    def reset(self, env: Any, team: Any, rng: Any) -> None:
+        """Make the robots for a new run (the behaviour is deterministic: ``rng`` is
+        not used)."""
+        ids = tuple(env.robot_ids(team))
+        skills = self.skills if self.skills is not None else skill_config_for(env)
+        robots = [SimRobot(i, skills) for i in ids]
+        self.team = ScriptedTeam(robots, keeper_id=ids[0] if self.keeper and ids else None,
+                                 cfg=self.cfg)
+
+    def act(self, env: Any, team: Any) -> dict[int, Command]:
+        """Observe and run one control tick."""
+        assert self.team is not None, "reset() first"
+        for r in self.team.robots:
+            r.observe(env.observe(r.robot_id, team))
+        return self.team.commands()
+
+
+def make_policy(**options: Any) -> ScriptedPolicy:
+    """Factory used by :func:`stp.sim.policy.make_policy` (options: ``keeper``,
+    ``cfg``, ``skills``)."""
+    return ScriptedPolicy(**options)

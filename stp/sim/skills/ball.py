@@ -95,8 +95,8 @@ class InterceptBall(SkillController):
 
 
 class ReceivePass(SkillController):
-    """Receive a pass: face the ball, move sideways onto its line, and back off a
-    little as it arrives. A slow ball, one that will stop short or one already past
+    """Receive a pass: while a teammate still holds the ball, wait facing it; then
+    face the ball, move sideways onto its line, and back off a little as it arrives. A slow ball, one that will stop short or one already past
     the robot is fetched as by intercept_ball. SUCCEEDED when the robot holds the
     ball; FAILED when the opponents have it."""
 
@@ -111,6 +111,10 @@ class ReceivePass(SkillController):
             return Command(), SkillStatus.FAILED
         bh, m = self.cfg.handling, self.cfg.motion
         bp, bv = world.ball.pos, world.ball.vel
+        face_ball = face_omega(me, angle_to(me.pos, bp), m)
+        if any(r.has_ball and r.id != me.id for r in world.own):
+            # The pass has not been kicked yet: wait where we are, facing the ball.
+            return Command(omega=face_ball), SkillStatus.RUNNING
         s = math.hypot(bv[0], bv[1])
         if s < bh.receive_min_speed_mps:
             return approach_ball(world, me, self.cfg), SkillStatus.RUNNING

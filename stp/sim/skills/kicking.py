@@ -48,13 +48,21 @@ def _travel_time(d: float, v0: float, a: float) -> float:
 def lead_point(me: RobotState, receiver: RobotState, cfg: SkillConfig) -> tuple[Vec, float]:
     """Aim point and kick speed for a pass to a (possibly moving) receiver: where the
     receiver will be when the ball gets there, by fixed-point iteration on the
-    ball's travel time."""
+    ball's travel time. Only the receiver's motion across the pass line and away
+    from the passer is led: a receiver running towards the passer meets the ball
+    anyway, and leading that motion would aim at the passer's own feet."""
     rx, ry = receiver.pos
+    dx, dy = rx - me.pos[0], ry - me.pos[1]
+    d0 = math.hypot(dx, dy)
+    speed = pass_speed(d0, cfg)
     vx, vy = receiver.vel
+    if math.hypot(vx, vy) < 0.2 or d0 < 1e-6:
+        return (rx, ry), speed
+    ux, uy = dx / d0, dy / d0
+    radial = vx * ux + vy * uy
+    if radial < 0.0:
+        vx, vy = vx - radial * ux, vy - radial * uy
     aim = (rx, ry)
-    speed = pass_speed(math.hypot(rx - me.pos[0], ry - me.pos[1]), cfg)
-    if math.hypot(vx, vy) < 0.2:
-        return aim, speed
     for _ in range(cfg.kick.lead_iterations):
         d = math.hypot(aim[0] - me.pos[0], aim[1] - me.pos[1])
         speed = pass_speed(d, cfg)
@@ -93,8 +101,8 @@ class _Kick(SkillController):
         omega = max(-lim, min(lim, omega))
         if abs(wrap_angle(heading - me.heading)) <= tol:
             self._kicked = True
-            return Command(kick_speed_mps=min(speed, self.cfg.kick.max_kick_speed_mps),
-                           dribble=False), SkillStatus.SUCCEEDED
+            return Command(kick_speed_mps=min(speed, self.cfg.kick.max_kick_speed_mps)), \
+                SkillStatus.SUCCEEDED
         return Command(omega=omega), SkillStatus.RUNNING
 
 
