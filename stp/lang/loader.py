@@ -210,6 +210,10 @@ class _Loader:
     def follow(self, imp: ir.Import, importer_display: str, importer_real: str | None) -> None:
         span = imp.span or Span.point(importer_display, 1, 1)
         target = _resolve(imp.path, importer_real)
+        if target is None and imp.path in PRELUDES:
+            self.diags.append(_diag("E020", span, f"the prelude `{imp.path}` is not installed",
+                                    f"note: expected it at {prelude_path(imp.path)}"))
+            return
         if target is None:
             base = Path(os.path.dirname(importer_real) if importer_real else os.getcwd())
             try:
