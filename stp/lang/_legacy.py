@@ -2,24 +2,27 @@
 
 - :class:`ExprBuilder` turns the condition/position sub-trees of ``tu.lark`` and
   ``cmd.lark`` (they share their expression rules) into IR expressions;
-- :func:`number` / :func:`negated` build exact numeric literals the way the
-  native parser reads them back (a negative number is ``Neg(NumLit(k))``, so that
-  printing a legacy IR natively and parsing it again gives the same IR);
+- :func:`number` builds exact numeric literals the way the native parser reads
+  them back (``-2`` is the literal minus two, ``NumLit(-2)``, as in the native
+  language), so that printing a legacy IR natively and parsing it again gives the
+  same IR;
 - small diagnostic helpers with the codes the legacy front ends use.
 
 Diagnostic codes made by the legacy front ends (``check="legacy"``):
 
-- ``E020`` a ``.plb`` playbook names a play that has no ``.ply`` file
-- ``E021`` a malformed ``.plb`` line (weight or name missing, weight not a number)
-- ``E022`` a malformed header line (unknown DONE outcome, duplicate PRECOND,
+- ``E030`` a ``.plb`` playbook names a play that has no ``.ply`` file
+- ``E031`` a malformed ``.plb`` line (weight or name missing, weight not a number)
+- ``E032`` a malformed header line (unknown DONE outcome, duplicate PRECOND,
   NUMROBOTS out of order, role numbers out of sequence ...)
-- ``E023`` a malformed cmd02 tactic parameter (coordinate, region, number)
-- ``W020`` a cmd02 play without APPLICABLE lines (it is never selected)
-- ``W021`` a cmd02 role block not ended by ``none``
+- ``E033`` a malformed cmd02 tactic parameter (coordinate, region, number)
+- ``W030`` a cmd02 play without APPLICABLE lines (it is never selected)
+- ``W031`` a cmd02 role block not ended by ``none``
 """
 
 from __future__ import annotations
 
+import os
+import re
 from fractions import Fraction
 
 from stp.diagnostics import Diagnostic, Severity, Span
@@ -34,6 +37,8 @@ __all__ = [
     "error",
     "warning",
     "fraction_of",
+    "identifier",
+    "base_name",
     "CHECK",
 ]
 
@@ -43,6 +48,20 @@ CHECK = "legacy"
 def ensure_final_newline(text: str) -> str:
     """The line grammars want every line, the last one too, to end with a newline."""
     return text if text.endswith("\n") else text + "\n"
+
+
+def identifier(text: str, kind: str = "play") -> str:
+    """``text`` as a name of the native language: runs of other characters become
+    one ``_`` (``Two Attackers, Corner Pass`` -> ``Two_Attackers_Corner_Pass``)."""
+    ident = re.sub(r"[^A-Za-z0-9_]+", "_", text).strip("_")
+    if not ident or ident[0].isdigit():
+        ident = f"{kind}_{ident}" if ident else kind
+    return ident
+
+
+def base_name(path: str) -> str:
+    """A play's name from its file's base name (for plays without a name line)."""
+    return identifier(os.path.splitext(os.path.basename(path))[0], "play")
 
 
 def error(code: str, span: Span | None, message: str, *notes: str) -> Diagnostic:
@@ -60,18 +79,18 @@ def fraction_of(text: str, span: Span | None) -> Fraction:
     try:
         return Fraction(text)
     except (ValueError, ZeroDivisionError):
-        raise SyntaxProblem(f"`{text}` is not a number", span, "E023") from None
+        raise SyntaxProblem(f"`{text}` is not a number", span, "E033") from None
 
 
 def number(value: Fraction, span: Span | None = None) -> ir.Expr:
-    """An exact numeric literal; negative values become ``Neg(NumLit(-value))``."""
-    if value < 0:
-        return ir.Neg(ir.NumLit(-value, span=span), span=span)
+    """An exact numeric literal (negative values included, like the native ``-2``)."""
     return ir.NumLit(value, span=span)
 
 
 def negated(expr: ir.Expr, span: Span | None = None) -> ir.Expr:
-    """``-expr``."""
+    """``-expr``; minus a number literal is a negative literal, as natively."""
+    if isinstance(expr, ir.NumLit):
+        return ir.NumLit(-expr.value, span=span)
     return ir.Neg(expr, span=span)
 
 
@@ -102,7 +121,7 @@ class ExprBuilder:
         if kind == "number":
             return ir.NumLit(fraction_of(str(kids[0]), sp), span=sp)
         if kind == "negnumber":
-            return ir.Neg(ir.NumLit(fraction_of(str(kids[0]), sp), span=sp), span=sp)
+            return ir.NumLit(-fraction_of(str(kids[0]), sp), span=sp)
         if kind == "true":
             return ir.BoolLit(True, span=sp)
         if kind == "false":
@@ -121,7 +140,7 @@ class ExprBuilder:
         if kind == "not_":
             return ir.Not(self.expr(kids[0]), span=sp)
         if kind == "neg":
-            return ir.Neg(self.expr(kids[0]), span=sp)
+            return negated(self.expr(kids[0]), sp)
         if kind == "compare":
             left, op, right = kids
             return ir.Compare(_CMP[str(op)], self.expr(left), self.expr(right), span=sp)

@@ -18,13 +18,12 @@ The grammar is ``stp/lang/grammars/cmd.lark``; the names get their meaning from
 
 from __future__ import annotations
 
-import os
 import re
 from fractions import Fraction
 
 from stp.diagnostics import Diagnostic
 from stp.lang import ir
-from stp.lang._legacy import ExprBuilder, ensure_final_newline, error, fraction_of
+from stp.lang._legacy import ExprBuilder, base_name, ensure_final_newline, error, fraction_of
 from stp.lang._syntax import SyntaxProblem, Tree, parse_text, span_between
 
 __all__ = ["parse", "looks_like", "DIALECT", "VOCABULARY"]
@@ -105,7 +104,7 @@ class _Builder:
             keyword = node.children[0]
             if kind in seen or (kind in ("play_name", "bare_name") and
                                 {"play_name", "bare_name"} & seen):
-                self.diagnostics.append(error("E022", self.x.span(keyword),
+                self.diagnostics.append(error("E032", self.x.span(keyword),
                                               f"`{keyword}` appears twice in this play"))
             seen.add(kind)
             if kind == "play_name":
@@ -120,17 +119,17 @@ class _Builder:
                 lo, hi = int(str(node.children[1])), int(str(node.children[2]))
                 if lo > hi:
                     self.diagnostics.append(error(
-                        "E022", self.x.span(node),
+                        "E032", self.x.span(node),
                         f"NUMROBOTS {lo} {hi}: the minimum is larger than the maximum"))
                 count = (lo, hi)
             elif kind == "timeout":
                 timeout = fraction_of(str(node.children[1]), self.x.span(node.children[1]))
         if not roles:
             raise SyntaxProblem("the play has no roles: expected `ROLE 0` and a role type",
-                                self.x.span(tree), "E022")
+                                self.x.span(tree), "E032")
         lo, hi = count if count is not None else (1, len(roles))
         return ir.Play(
-            name=name if name is not None else _base_name(self.path),
+            name=name if name is not None else base_name(self.path),
             precondition=pre if pre is not None else ir.BoolLit(True),
             invariant=inv if inv is not None else ir.BoolLit(True),
             min_robots=lo,
@@ -145,7 +144,7 @@ class _Builder:
         index = int(str(number_tok))
         if index != position:
             self.diagnostics.append(error(
-                "E022", self.x.span(number_tok),
+                "E032", self.x.span(number_tok),
                 f"role numbers must count up from 0 in order: expected ROLE {position}, "
                 f"found ROLE {index}"))
         lines = [c for c in node.children[2:] if isinstance(c, Tree)]
@@ -156,7 +155,7 @@ class _Builder:
         if len(params) > 1:
             raise SyntaxProblem(
                 f"a role line takes a role type and at most one zone, found {len(params)} "
-                f"parameters after `{role_type}`", self.x.span(first), "E022",
+                f"parameters after `{role_type}`", self.x.span(first), "E032",
                 ("help: put tactics with parameters on the lines after the role type",))
         if params:
             zone = self.x.expr(params[0])
@@ -170,8 +169,3 @@ class _Builder:
         args = tuple(ir.Arg(None, self.x.expr(p), span=self.x.span(p))
                      for p in line.children[1:] if p is not None)
         return ir.TacticCall(str(head), args, span=self.x.span(line))
-
-
-def _base_name(path: str) -> str:
-    base = os.path.splitext(os.path.basename(path))[0]
-    return base or "play"

@@ -19,12 +19,11 @@ The bare integer conjunct of Table 2 (``&& 4``) is kept as an
 
 from __future__ import annotations
 
-import os
 import re
 
 from stp.diagnostics import Diagnostic
 from stp.lang import ir
-from stp.lang._legacy import ExprBuilder, ensure_final_newline, error
+from stp.lang._legacy import ExprBuilder, base_name, ensure_final_newline, error
 from stp.lang._syntax import SyntaxProblem, Token, Tree, parse_text, span_between
 
 __all__ = ["parse", "looks_like", "DIALECT", "VOCABULARY"]
@@ -92,12 +91,12 @@ class _Builder:
                 play = self.play(node)
                 if play.name in names:
                     self.diagnostics.append(error(
-                        "E022", play.span, f"a second play named `{play.name}` in this file"))
+                        "E032", play.span, f"a second play named `{play.name}` in this file"))
                 names.add(play.name)
                 plays.append(play)
         if not plays:
             raise SyntaxProblem("no play found: expected a name line, `PRECOND` or `role[0]`",
-                                None, "E022")
+                                None, "E032")
         return plays
 
     def play(self, node: Tree) -> ir.Play:
@@ -124,7 +123,7 @@ class _Builder:
             elif child.data == "role":
                 roles.append(self.role(child, len(roles)))
         if name is None:
-            name = _base_name(self.path)
+            name = base_name(self.path)
         span = self.x.span(node)
         return ir.Play(
             name=name,
@@ -137,7 +136,7 @@ class _Builder:
         )
 
     def _duplicate(self, keyword: Tree | Token) -> None:
-        self.diagnostics.append(error("E022", self.x.span(keyword),
+        self.diagnostics.append(error("E032", self.x.span(keyword),
                                       f"`{keyword}` appears twice in this play",
                                       "help: combine the conditions with `&&`"))
 
@@ -148,7 +147,7 @@ class _Builder:
         index = int(str(number_tok))
         if index != position:
             self.diagnostics.append(error(
-                "E022", self.x.span(number_tok),
+                "E032", self.x.span(number_tok),
                 f"role numbers must count up from 0 in order: expected role[{position}], "
                 f"found role[{index}]"))
         role_type = str(kids[2])
@@ -157,8 +156,3 @@ class _Builder:
         span = span_between(self.x.span(kids[0]), self.x.span(kids[-1]))
         return ir.Role(index=index, name=f"role{index}", role_type=role_type, target=target,
                        zone=zone, span=span)
-
-
-def _base_name(path: str) -> str:
-    base = os.path.splitext(os.path.basename(path))[0]
-    return base or "play"
