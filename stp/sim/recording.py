@@ -74,7 +74,8 @@ FIELD_KEYS: tuple[str, ...] = (
     "goal_depth_m",
     "runoff_m",
 )
-"""The field dimensions a header carries (metres; length along y, width along x)."""
+"""The field dimensions every header carries (metres; length along y, width along x).
+A header may carry more numeric dimensions (e.g. ``post_radius_m``); they are kept."""
 
 DEFAULT_FIELD: dict[str, float] = {
     "length_m": 22.0,
@@ -245,7 +246,7 @@ def header_to_json(h: RecordingHeader) -> dict[str, Any]:
         "seed": h.seed,
         "dt_s": h.dt_s,
         "sample_every": h.sample_every,
-        "field": {k: float(h.field[k]) for k in FIELD_KEYS},
+        "field": {k: float(v) for k, v in h.field.items()},
         "zones": {name: _zone_to_json(z) for name, z in h.zones.items()},
         "teams": {
             "ours": {"size": len(h.own_ids), "ids": list(h.own_ids)},
@@ -592,8 +593,11 @@ def _parse_header(v: _V, d: dict[str, Any]) -> RecordingHeader:
     if version < 1:
         raise v.fail(f"invalid recording format version {version}")
     fld = v.obj(v.key(d, "field", "header"), "header field")
-    geometry = {k: v.num(v.key(fld, k, "header field"), f"field {k}") for k in FIELD_KEYS}
-    for k, x in geometry.items():
+    for k in FIELD_KEYS:
+        v.key(fld, k, "header field")
+    geometry = {k: v.num(x, f"field {k}") for k, x in fld.items()}
+    for k in FIELD_KEYS:
+        x = geometry[k]
         if x <= 0:
             raise v.fail(f"field {k} must be positive, got {x}")
     teams = v.obj(v.key(d, "teams", "header"), "header teams")

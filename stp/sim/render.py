@@ -110,8 +110,9 @@ def _draw_field(ax: Any, fld: Mapping[str, float]) -> None:
                                linewidth=2.0, hatch="///", zorder=1.5))
         for y in (-gw / 2, gw / 2):
             ax.add_patch(Circle((side * half_l, y), 0.06, color="white", zorder=3))
-        # penalty spot, 3 m from the goal line
-        ax.add_patch(Circle((side * (half_l - 3.0), 0), 0.06, color="white", zorder=2))
+        # penalty mark (the header's distance if it has one)
+        mark = fld.get("penalty_mark_distance_m", 3.0)
+        ax.add_patch(Circle((side * (half_l - mark), 0), 0.06, color="white", zorder=2))
         # corner arcs
         for y in (-half_w, half_w):
             theta = {(-1, -1): 0, (-1, 1): 270, (1, -1): 90, (1, 1): 180}[(side, 1 if y > 0 else -1)]

@@ -97,7 +97,7 @@
       rect(-F.penalty_area_width_m / 2, g, F.penalty_area_width_m / 2, g - s * F.penalty_area_depth_m, null, "#fff");
       rect(-F.goal_area_width_m / 2, g, F.goal_area_width_m / 2, g - s * F.goal_area_depth_m, null, "#fff");
       rect(-F.goal_width_m / 2, g, F.goal_width_m / 2, g + s * F.goal_depth_m, "#ddd", "#fff");
-      circle(0, g - s * 3.0, 0.06, "#fff", null);
+      circle(0, g - s * (F.penalty_mark_distance_m || 3.0), 0.06, "#fff", null);
       circle(-F.goal_width_m / 2, g, 0.06, "#fff", null);
       circle(F.goal_width_m / 2, g, 0.06, "#fff", null);
     });
