@@ -188,7 +188,7 @@ class PositionConfig:
 class BallHandlingConfig:
     """Getting, receiving and carrying the ball."""
 
-    predict_step_s: float = 0.1
+    predict_step_s: float = 0.2
     """Time step of the intercept search along the predicted ball path."""
     predict_horizon_s: float = 6.0
     reaction_s: float = 0.3

@@ -11,7 +11,6 @@ from stp.sim.skills._common import (
     SkillConfig,
     SkillController,
     angle_to,
-    ball_position_at,
     ball_stop_time,
     drive_velocity,
     face_omega,
@@ -27,24 +26,45 @@ __all__ = ["InterceptBall", "ReceivePass", "DribbleTo",
 
 def intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec:
     """The first point of the predicted ball path that ``me`` can reach in time (the
-    ball's rest point if none)."""
+    ball's rest point if none): a scan in steps of ``handling.predict_step_s``, then
+    a few bisection steps between the last miss and the first hit."""
     bh = cfg.handling
-    bp, bv = world.ball.pos, world.ball.vel
-    s = math.hypot(bv[0], bv[1])
+    (bx, by), (vx, vy) = world.ball.pos, world.ball.vel
+    s = math.hypot(vx, vy)
     if s < 0.2:
-        return bp
-    decel = cfg.ball.rolling_decel_mps2
-    horizon = min(bh.predict_horizon_s, ball_stop_time(s, decel))
-    vmax = cfg.motion.max_speed_mps
+        return (bx, by)
+    a = cfg.ball.rolling_decel_mps2
+    ux, uy = vx / s, vy / s
+    t_stop = ball_stop_time(s, a)
+    horizon = min(bh.predict_horizon_s, t_stop)
+    inv_v = 1.0 / cfg.motion.max_speed_mps
     mo = cfg.motion.mouth_offset_m
-    t = 0.0
+    react = bh.reaction_s
+    px, py = me.pos
+
+    def slack(t: float) -> tuple[float, float, float]:
+        d = s * t - 0.5 * a * t * t if t < t_stop else 0.5 * s * t_stop
+        qx, qy = bx + ux * d, by + uy * d
+        return (max(0.0, math.hypot(qx - px, qy - py) - mo) * inv_v + react - t, qx, qy)
+
+    step = bh.predict_step_s
+    lo, t = 0.0, 0.0
     while t < horizon:
-        t += bh.predict_step_s
-        q = ball_position_at(bp, bv, t, decel)
-        reach = max(0.0, math.hypot(q[0] - me.pos[0], q[1] - me.pos[1]) - mo) / vmax + bh.reaction_s
-        if reach <= t:
-            return q
-    return ball_position_at(bp, bv, horizon, decel)
+        t = min(t + step, horizon)
+        gap, qx, qy = slack(t)
+        if gap <= 0.0:
+            hi = t
+            for _ in range(4):
+                mid = 0.5 * (lo + hi)
+                g, mx, my = slack(mid)
+                if g <= 0.0:
+                    hi, qx, qy = mid, mx, my
+                else:
+                    lo = mid
+            return (qx, qy)
+        lo = t
+    _, qx, qy = slack(horizon)
+    return (qx, qy)
 
 
 def approach_ball(world: WorldState, me: RobotState, cfg: SkillConfig) -> Command:

@@ -1,0 +1,278 @@
+"""Every skill and decision function against the physics: SimRobots driven through
+SimEnv (exact sensing unless stated, so that failures are about the controllers)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+
+import pytest
+
+from stp.geometry import rect
+from stp.robot import SkillStatus, Value
+from stp.sim.env import SimConfig, SimEnv
+from stp.sim.referee import EventKind
+from stp.sim.robot_impl import SimRobot, SkillPlan, SkillPolicy
+from stp.sim.scenarios import FreeSetup, Placement, RobotPlacement
+from stp.sim.sensing import SensingConfig
+from stp.sim.skills._common import dist_point_segment
+from stp.sim.teams import Team
+from stp.world import Vec, WorldState
+
+US, THEM = Team.OURS, Team.THEIRS
+UP, DOWN = math.pi / 2, -math.pi / 2
+Plan = Mapping[int, tuple[str, Mapping[str, Value]] | SkillPlan]
+
+
+class Run:
+    """One simulated run with skill policies for both teams."""
+
+    def __init__(self, robots: list[tuple[Team, int, Vec, float]], ball: Vec, plan: Plan,
+                 opp_plan: Plan | None = None, *, ball_vel: Vec = (0.0, 0.0),
+                 holder: tuple[Team, int] | None = None, exact: bool = True,
+                 seed: int = 1) -> None:
+        pl = Placement(ball, tuple(RobotPlacement(t, i, p, h) for t, i, p, h in robots),
+                       ball_vel, holder)
+        sc = FreeSetup(placement=pl, own_ids=tuple(sorted(i for t, i, _, _ in robots if t is US)),
+                       opp_ids=tuple(sorted(i for t, i, _, _ in robots if t is THEM)),
+                       own_policy=None, opp_policy=None)
+        self.policy = SkillPolicy(plan)
+        self.opp_policy = SkillPolicy(opp_plan or {})
+        cfg = SimConfig(sensing=SensingConfig.exact()) if exact else SimConfig()
+        self.env = SimEnv(sc, cfg, own_policy=self.policy, opp_policy=self.opp_policy)
+        self.env.reset(seed=seed)
+        self.states: list[WorldState] = []
+
+    def until(self, cond: Callable[[Run], bool], t_max_s: float) -> bool:
+        """Step until ``cond`` holds (checked after every step) or ``t_max_s``."""
+        while self.env.t_s < t_max_s:
+            self.env.step()
+            self.states.append(self.env.true_state())
+            if cond(self):
+                return True
+        return False
+
+    def for_(self, t_s: float) -> None:
+        self.until(lambda r: False, self.env.t_s + t_s)
+
+    @property
+    def state(self) -> WorldState:
+        return self.states[-1]
+
+    def kinds(self) -> list[EventKind]:
+        return [e.kind for e in self.env.events]
+
+    def status(self, rid: int) -> SkillStatus | None:
+        return self.policy.status.get(rid)
+
+    def own(self, rid: int) -> Vec:
+        r = self.state.robot(rid)
+        assert r is not None
+        return r.pos
+
+
+def holds(team: Team, rid: int) -> Callable[[Run], bool]:
+    return lambda r: r.env.holder() == (team, rid)
+
+
+def test_go_to_target_arrives_and_avoids_a_robot_in_the_way() -> None:
+    run = Run([(US, 1, (0.0, -4.0), UP), (US, 2, (0.05, 0.0), 0.0)], (5.0, 5.0),
+              {1: ("go_to_target", {"target": (0.0, 4.0)})})
+    assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, 10.0)
+    assert math.dist(run.own(1), (0.0, 4.0)) <= 0.1
+    closest = min(math.dist(s.own[0].pos, s.own[1].pos) for s in run.states)
+    assert closest > 0.6  # two 0.52 m robots never touched
+    assert math.dist(run.own(2), (0.05, 0.0)) < 0.05  # and the other was not pushed
+
+
+def test_go_to_target_avoids_an_opponent_too() -> None:
+    run = Run([(US, 1, (-3.0, 0.0), 0.0), (THEM, 1, (0.0, 0.0), 0.0)], (5.0, 5.0),
+              {1: ("go_to_target", {"target": (3.0, 0.0)})})
+    assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, 10.0)
+    assert min(math.dist(s.own[0].pos, s.opponents[0].pos) for s in run.states) > 0.6
+
+
+def test_intercept_reaches_a_rolling_ball() -> None:
+    run = Run([(US, 1, (2.0, 0.0), math.pi)], (-2.0, -3.0), {1: ("intercept_ball", {})},
+              ball_vel=(1.0, 2.5))
+    assert run.until(holds(US, 1), 6.0)
+    assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, run.env.t_s + 0.2)
+
+
+def test_intercept_a_ball_rolling_away() -> None:
+    run = Run([(US, 1, (0.0, -2.0), UP)], (0.0, 0.0), {1: ("intercept_ball", {})},
+              ball_vel=(0.0, 1.2))
+    assert run.until(holds(US, 1), 8.0)
+
+
+def test_dribble_to_carries_the_ball_to_the_target() -> None:
+    run = Run([(US, 1, (0.0, 0.0), UP)], (0.0, 0.37), {1: ("dribble_to", {"target": (1.5, 1.5)})},
+              holder=(US, 1))
+    assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, 8.0)
+    assert math.dist(run.state.ball.pos, (1.5, 1.5)) <= 0.25
+    assert run.env.holder() == (US, 1)
+    assert EventKind.CARRY_LIMIT not in run.kinds()
+
+
+def test_dribble_to_stops_at_the_carry_limit() -> None:
+    run = Run([(US, 1, (0.0, 0.0), UP)], (0.0, 0.37), {1: ("dribble_to", {"target": (0.0, 6.0)})},
+              holder=(US, 1))
+    assert run.until(lambda r: r.status(1) is SkillStatus.FAILED, 10.0)
+    run.for_(1.0)
+    assert run.env.holder() == (US, 1)
+    assert run.env.carry_distance_m() < 3.0
+    assert EventKind.CARRY_LIMIT not in run.kinds()
+
+
+def _pass_then_receive(plan_receiver_before: tuple[str, Mapping[str, Value]]) -> SkillPlan:
+    def plan(robot: SimRobot, world: WorldState) -> tuple[str, Mapping[str, Value]]:
+        if any(r.has_ball for r in world.own) or math.hypot(*world.ball.vel) < 0.5:
+            return plan_receiver_before
+        return ("receive_pass", {})
+    return plan
+
+
+def test_pass_between_two_robots_5_m_apart_arrives() -> None:
+    run = Run([(US, 1, (0.0, 0.0), 0.0), (US, 2, (0.0, 5.0), DOWN)], (0.0, 0.37),
+              {1: ("pass_to", {"receiver": 2}), 2: ("receive_pass", {})}, holder=(US, 1))
+    assert run.until(holds(US, 2), 8.0)
+    assert run.status(1) is SkillStatus.SUCCEEDED
+    kinds = run.kinds()
+    assert EventKind.PASS in kinds and EventKind.PASS_COMPLETED in kinds
+    assert math.dist(run.own(2), (0.0, 5.0)) < 1.0
+
+
+def test_pass_with_noisy_sensing_arrives() -> None:
+    run = Run([(US, 1, (0.0, 0.0), 0.0), (US, 2, (0.0, 5.0), DOWN)], (0.0, 0.37),
+              {1: ("pass_to", {"receiver": 2}), 2: ("receive_pass", {})}, holder=(US, 1),
+              exact=False, seed=3)
+    assert run.until(holds(US, 2), 8.0)
+
+
+def test_pass_leads_a_moving_receiver() -> None:
+    receiver = _pass_then_receive(("go_to_target", {"target": (4.0, 6.0)}))
+    run = Run([(US, 1, (0.0, 0.0), UP), (US, 2, (-3.0, 6.0), 0.0)], (0.0, 0.37),
+              {1: ("pass_to", {"receiver": 2}), 2: receiver}, holder=(US, 1))
+    assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, 4.0)
+    kicked_at = run.own(2)
+    assert run.until(holds(US, 2), 10.0)
+    # The receiver was running across: it took the ball well ahead of where it was
+    # at the kick, i.e. the pass was aimed ahead of it.
+    assert run.own(2)[0] > kicked_at[0] + 1.0
+
+
+def test_pass_to_point_rolls_through_the_point() -> None:
+    run = Run([(US, 1, (0.0, 0.0), 0.0)], (0.0, 0.37), {1: ("pass_to_point", {"target": (3.0, 4.0)})},
+              holder=(US, 1))
+    assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, 4.0)
+    run.for_(4.0)
+    closest = min(math.dist(s.ball.pos, (3.0, 4.0)) for s in run.states)
+    assert closest < 0.3
+
+
+def test_shoot_at_an_open_goal_scores() -> None:
+    run = Run([(US, 1, (2.0, 5.0), 0.0)], (2.0, 5.37), {1: ("shoot_at_target", {"target": (0.4, 11.0)})},
+              holder=(US, 1))
+    assert run.until(lambda r: EventKind.GOAL in r.kinds(), 5.0)
+    kick = next(e for e in run.env.events if e.kind is EventKind.KICK)
+    assert kick.data["speed_mps"] == pytest.approx(10.0)
+    assert run.status(1) is SkillStatus.SUCCEEDED
+
+
+def test_receive_pass_takes_a_ball_rolling_past() -> None:
+    # A 4 m/s ball rolling along x = 0; the receiver waits 0.6 m to the side.
+    run = Run([(US, 1, (0.6, 3.0), DOWN)], (0.0, -2.0), {1: ("receive_pass", {})},
+              ball_vel=(0.0, 4.0))
+    assert run.until(holds(US, 1), 5.0)
+    assert run.status(1) in (SkillStatus.RUNNING, SkillStatus.SUCCEEDED)
+    assert run.own(1)[1] < 4.5
+
+
+def test_block_stands_on_the_ball_goal_line() -> None:
+    run = Run([(US, 1, (4.0, -4.0), UP)], (-2.0, -3.0), {1: ("block", {})})
+    run.for_(4.0)
+    ball, me = run.state.ball.pos, run.own(1)
+    assert dist_point_segment(me, ball, (0.0, -11.0)) < 0.2
+    assert me[1] < ball[1]
+    assert run.status(1) is SkillStatus.RUNNING
+
+
+def test_keep_goal_stays_in_the_goal_area_and_stops_a_shot() -> None:
+    # The ball rolls across the field in front of the goal, then is shot at the goal.
+    run = Run([(US, 1, (0.0, -10.5), UP)], (-5.0, -6.0), {1: ("keep_goal", {})},
+              ball_vel=(2.5, 0.0))
+    run.for_(4.0)
+    run.env.physics.place_ball((0.0, -5.0), (-0.4, -6.0))  # type: ignore[union-attr]
+    run.for_(3.0)
+    for s in run.states:
+        x, y = s.own[0].pos
+        assert abs(x) <= 1.75 and -11.0 < y <= -10.25
+    assert EventKind.GOAL not in run.kinds()
+
+
+def test_mark_stays_close_to_its_opponent() -> None:
+    run = Run([(US, 1, (0.0, -3.0), UP), (THEM, 1, (3.0, 2.0), 0.0)], (0.0, -1.0),
+              {1: ("mark", {"opponent": 0})}, {1: ("go_to_target", {"target": (3.0, -4.0)})})
+    # Opponent 1 (in its frame, going to (3, -4)) runs to (-3, 4) in ours.
+    run.for_(8.0)
+    late = run.states[len(run.states) // 2:]
+    assert max(math.dist(s.own[0].pos, s.opponents[0].pos) for s in late) < 1.5
+    s = run.state
+    assert dist_point_segment(s.own[0].pos, s.opponents[0].pos, s.ball.pos) < 0.3
+
+
+def test_position_in_zone_gets_into_the_zone_and_stays() -> None:
+    zone = rect(1.0, 2.0, 6.0, 8.0)
+    run = Run([(US, 1, (-3.0, -2.0), UP), (THEM, 1, (3.0, 5.0), DOWN)], (0.0, 0.0),
+              {1: ("position_in_zone", {"zone": zone, "target": (3.5, 5.0)})})
+    run.for_(9.0)
+    assert all(zone.contains(s.own[0].pos) for s in run.states[-200:])
+    assert math.dist(run.own(1), run.state.opponents[0].pos) > 1.5
+    assert run.status(1) is SkillStatus.RUNNING
+
+
+def test_stop_brings_the_robot_to_rest() -> None:
+    run = Run([(US, 1, (0.0, 0.0), UP)], (5.0, 5.0), {1: ("go_to_target", {"target": (0.0, 5.0)})})
+    run.for_(1.0)
+    run.policy.plan[1] = ("stop", {})
+    run.for_(1.5)
+    assert math.hypot(*run.state.own[0].vel) < 0.05
+    assert run.status(1) is SkillStatus.SUCCEEDED
+
+
+def test_choose_pass_receiver_picks_the_uncovered_teammate_and_the_pass_arrives() -> None:
+    def passer(robot: SimRobot, world: WorldState) -> tuple[str, Mapping[str, Value]]:
+        rid = robot.decide("choose_pass_receiver", {})
+        assert isinstance(rid, int)
+        if world.own[0].has_ball:
+            chosen.append(rid)
+        return ("pass_to", {"receiver": rid})
+
+    chosen: list[int] = []
+    # Teammate 2 is covered by an opponent standing in its lane; teammate 3 is free.
+    run = Run([(US, 1, (0.0, 0.0), UP), (US, 2, (-3.0, 4.0), DOWN), (US, 3, (3.0, 4.0), DOWN),
+               (THEM, 1, (-1.5, 2.0), 0.0)], (0.0, 0.37),
+              {1: passer, 2: ("receive_pass", {}), 3: ("receive_pass", {})}, holder=(US, 1))
+    assert run.until(lambda r: r.env.holder() in ((US, 2), (US, 3)), 8.0)
+    assert set(chosen) == {3}
+    assert run.env.holder() == (US, 3)
+
+
+def test_find_optimal_position_then_go_there() -> None:
+    zone = rect(-6.0, 2.0, 6.0, 8.0)
+
+    def positioner(robot: SimRobot, world: WorldState) -> tuple[str, Mapping[str, Value]]:
+        p = robot.decide("find_optimal_position", {"zone": zone})
+        assert isinstance(p, tuple)
+        spots.append(p)
+        return ("go_to_target", {"target": p})
+
+    spots: list[tuple[float, float]] = []
+    # Opponents (in their frame) stand on the right of our attacking half.
+    run = Run([(US, 1, (0.0, 0.0), UP), (THEM, 1, (-3.0, -4.0), DOWN), (THEM, 2, (-4.0, -6.0), DOWN)],
+              (0.0, -1.0), {1: positioner})
+    run.for_(6.0)
+    me = run.own(1)
+    assert zone.contains(me)
+    assert min(math.dist(me, o.pos) for o in run.state.opponents) > 3.0
+    assert me[0] < 0.0  # the open side
