@@ -23,8 +23,8 @@ run: venv
 # Headless Chromium for the replay browser test (Debian package; needs root or sudo).
 browser-deps:
 	@command -v chromium >/dev/null 2>&1 || ( \
-	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium >/dev/null ) \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO="sudo -n"; fi; \
+	  $$SUDO apt-get update -qq && $$SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null ) \
 	  || echo "warning: could not install chromium; browser tests will be skipped"
 
 test: venv browser-deps

@@ -173,7 +173,8 @@
     return best;
   }
   function eventText(e) {
-    return e.t.toFixed(2) + " s  " + e.kind + (e.team ? " (" + e.team + ")" : "") +
+    var team = e.team ? " (" + e.team + ")" : (e.kind === "possession" ? " (nobody)" : "");
+    return e.t.toFixed(2) + " s  " + e.kind + team +
       (e.robots.length ? " robots " + e.robots.join(", ") : "");
   }
 
@@ -270,10 +271,18 @@
     });
     if (!D.events.length) box.textContent = "(no events)";
   }
+  var lastMarked = -2;
   function markEvents(t) {
-    var divs = el("events").children;
+    var box = el("events"), divs = box.children, latest = -1;
     for (var i = 0; i < divs.length && i < D.events.length; i++) {
-      divs[i].className = D.events[i].t <= t ? "past" : "";
+      var past = D.events[i].t <= t;
+      divs[i].className = past ? "past" : "";
+      if (past) latest = i;
+    }
+    if (latest !== lastMarked && divs.length) {  // keep the latest event in view
+      lastMarked = latest;
+      var d = divs[Math.max(0, latest)];
+      box.scrollTop = Math.max(0, d.offsetTop - box.offsetTop - box.clientHeight / 2);
     }
   }
 
