@@ -144,6 +144,8 @@ class ExprBuilder:
         if kind == "compare":
             left, op, right = kids
             return ir.Compare(_CMP[str(op)], self.expr(left), self.expr(right), span=sp)
+        if kind == "attr":
+            return ir.Attr(self.expr(kids[0]), str(kids[1]), span=sp)
         if kind == "in_zone":
             return ir.InZone(self.expr(kids[0]), self.expr(kids[1]), span=sp)
         if kind in _ARITH:
