@@ -284,6 +284,8 @@ class DefendersPolicy:
     def act(self, env: Any, team: Any) -> dict[int, Command]:
         """Plan on the shared picture, act on each robot's own world model."""
         assert self.team is not None, "reset() first"
+        if not self.team.robot_ids:
+            return {}
         views = {rid: env.observe(rid, team) for rid in self.team.robot_ids}
         return self.team.commands(views[self.team.robot_ids[0]], views)
 
