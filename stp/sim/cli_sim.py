@@ -223,6 +223,9 @@ def _summary(args: argparse.Namespace, result: object, written: list[str]) -> No
     print(f"scenario  {name}, seed {result.seed}, behaviour scripted")
     print(f"outcome   {outcome}  (stopped: {result.stop_reason})")
     print(f"events    {len(result.events)}: {ev}")
+    goals = Counter(e.team for e in result.events if e.kind == "goal")
+    if goals:
+        print(f"goals     ours {goals.get('ours', 0)}, theirs {goals.get('theirs', 0)}")
     print(f"steps     {result.steps} ({result.sim_time_s:.2f} s simulated) in "
           f"{result.wall_time_s:.2f} s: {rtf:.0f}x real time")
     for w in written:

@@ -21,7 +21,6 @@ naming the file, the line and what is wrong.
 from __future__ import annotations
 
 import gzip
-import io
 import json
 import math
 import os
@@ -323,12 +322,11 @@ class RecordingWriter:
         self._own = tuple(header.own_ids)
         self._theirs = tuple(header.opponent_ids)
         line = _dumps(header_to_json(header), "header")
+        self._buf: list[str] = []
         try:
-            self._fh: IO[str] | None = io.TextIOWrapper(
-                gzip.open(self.path, "wb", compresslevel=6),  # noqa: SIM115 closed in close()
-                encoding="utf-8",
-                newline="\n",
-            )
+            # level 1: ~4x faster than the default for ~10 % more bytes; a recording is
+            # written while the simulation runs
+            self._fh: gzip.GzipFile | None = gzip.GzipFile(self.path, "wb", compresslevel=1)
         except OSError as exc:
             raise RecordingError(f"{self.path}: cannot write the recording: {exc.strerror}") from None
         self._write(line)
@@ -336,8 +334,17 @@ class RecordingWriter:
     def _write(self, line: str) -> None:
         if self._fh is None:
             raise RecordingError(f"{self.path}: the recording is already closed")
-        self._fh.write(line)
-        self._fh.write("\n")
+        self._buf.append(line)
+        if len(self._buf) >= 128:
+            self._flush()
+
+    def _flush(self) -> None:
+        if self._buf and self._fh is not None:
+            try:
+                self._fh.write(("\n".join(self._buf) + "\n").encode("utf-8"))
+            except OSError as exc:
+                raise RecordingError(f"{self.path}: cannot write the recording: {exc}") from None
+            self._buf.clear()
 
     def offer(self, step: int, frame: Frame) -> bool:
         """Write ``frame`` if ``step`` is a multiple of ``sample_every``; returns whether
@@ -372,8 +379,9 @@ class RecordingWriter:
         if aborted is not None:
             end["aborted"] = aborted
         self._write(_dumps(end, "end"))
-        self._fh.close()
-        self._fh = None
+        self._flush()
+        fh, self._fh = self._fh, None
+        fh.close()
 
     def __enter__(self) -> RecordingWriter:
         return self
