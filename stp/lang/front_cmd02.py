@@ -127,6 +127,7 @@ class _PlayBuilder:
         done: list[ir.DoneCond] = []
         timeout: Fraction | None = None
         fixed: list[tuple[int, ...]] = []
+        fixed_spans: list[Span | None] = []
         oroles: list[ir.OpponentRole] = []
         roles: list[ir.Role] = []
         first_line: Tree | None = None
@@ -175,6 +176,7 @@ class _PlayBuilder:
                                         "E032")
             elif kind == "fixedroles":
                 fixed.append(self.permutation(node))
+                fixed_spans.append(self.span(node))
             elif kind == "orole":
                 idx = self.integer(node.children[1], "an opponent role number")
                 oroles.append(ir.OpponentRole(idx, str(node.children[2]), span=self.span(node)))
@@ -193,11 +195,11 @@ class _PlayBuilder:
             self.diagnostics.append(warning(
                 "W030", self.span(first_line),
                 f"play `{name}` has no APPLICABLE line, so it is never selected"))
-        for perm in fixed:
+        for perm, perm_span in zip(fixed, fixed_spans, strict=True):
             if sorted(perm) != list(range(len(perm))) and \
                     sorted(perm) != list(range(1, len(perm) + 1)):
                 self.diagnostics.append(error(
-                    "E032", self.span(tree),
+                    "E032", perm_span,
                     f"FIXEDROLES {' '.join(map(str, perm))} is not a permutation"))
         precondition: ir.Expr
         if not applicable:
