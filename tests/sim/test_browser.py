@@ -77,3 +77,17 @@ def test_selected_robot_annotations_shown(page: Path) -> None:
 def test_plays_to_the_end(page: Path) -> None:
     p = probe_values(dump_dom(page, "autoplay&speed=16", budget_ms=2000))
     assert p["status"] == "ended" and p["frame"] == "199", p
+
+
+def test_the_issue_replay_plays(tmp_path: Path) -> None:
+    """Done-when 6: `stp sim ... --record x.rec`, `stp replay x.rec --html x.html`, played."""
+    from stp.cli import main
+
+    rec, html = tmp_path / "x.rec", tmp_path / "x.html"
+    assert main(["sim", "--scenario", "attack", "--zone", "1", "--seed", "1", "--duration", "30",
+                 "--record", str(rec), "--quiet"]) == 0
+    assert main(["replay", str(rec), "--html", str(html)]) == 0
+    p = probe_values(dump_dom(html, "autoplay&speed=4", budget_ms=3000))
+    assert p["frames"] == "1501" and p["status"] == "playing", p
+    assert 300 <= int(p["frame"]) < 1500 and int(p["distinct"]) >= 30, p
+    assert int(p["ballpx"]) > 10 and int(p["colours"]) > 8, p
