@@ -22,7 +22,9 @@ Compare(op=<CmpOp.GE: '>='>, left=Name(id='n'), right=NumLit(value=Fraction(4, 1
 from __future__ import annotations
 
 import dataclasses
+import enum
 from collections.abc import Callable, Sequence
+from fractions import Fraction
 from typing import Any
 
 from stp.diagnostics import Diagnostic, Related, Span
@@ -343,11 +345,30 @@ def lower_expr(e: ir.Expr, bare_int_target: str) -> ir.Expr:
     return result
 
 
+_LEAVES = (str, int, bool, Fraction, ir.Name, ir.NumLit, ir.BoolLit, ir.Symbol, ir.OnTimeout,
+           ir.OnSkill, ir.OnEvent, ir.Import, ir.EnumDecl, ir.GameStatesDecl, ir.BoolType,
+           ir.IntType, ir.RealType, ir.EnumType, ir.PointType, ir.ZoneType, ir.RoleRefType,
+           ir.RobotType, ir.OpponentRole)
+_LEAF_TYPES = frozenset(_LEAVES) | {type(None)}
+_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
+def _fields_of(cls: type) -> tuple[str, ...]:
+    names = _FIELDS.get(cls)
+    if names is None:
+        names = tuple(f.name for f in dataclasses.fields(cls) if f.name not in ("span", "comments"))
+        _FIELDS[cls] = names
+    return names
+
+
 def _rewrite(node: Any, target: str) -> Any:
-    if isinstance(node, tuple):
-        new = tuple(_rewrite(x, target) for x in node)
+    cls = type(node)
+    if cls in _LEAF_TYPES:
+        return node
+    if cls is tuple:
+        new = tuple([_rewrite(x, target) for x in node])
         return node if all(a is b for a, b in zip(new, node, strict=True)) else new
-    if not dataclasses.is_dataclass(node) or isinstance(node, type):
+    if isinstance(node, enum.Enum):
         return node
     if isinstance(node, ir.BoolOp):
         ops = []
@@ -356,15 +377,15 @@ def _rewrite(node: Any, target: str) -> Any:
                 ops.append(ir.Compare(ir.CmpOp.GE, ir.Name(target, span=o.span), o, span=o.span))
             else:
                 ops.append(_rewrite(o, target))
+        if all(a is b for a, b in zip(ops, node.operands, strict=True)):
+            return node
         return dataclasses.replace(node, operands=tuple(ops))
     changes = {}
-    for f in dataclasses.fields(node):
-        if f.name in ("span", "comments"):
-            continue
-        old = getattr(node, f.name)
+    for name in _fields_of(cls):
+        old = getattr(node, name)
         new = _rewrite(old, target)
         if new is not old:
-            changes[f.name] = new
+            changes[name] = new
     return dataclasses.replace(node, **changes) if changes else node
 
 
