@@ -97,6 +97,12 @@ def is_playbook_file(path: str, text: str) -> bool:
         return True
     if os.path.splitext(path)[1].lower() == ".ply":
         return False
+    try:
+        from stp.lang.front_cmd02 import looks_like_playbook
+
+        return float(looks_like_playbook(text)) >= 0.5
+    except ImportError:
+        pass
     lines = text.splitlines()
     return bool(lines) and any(ln.strip() and not ln.lstrip().startswith("#") for ln in lines) and all(
         _PLB_LINE.match(ln) for ln in lines[:200])

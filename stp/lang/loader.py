@@ -367,6 +367,14 @@ def compile_file(path: str | os.PathLike[str], dialect: str = "auto", *,
     p = os.fspath(path)
     src, diags = read_source(p)
     if src.text is None:
-        return CompileResult(p, dialect, Program(), diagnostics=list(diags))
+        sources: dict[str, str] = {}
+        if any(d.code == "E001" for d in diags):
+            # Show the offending line, with undecodable bytes replaced, under the message.
+            try:
+                with open(p, "rb") as fh:
+                    sources[p] = fh.read().decode("utf-8", errors="replace")
+            except OSError:
+                pass
+        return CompileResult(p, dialect, Program(), diagnostics=list(diags), sources=sources)
     return compile_text(src.text, p, dialect, use_cache=use_cache)
 
