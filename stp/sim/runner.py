@@ -118,7 +118,8 @@ def header_for(env: SimEnv, *, seed: int, sample_every: int,
 def _annotator(env: SimEnv) -> Callable[[], tuple[Annotations, Annotations]]:
     from stp.sim.teams import Team
 
-    pols = getattr(env, "_policies", {})
+    # SimEnv keeps its policies private; a public ``policies`` mapping wins if it exists
+    pols = getattr(env, "policies", None) or getattr(env, "_policies", {})
     hooks = {t: getattr(p, "annotations", None) for t, p in pols.items()}
 
     def annotate() -> tuple[Annotations, Annotations]:
@@ -143,6 +144,7 @@ def run_simulation(
     cap_s: float = DEFAULT_CAP_S,
     meta: Mapping[str, Scalar] | None = None,
     progress: bool = False,
+    annotate: Callable[[SimEnv], tuple[Annotations, Annotations]] | None = None,
 ) -> RunResult:
     """Reset ``env`` with ``seed`` and run it.
 
@@ -153,6 +155,8 @@ def run_simulation(
     frame at ``snapshot_time_s`` is kept as ``snapshot`` (default: the step at which
     the outcome was reached, or the last step if there was none).
     ``progress`` writes a progress line to stderr (callers pass it only on a TTY).
+    ``annotate(env) -> (ours, theirs)`` supplies each frame's annotations; by default
+    they come from the team policies' ``annotations(env, team)`` hooks, if any.
     """
     if duration_s is not None and not (math.isfinite(duration_s) and duration_s > 0):
         raise ConfigError(f"duration must be a positive number of seconds, got {duration_s}")
@@ -168,12 +172,12 @@ def run_simulation(
         max_steps = max(1, round(horizon / dt))
     header = header_for(env, seed=seed, sample_every=sample_every, meta=meta)
     writer = RecordingWriter(record_path, header) if record_path is not None else None
-    annotate = _annotator(env)
+    annotations = _annotator(env) if annotate is None else (lambda: annotate(env))
     result = RunResult(seed, 0, 0.0, 0.0, None, None, [])
     snap_step = None if snapshot_time_s is None else max(0, round(snapshot_time_s / dt))
 
     def take() -> Frame:
-        ours, theirs = annotate()
+        ours, theirs = annotations()
         return Frame(env.true_state(), ours, theirs)
 
     t0 = time.perf_counter()
