@@ -41,7 +41,7 @@ def test_duration_sampling_and_policy_annotations(tmp_path: Path) -> None:
     assert rec.frames == tuple(res.frames)
     assert [round(f.t_s, 6) for f in rec.frames] == [round(0.1 * i, 6) for i in range(11)]
     assert rec.frames[5].annotations[2]["role"] == "AttackerMain"
-    ticks = [f.annotations[1]["tick"] for f in rec.frames]
+    ticks = [int(f.annotations[1]["tick"] or 0) for f in rec.frames]
     assert ticks == sorted(ticks) and ticks[-1] > ticks[0]
     assert rec.frames[0].opponent_annotations == {}  # the defenders do not annotate
     assert rec.header.scenario == "attack-zone2" and rec.header.sample_every == 10
