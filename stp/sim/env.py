@@ -23,7 +23,7 @@ import math
 import secrets
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -60,17 +60,18 @@ class SimConfig:
             raise ConfigError(f"dt_s must be positive, got {self.physics.dt_s!r}")
 
 
-@dataclass(frozen=True, slots=True)
-class StepResult:
-    """What one step produced. ``state`` (the true state, our view) and
-    ``observations`` (each robot's world model, by ``(team, id)``) are filled only
-    when requested from :meth:`SimEnv.step`."""
+class StepResult(NamedTuple):
+    """What one step produced (an immutable named tuple). ``state`` (the true
+    state, our view) and ``observations`` (each robot's world model, by
+    ``(team, id)``) are filled only when requested from :meth:`SimEnv.step`."""
 
     t_s: float
     step: int
     events: tuple[Event, ...]
     terminated: bool
+    """The scenario reached its outcome (the run may still be stepped further)."""
     truncated: bool
+    """The scenario's time limit has passed."""
     outcome: str | None
     state: WorldState | None = None
     observations: Mapping[tuple[Team, int], WorldState] | None = None
@@ -99,13 +100,14 @@ class SimEnv:
             elif p is not None:
                 self._policies[team] = p  # type: ignore[assignment]
         self.robots: tuple[tuple[Team, int], ...] = (
-            tuple((Team.OURS, i) for i in self.scenario.own_ids)
-            + tuple((Team.THEIRS, i) for i in self.scenario.opp_ids))
+            tuple((Team.OURS, i) for i in sorted(self.scenario.own_ids))
+            + tuple((Team.THEIRS, i) for i in sorted(self.scenario.opp_ids)))
+        """Every robot as ``(team, id)``, by world index: ours then theirs, by id."""
         if len(set(self.robots)) != len(self.robots):
             raise ConfigError("robot ids must be unique within a team")
         self.index: dict[tuple[Team, int], int] = {k: i for i, k in enumerate(self.robots)}
-        self._ids: dict[Team, tuple[int, ...]] = {Team.OURS: tuple(self.scenario.own_ids),
-                                                  Team.THEIRS: tuple(self.scenario.opp_ids)}
+        self._ids: dict[Team, tuple[int, ...]] = {Team.OURS: tuple(sorted(self.scenario.own_ids)),
+                                                  Team.THEIRS: tuple(sorted(self.scenario.opp_ids))}
         self._mirror = [t is Team.THEIRS for t, _ in self.robots]
         self.physics: Physics | None = None
         self.referee = Referee(self.field, self.robots, self.config.physics.ball.radius_m,
@@ -162,6 +164,7 @@ class SimEnv:
         sense_rngs = [np.random.default_rng(s) for s in s_sense.spawn(len(self.robots))]
         self.sensing = Sensing(self.config.sensing, self.robots, self.dt_s, sense_rngs)
         self.sensing.reset(0, self._snapshot())
+        self._snap_phase = (-self.sensing.latency_steps) % self.control_every
         self.policy_rngs = {Team.OURS: np.random.default_rng(s_own),
                             Team.THEIRS: np.random.default_rng(s_opp)}
         for team, pol in self._policies.items():
@@ -179,9 +182,10 @@ class SimEnv:
         n = self._step
         log = self.referee.log
         n_log = len(log)
-        if sensing.wants(n, self.control_every):
+        phase = n % self.control_every
+        if phase == self._snap_phase:
             sensing.push(n, self._snapshot())
-        if n % self.control_every == 0:
+        if phase == 0:
             self._control_tick(n)
         if commands:
             for rid, c in commands.items():
@@ -196,7 +200,7 @@ class SimEnv:
         t = n * self.dt_s
         if ph.events:
             self._drain(t)
-        x, y = ph.ball.position
+        x, y = ph.ball_xy()
         self.referee.check_ball(t, x, y)
         events = _NO_EVENTS
         if len(log) != n_log:
@@ -247,16 +251,16 @@ class SimEnv:
         assert ph is not None
         evs = list(ph.events)
         ph.events.clear()
-        ball = ph.ball_state()
-        positions = [tuple(b.position) for b in ph.bodies]
+        ball, robots = ph.read_all()
+        positions = [(r[0], r[1]) for r in robots]
         for ev in evs:
-            self.referee.on_physics(t, ev, ball, positions)  # type: ignore[arg-type]
+            self.referee.on_physics(t, ev, ball, positions)
 
     def _snapshot(self) -> Snapshot:
         ph = self.physics
         assert ph is not None
-        robots = tuple(ph.robot_state(i) for i in range(len(self.robots)))
-        return Snapshot(self._step * self.dt_s, ph.ball_state(), robots, ph.holder,
+        ball, robots = ph.read_all()
+        return Snapshot(self._step * self.dt_s, ball, robots, ph.holder,
                         self.referee.possession.team)
 
     # ------------------------------------------------------------------ views

@@ -14,8 +14,10 @@ vocabulary (``stp/lang/prelude/msl.stp``) states the same numbers as constants;
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, fields, replace
+from fractions import Fraction
 
 from stp.errors import ConfigError
 from stp.geometry import Disc, Polygon, rect
@@ -169,6 +171,57 @@ class FieldGeometry:
                 raise ConfigError(f"field constants: {name} = {fv} contradicts another name for {attr}")
             values[attr] = fv
         return replace(base if base is not None else cls(), **values)
+
+
+    @staticmethod
+    def vocabulary_constants(path: str | os.PathLike[str]) -> dict[str, float]:
+        """The numeric constants a native vocabulary file (and what it imports)
+        declares, evaluated exactly and returned as floats; constants that are not
+        numbers (points) are left out. Compile errors raise
+        :class:`~stp.errors.ConfigError` with the rendered diagnostics."""
+        from stp.lang import ir
+        from stp.lang.loader import compile_file
+
+        res = compile_file(path, "stp")
+        if not res.ok:
+            raise ConfigError(f"{path}: the vocabulary does not compile:\n"
+                              f"{res.render_diagnostics()}")
+        decls = {n: d for n, d in res.vocabulary.items() if isinstance(d, ir.ConstDecl)}
+        done: dict[str, Fraction | None] = {}
+
+        def ev(e: object, depth: int = 0) -> Fraction | None:
+            if depth > 100:
+                return None
+            if isinstance(e, ir.NumLit):
+                return Fraction(e.value)
+            if isinstance(e, ir.Neg):
+                v = ev(e.operand, depth + 1)
+                return None if v is None else -v
+            if isinstance(e, ir.Name):
+                if e.id not in done:
+                    d = decls.get(e.id)
+                    done[e.id] = None if d is None else ev(d.value, depth + 1)
+                return done[e.id]
+            if isinstance(e, ir.Arith):
+                a, b = ev(e.left, depth + 1), ev(e.right, depth + 1)
+                if a is None or b is None:
+                    return None
+                op = e.op
+                if op is ir.ArithOp.ADD:
+                    return a + b
+                if op is ir.ArithOp.SUB:
+                    return a - b
+                if op is ir.ArithOp.MUL:
+                    return a * b
+                return None if b == 0 else a / b
+            return None
+
+        out: dict[str, float] = {}
+        for name in decls:
+            v = ev(ir.Name(name))
+            if v is not None:
+                out[name] = float(v)
+        return out
 
 
 CONSTANT_NAMES: dict[str, str] = {

@@ -34,6 +34,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import pymunk
+import pymunk.batch
+
+try:  # pymunk's C library: stepping through it skips the Python wrapper's bookkeeping
+    from pymunk._chipmunk import lib as _cp
+except ImportError:  # pragma: no cover - other pymunk builds
+    _cp = None
 
 from stp.sim.field import FieldGeometry
 from stp.sim.teams import Team
@@ -107,6 +113,9 @@ class HandlerSpec:
     """Force with which the handler keeps the ball in the mouth."""
     tackle_time_s: float = 0.5
     """An opponent keeping the held ball in its own mouth this long takes it."""
+    tackle_cooldown_s: float = 1.0
+    """A robot that just lost the ball cannot tackle for it this long (no ping-pong
+    between two robots pressing the ball from both sides)."""
     carry_limit_m: float = 3.0
     """The rules' limit on the distance a robot may carry the ball (reported)."""
 
@@ -213,7 +222,33 @@ class Physics:
         self._contest: dict[int, float] = {}
         self.substeps = 1
         self._sub_dt = cfg.dt_s
+        self.time_s = 0.0
+        """Physics time since construction."""
+        self._lost_at = [-math.inf] * n
         space.on_collision(_CT_BALL, _CT_ROBOT, pre_solve=self._ball_robot)
+        self._batch_fields = (pymunk.batch.BodyFields.ANGLE | pymunk.batch.BodyFields.POSITION
+                              | pymunk.batch.BodyFields.VELOCITY
+                              | pymunk.batch.BodyFields.ANGULAR_VELOCITY)
+        self._batch = pymunk.batch.Buffer()
+        self._batch_order = self._body_order()
+        self._space_ptr = space._space if _cp is not None else None
+        self._ball_ptr = self.ball._body
+        self._ctrl_ptr = [c._body for c in self._ctrl]
+
+    def _body_order(self) -> list[int] | None:
+        """Record index (in pymunk's batch order) of the ball and of each robot, or
+        None if the batch API cannot be used."""
+        buf = pymunk.batch.Buffer()
+        try:
+            pymunk.batch.get_space_bodies(self.space, pymunk.batch.BodyFields.BODY_ID, buf)
+            ids = memoryview(buf.int_buf()).cast("q").tolist()
+        except Exception:  # pragma: no cover - defensive: fall back to per-body reads
+            return None
+        where = {v: k for k, v in enumerate(ids)}
+        try:
+            return [where[b.id] for b in [self.ball, *self.bodies]]
+        except KeyError:  # pragma: no cover
+            return None
 
     # ------------------------------------------------------------------ building
 
@@ -278,9 +313,14 @@ class Physics:
             omega = lim.max_turn_rate_radps
         elif omega < -lim.max_turn_rate_radps:
             omega = -lim.max_turn_rate_radps
-        ctrl = self._ctrl[i]
-        ctrl.velocity = (vx, vy)
-        ctrl.angular_velocity = omega
+        if _cp is not None:
+            ptr = self._ctrl_ptr[i]
+            _cp.cpBodySetVelocity(ptr, (vx, vy))
+            _cp.cpBodySetAngularVelocity(ptr, omega)
+        else:  # pragma: no cover
+            ctrl = self._ctrl[i]
+            ctrl.velocity = (vx, vy)
+            ctrl.angular_velocity = omega
         self.dribble[i] = dribble
         if not dribble and self.holder == i:
             self._release("dribbler off")
@@ -335,6 +375,7 @@ class Physics:
             self._hold_joint = None
         i, self.holder = self.holder, -1
         self._contest.clear()
+        self._lost_at[i] = self.time_s
         self.events.append(PhysicsEvent("release", i, reason=reason))
 
     def _after_substep(self) -> None:
@@ -349,7 +390,8 @@ class Physics:
                 bv, rv = self.ball.velocity, self.bodies[i].velocity
                 if math.hypot(bv[0] - rv[0], bv[1] - rv[1]) < hs.capture_speed_mps:
                     self._grab(i)
-            elif self.holder != i and self.setups[i].team is not self.setups[self.holder].team:
+            elif (self.holder != i and self.setups[i].team is not self.setups[self.holder].team
+                  and self.time_s - self._lost_at[i] >= hs.tackle_cooldown_s):
                 t = self._contest.get(i, 0.0) + self._sub_dt
                 self._contest[i] = t
                 if t >= hs.tackle_time_s:
@@ -396,11 +438,41 @@ class Physics:
 
     def step(self) -> None:
         """Advance ``dt_s``, in :attr:`substeps` sub-steps."""
-        space, sub = self.space, self._sub_dt
+        sub = self._sub_dt
+        ptr = self._space_ptr
         for _ in range(self.substeps):
-            space.step(sub)
+            if ptr is not None:
+                _cp.cpSpaceStep(ptr, sub)  # nothing is ever added or removed during a step
+            else:  # pragma: no cover
+                self.space.step(sub)
+            self.time_s += sub
             if self._touch:
                 self._after_substep()
+
+    def ball_xy(self) -> tuple[float, float]:
+        """The ball's position (fast path)."""
+        if _cp is not None:
+            p = _cp.cpBodyGetPosition(self._ball_ptr)
+            return (p.x, p.y)
+        x, y = self.ball.position  # pragma: no cover
+        return (x, y)
+
+    def read_all(self) -> tuple[tuple[float, float, float, float],
+                                tuple[tuple[float, float, float, float, float, float], ...]]:
+        """The ball ``(x, y, vx, vy)`` and every robot ``(x, y, heading, vx, vy, omega)``,
+        read in one batch call."""
+        order = self._batch_order
+        if order is None:  # pragma: no cover
+            return self.ball_state(), tuple(self.robot_state(i) for i in range(len(self.bodies)))
+        buf = self._batch
+        buf.clear()
+        pymunk.batch.get_space_bodies(self.space, self._batch_fields, buf)
+        v = memoryview(buf.float_buf()).cast("d").tolist()
+        k = 6 * order[0]
+        ball = (v[k + 1], v[k + 2], v[k + 3], v[k + 4])
+        robots = tuple((v[k + 1], v[k + 2], v[k], v[k + 3], v[k + 4], v[k + 5])
+                       for k in [6 * o for o in order[1:]])
+        return ball, robots
 
     def place_ball(self, pos: Vec, vel: Vec = (0.0, 0.0)) -> None:
         """Put the ball somewhere (releases it if held)."""

@@ -36,9 +36,11 @@ class EventKind(enum.StrEnum):
     KICK = "kick"
     """A robot of ``team`` kicked the ball (every kick, shots and passes too)."""
     SHOT = "shot"
-    """A kick whose path meets the goal mouth it attacks, within rolling reach."""
+    """A kick whose path meets the goal mouth it attacks, within rolling reach, with
+    no teammate in the lane before the goal."""
     PASS = "pass"
-    """A kick towards a teammate; ``robots`` = (kicker, intended receiver)."""
+    """A kick towards a teammate (within ``pass_lane_m`` of its line, ahead, within
+    reach); ``robots`` = (kicker, intended receiver)."""
     PASS_COMPLETED = "pass_completed"
     """A teammate of the kicker took the pass; ``robots`` = (kicker, receiver)."""
     INTERCEPTION = "interception"
@@ -163,15 +165,8 @@ class Referee:
         if speed <= 0.0:
             return "kick"
         reach = speed * speed / (2 * self._decel) + self.config.reach_margin_m
-        y_goal = team.sign * self._hl
-        if vy * team.sign > 0:
-            s = (y_goal - y0) / vy
-            x_at = x0 + vx * s
-            if abs(x_at) < self.geometry.goal_width_m / 2 and s * speed <= reach:
-                self._emit(t, EventKind.SHOT, team, (rid,), x_at_goal_m=round(x_at, 3))
-                return "shot"
         ux, uy = vx / speed, vy / speed
-        best, best_perp = -1, self.config.pass_lane_m
+        best, best_perp, best_along = -1, self.config.pass_lane_m, math.inf
         for j, (tm, _) in enumerate(self.robots):
             if j == i or tm is not team:
                 continue
@@ -179,7 +174,15 @@ class Referee:
             along = dx * ux + dy * uy
             perp = abs(dx * uy - dy * ux)
             if 0 < along <= reach and perp <= best_perp:
-                best, best_perp = j, perp
+                best, best_perp, best_along = j, perp, along
+        y_goal = team.sign * self._hl
+        if vy * team.sign > 0:
+            s = (y_goal - y0) / vy
+            x_at = x0 + vx * s
+            if (abs(x_at) < self.geometry.goal_width_m / 2 and s * speed <= reach
+                    and best_along >= s * speed):
+                self._emit(t, EventKind.SHOT, team, (rid,), x_at_goal_m=round(x_at, 3))
+                return "shot"
         if best >= 0:
             self._emit(t, EventKind.PASS, team, (rid, self.robots[best][1]))
             return "pass"

@@ -32,6 +32,7 @@ from stp.world import BallState, Possession, RobotState, WorldState
 __all__ = ["SensingConfig", "Snapshot", "Sensing", "world_from_snapshot"]
 
 _PI = math.pi
+_TWO_PI = 2 * math.pi
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,50 +73,50 @@ class Snapshot:
     possession: Team | None
 
 
-def _wrap(a: float) -> float:
-    return (a + _PI) % (2 * _PI) - _PI
-
-
 def world_from_snapshot(snap: Snapshot, team: Team, robots: Sequence[tuple[Team, int]],
                         noise: Sequence[float] | None = None,
                         scales: tuple[float, float, float, float, float] = (0, 0, 0, 0, 0),
                         ) -> WorldState:
-    """``team``'s world model from ``snap`` (mirrored for the opponents). ``noise``
-    holds ``5 * len(robots) + 4`` standard normal draws, scaled by ``scales`` =
+    """``team``'s world model from ``snap`` (mirrored for the opponents). ``robots``
+    must be in (team, id) order within each team. ``noise`` holds
+    ``5 * len(robots) + 4`` standard normal draws, scaled by ``scales`` =
     (position, heading, velocity, ball position, ball velocity)."""
-    m = -1.0 if team is Team.THEIRS else 1.0
+    mirror = team is Team.THEIRS
     own: list[RobotState] = []
     opp: list[RobotState] = []
-    sp, sh, sv, sbp, sbv = scales
-    for i, (tm, rid) in enumerate(robots):
-        x, y, h, vx, vy, w = snap.robots[i]
-        if noise is not None:
-            k = 5 * i
+    holder = snap.holder
+    if noise is None:
+        for i, (tm, rid) in enumerate(robots):
+            x, y, h, vx, vy, w = snap.robots[i]
+            if mirror:
+                x, y, vx, vy, h = -x, -y, -vx, -vy, h + _PI
+            (own if tm is team else opp).append(
+                RobotState(rid, (x, y), (h + _PI) % _TWO_PI - _PI, (vx, vy), w, True, holder == i))
+        bx, by, bvx, bvy = snap.ball
+    else:
+        sp, sh, sv, sbp, sbv = scales
+        k = 0
+        for i, (tm, rid) in enumerate(robots):
+            x, y, h, vx, vy, w = snap.robots[i]
             x += sp * noise[k]
             y += sp * noise[k + 1]
             h += sh * noise[k + 2]
             vx += sv * noise[k + 3]
             vy += sv * noise[k + 4]
-        if m < 0:
-            x, y, vx, vy, h = -x, -y, -vx, -vy, h + _PI
-        rs = RobotState(rid, (x, y), _wrap(h), (vx, vy), w, True, snap.holder == i)
-        (own if tm is team else opp).append(rs)
-    bx, by, bvx, bvy = snap.ball
-    if noise is not None:
-        k = 5 * len(robots)
+            k += 5
+            if mirror:
+                x, y, vx, vy, h = -x, -y, -vx, -vy, h + _PI
+            (own if tm is team else opp).append(
+                RobotState(rid, (x, y), (h + _PI) % _TWO_PI - _PI, (vx, vy), w, True, holder == i))
+        bx, by, bvx, bvy = snap.ball
         bx += sbp * noise[k]
         by += sbp * noise[k + 1]
         bvx += sbv * noise[k + 2]
         bvy += sbv * noise[k + 3]
-    ball = BallState((m * bx, m * by), (m * bvx, m * bvy))
-    own.sort(key=_by_id)
-    opp.sort(key=_by_id)
+    if mirror:
+        bx, by, bvx, bvy = -bx, -by, -bvx, -bvy
     pos = Possession.NONE if snap.possession is None else snap.possession.possession(team)
-    return WorldState(snap.t_s, ball, tuple(own), tuple(opp), pos)
-
-
-def _by_id(r: RobotState) -> int:
-    return r.id
+    return WorldState(snap.t_s, BallState((bx, by), (bvx, bvy)), tuple(own), tuple(opp), pos)
 
 
 class Sensing:
