@@ -69,7 +69,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenario", default="attack", choices=("attack", "5v5", "11v11", "file"),
                         help="attack (default): the paper's attack from a ball zone; 5v5 / 11v11: "
                              "a match; file: the set-up in --setup")
-    parser.add_argument("--zone", type=int, default=1, choices=(1, 2),
+    parser.add_argument("--zone", type=int, default=None, choices=(1, 2),
                         help="ball zone of the attack (default 1)")
     parser.add_argument("--setup", metavar="FILE", default=None,
                         help="JSON set-up file (with --scenario file)")
@@ -128,6 +128,9 @@ def _check_output(path: str | None, what: str) -> str | None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``stp sim``; returns the exit code."""
+    if args.zone is not None and args.scenario != "attack":
+        return _usage("--zone only applies to --scenario attack")
+    zone = 1 if args.zone is None else args.zone
     if args.scenario == "file" and args.setup is None:
         return _usage("--scenario file needs --setup FILE")
     if args.setup is not None and args.scenario != "file":
@@ -159,7 +162,7 @@ def run(args: argparse.Namespace) -> int:
         from stp.sim.scenarios import make_scenario
 
         try:
-            scenario = make_scenario(args.scenario, zone=args.zone, setup=args.setup)
+            scenario = make_scenario(args.scenario, zone=zone, setup=args.setup)
         except ImportError as exc:  # a part of the simulator missing from this install
             print(f"{_PROG}: error: scenario {args.scenario!r} is not available: {exc}",
                   file=sys.stderr)
@@ -213,7 +216,7 @@ def _summary(args: argparse.Namespace, result: object, written: list[str]) -> No
     from stp.sim.runner import RunResult
 
     assert isinstance(result, RunResult)
-    name = args.scenario + (f" zone {args.zone}" if args.scenario == "attack" else "")
+    name = args.scenario + (f" zone {args.zone or 1}" if args.scenario == "attack" else "")
     outcome = result.outcome or "none"
     if result.outcome_time_s is not None:
         outcome += f" at t = {result.outcome_time_s:.2f} s"

@@ -90,6 +90,7 @@ def test_html_and_png_time_from_sim(in_tmp: Path, capsys: pytest.CaptureFixture[
     "argv",
     [
         ["sim", "--zone", "3"],
+        ["sim", "--scenario", "5v5", "--zone", "2"],
         ["sim", "--duration", "-1"],
         ["sim", "--duration", "soon"],
         ["sim", "--seed", "x"],
