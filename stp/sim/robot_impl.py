@@ -74,12 +74,36 @@ def _coerce(what: str, pname: str, kind: str, v: object) -> Value:
     return ok
 
 
+_MISSING = object()
+
+
+def _fast_ok(kind: str, v: object) -> bool:
+    t = type(v)
+    if kind == "point":
+        return (t is tuple and len(v) == 2  # type: ignore[arg-type]
+                and type(v[0]) is float and type(v[1]) is float)  # type: ignore[index]
+    if kind == "zone":
+        return t is Polygon or t is Disc
+    return kind == "role" and t is int
+
+
 def check_args(what: str, params: tuple[tuple[str, str], ...],
                args: Mapping[str, object]) -> dict[str, Value]:
     """Validate ``args`` against ``params`` (names and kinds) and return them
     normalised (points as float tuples, reals as floats). Raises
     :class:`RobotInterfaceError` naming the skill, the parameter, what was expected
     and what was given."""
+    if len(args) == len(params):
+        # Fast path (every control tick): names match and values already normalised.
+        out: dict[str, Value] = {}
+        for p, k in params:
+            v = args.get(p, _MISSING)
+            if _fast_ok(k, v):
+                out[p] = v  # type: ignore[assignment]
+            else:
+                break
+        else:
+            return out
     names = [p for p, _ in params]
     extra = [k for k in args if k not in names]
     missing = [p for p in names if p not in args]

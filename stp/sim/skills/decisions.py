@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from stp.geometry import Disc, Polygon, Zone
 from stp.sim.skills._common import SkillConfig, dist_point_segment
 from stp.world import RobotState, Vec, WorldState
@@ -64,9 +66,21 @@ def choose_pass_receiver(world: WorldState, me_id: int, cfg: SkillConfig) -> int
     return best_id
 
 
+_POINTS_CACHE: dict[tuple[Zone, int], tuple[list[Vec], np.ndarray]] = {}
+
+
 def open_points(zone: Zone, n: int) -> list[Vec]:
-    """Candidate points of ``zone``: an ``n`` x ``n`` grid over its bounding box, kept if
-    inside, plus its centroid."""
+    """Candidate points of ``zone``: the centres of an ``n`` x ``n`` grid of cells over
+    its bounding box (so they keep off the edges), kept if inside, after its
+    centroid."""
+    return _candidates(zone, n)[0]
+
+
+def _candidates(zone: Zone, n: int) -> tuple[list[Vec], np.ndarray]:
+    key = (zone, n)
+    hit = _POINTS_CACHE.get(key)
+    if hit is not None:
+        return hit
     if isinstance(zone, Disc):
         cx, cy = zone.center
         x0, x1, y0, y1 = cx - zone.radius, cx + zone.radius, cy - zone.radius, cy + zone.radius
@@ -79,11 +93,26 @@ def open_points(zone: Zone, n: int) -> list[Vec]:
     if n >= 2:
         for i in range(n):
             for j in range(n):
-                # Inset grid: cell centres, so that points keep off the zone's edges.
                 p = (x0 + (x1 - x0) * (i + 0.5) / n, y0 + (y1 - y0) * (j + 0.5) / n)
                 if zone.contains(p):
                     pts.append(p)
-    return pts
+    if len(_POINTS_CACHE) > 256:
+        _POINTS_CACHE.clear()
+    hit = (pts, np.array(pts, dtype=float))
+    _POINTS_CACHE[key] = hit
+    return hit
+
+
+def _lane_many(a: np.ndarray, b: np.ndarray, q: np.ndarray, cap: float) -> np.ndarray:
+    """For each segment ``a[k]``-``b[k]`` the distance to the nearest row of ``q``, capped."""
+    ab = b - a                                   # (K, 2)
+    aq = q[None, :, :] - a[:, None, :]           # (K, M, 2)
+    n = np.einsum("ij,ij->i", ab, ab)
+    n[n == 0.0] = 1.0
+    t = np.einsum("kmj,kj->km", aq, ab) / n[:, None]
+    np.clip(t, 0.0, 1.0, out=t)
+    d = aq - t[:, :, None] * ab[:, None, :]
+    return np.minimum(np.sqrt(np.einsum("kmj,kmj->km", d, d).min(axis=1)), cap)
 
 
 def find_optimal_position(world: WorldState, me_id: int, zone: Zone, cfg: SkillConfig,
@@ -91,20 +120,39 @@ def find_optimal_position(world: WorldState, me_id: int, zone: Zone, cfg: SkillC
     """An open point of ``zone``: far from opponents, with an open lane from the ball
     and an open lane to the goal we attack, away from teammates, and (when
     ``target`` is given) near ``target``. Deterministic: ties go to the first
-    candidate (the centroid, then the grid in order)."""
+    candidate (the centroid, then the grid in order). Vectorised over the
+    candidates (numpy), as this is the costliest call of the catalogue."""
     pc = cfg.position
-    ball = world.ball.pos
-    goal = cfg.pitch.their_goal
-    opps = world.opponents
-    best, best_score = zone.centroid(), -math.inf
-    for p in open_points(zone, pc.grid_n):
-        free = _nearest(p, opps, pc.opponent_cap_m)
-        mates = _nearest(p, world.own, pc.opponent_cap_m, skip_id=me_id)
-        lane_ball = lane_clearance(ball, p, opps, pc.lane_cap_m)
-        lane_goal = lane_clearance(p, goal, opps, pc.lane_cap_m)
-        score = free + 0.5 * mates + 2.0 * lane_ball + lane_goal + pc.goal_weight * p[1]
-        if target is not None:
-            score -= pc.target_weight * math.hypot(p[0] - target[0], p[1] - target[1])
-        if score > best_score:
-            best, best_score = p, score
-    return best
+    pts, cand = _candidates(zone, pc.grid_n)
+    k = len(pts)
+    opp_list = [o.pos for o in world.opponents if o.active]
+    mate_list = [r.pos for r in world.own if r.active and r.id != me_id]
+    score = pc.goal_weight * cand[:, 1]
+    if target is not None:
+        score = score - pc.target_weight * np.hypot(cand[:, 0] - target[0], cand[:, 1] - target[1])
+    if not opp_list:
+        score = score + pc.opponent_cap_m + 3.0 * pc.lane_cap_m
+    if mate_list or opp_list:
+        q = np.array(opp_list + mate_list, dtype=float)
+        diff = cand[:, None, :] - q[None, :, :]
+        dist = np.sqrt(np.einsum("kmj,kmj->km", diff, diff))
+        m = len(opp_list)
+        if m:
+            score = score + np.minimum(dist[:, :m].min(axis=1), pc.opponent_cap_m)
+        if mate_list:
+            score = score + 0.5 * np.minimum(dist[:, m:].min(axis=1), pc.opponent_cap_m)
+        else:
+            score = score + 0.5 * pc.opponent_cap_m
+        if m:
+            # Both lanes at once: ball -> candidate, then candidate -> goal.
+            a = np.empty((2 * k, 2))
+            b = np.empty((2 * k, 2))
+            a[:k] = world.ball.pos
+            b[:k] = cand
+            a[k:] = cand
+            b[k:] = cfg.pitch.their_goal
+            lanes = _lane_many(a, b, q[:m], pc.lane_cap_m)
+            score = score + 2.0 * lanes[:k] + lanes[k:]
+    else:
+        score = score + 0.5 * pc.opponent_cap_m
+    return pts[int(np.argmax(score))]
