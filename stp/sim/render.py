@@ -8,7 +8,8 @@ The field is drawn landscape: our goal on the left, +y (towards the opponent
 goal) to the right and +x downwards: screen coordinates are ``(y, -x)``, a
 proper rotation of the MSL axes, so nothing is mirrored.
 
-matplotlib is imported lazily, with the Agg backend, only in this module.
+matplotlib is imported lazily, only in this module, and draws on an Agg canvas
+attached to each figure (no pyplot, no global backend change).
 
 Annotation keys this module reads (all optional): ``role`` (role name, e.g.
 ``AttackerMain``), ``label`` (text drawn instead of the role's abbreviation),
@@ -174,9 +175,8 @@ def render_frame_png(
     """Draw ``frame`` on the field and write a PNG of exactly ``size_px`` pixels.
     ``zones`` are shaded: zones named in a robot's ``zone`` annotation strongly, the
     others (e.g. the scenario's ball zones) lightly. Returns the output path."""
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
+    # the Agg canvas is attached to this figure only: no pyplot, no global backend switch
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     fld = dict(DEFAULT_FIELD)
@@ -186,6 +186,7 @@ def render_frame_png(
     if w < 100 or h < 100:
         raise ValueError(f"a snapshot needs at least 100 x 100 pixels, got {w} x {h}")
     fig = Figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    FigureCanvasAgg(fig)
     ax = fig.add_axes((0.0, 0.0, 1.0, 0.94 if title else 1.0))
     ax.set_aspect("equal")
     ax.axis("off")
