@@ -158,3 +158,19 @@ def test_replay_png_and_info(in_tmp: Path, capsys: pytest.CaptureFixture[str]) -
     assert code == 0, err
     assert "scenario attack-zone1" in out and "wrote r.png (t = 1.50 s)" in out
     assert (in_tmp / "r.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_good_setup_file_runs(in_tmp: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("stp.sim.setup_file", reason="set-up files (stp.sim.setup_file) not there yet")
+    (in_tmp / "s.json").write_text(
+        '{"name": "drill", "ball": {"pos": [1.0, -2.0]},'
+        ' "ours": [{"id": 1, "pos": [0, -10.5], "heading": 1.5708}, {"id": 5, "pos": [1, -4]}],'
+        ' "theirs": [{"id": 3, "pos": [0, 3]}]}'
+    )
+    code, out, err = _stp(capsys, "sim", "--scenario", "file", "--setup", "s.json",
+                          "--duration", "2", "--record", "s.rec")
+    assert code == 0, err
+    rec = load_recording(in_tmp / "s.rec")
+    assert rec.header.own_ids == (1, 5) and rec.header.opponent_ids == (3,)
+    assert rec.frames[0].state.ball.pos == (1.0, -2.0)
+    assert rec.frames[-1].t_s == pytest.approx(2.0)
