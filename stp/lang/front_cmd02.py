@@ -196,11 +196,12 @@ class _PlayBuilder:
                 "W030", self.span(first_line),
                 f"play `{name}` has no APPLICABLE line, so it is never selected"))
         for perm, perm_span in zip(fixed, fixed_spans, strict=True):
-            if sorted(perm) != list(range(len(perm))) and \
-                    sorted(perm) != list(range(1, len(perm) + 1)):
+            if sorted(perm) != list(range(len(perm))) or len(perm) > len(roles):
                 self.diagnostics.append(error(
                     "E032", perm_span,
-                    f"FIXEDROLES {' '.join(map(str, perm))} is not a permutation"))
+                    f"FIXEDROLES {' '.join(map(str, perm))} is not a permutation of the role "
+                    f"indices 0..{len(roles) - 1}",
+                    "help: FIXEDROLES counts roles from 0, as the release does"))
         precondition: ir.Expr
         if not applicable:
             precondition = ir.BoolLit(False)

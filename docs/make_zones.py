@@ -1,0 +1,78 @@
+"""Draw the tu vocabulary's zones on the MSL field: docs/img/zones.png.
+
+    .venv/bin/python docs/make_zones.py
+
+The numbers are those of ``stp/lang/prelude/tu.stp`` on the 22 x 14 m field of
+``msl.stp`` (MSL axes: x across, +y towards the opponent goal, drawn upwards).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Rectangle  # noqa: E402
+
+FIELD_LENGTH, FIELD_WIDTH = 22.0, 14.0
+PENALTY_AREA_WIDTH, PENALTY_AREA_DEPTH = 6.5, 2.25
+GOAL_AREA_WIDTH, GOAL_AREA_DEPTH = 3.5, 0.75
+CIRCLERADIUS = 2.0
+HL, HW = FIELD_LENGTH / 2, FIELD_WIDTH / 2
+
+ZONES = {  # name: (x1, y1, x2, y2, colour)
+    "ballZone1": (-7, -8, 7, -3, "tab:orange"),
+    "ballZone2": (-7, -2, 7, 4, "tab:purple"),
+    "ZONE_A": (-HW + 0.5, 4.5, -2, HL - 1.5, "tab:blue"),
+    "ZONE_B": (2, 4.5, HW - 0.5, HL - 1.5, "tab:cyan"),
+}
+TARGETS = {  # Table 2's role targets
+    "GOAL (keeper)": (0, -HL),
+    "PENALTYAREA_CORNER_LEFT": (-PENALTY_AREA_WIDTH / 2, HL - PENALTY_AREA_DEPTH),
+    "PENALTYAREA_CORNER_RIGHT": (PENALTY_AREA_WIDTH / 2, HL - PENALTY_AREA_DEPTH),
+    "{0, -CIRCLERADIUS}": (0, -CIRCLERADIUS),
+}
+
+
+def draw(out: Path) -> None:
+    """Write the picture to ``out``."""
+    fig, ax = plt.subplots(figsize=(6.2, 8.6))
+    ax.add_patch(Rectangle((-HW, -HL), FIELD_WIDTH, FIELD_LENGTH, color="#3a7d3a"))
+    line = {"fill": False, "edgecolor": "white", "linewidth": 1.5}
+    ax.add_patch(Rectangle((-HW, -HL), FIELD_WIDTH, FIELD_LENGTH, **line))
+    ax.plot([-HW, HW], [0, 0], color="white", linewidth=1.5)
+    ax.add_patch(Circle((0, 0), CIRCLERADIUS, **line))
+    for sign in (1, -1):
+        y0 = sign * HL
+        ax.add_patch(Rectangle((-PENALTY_AREA_WIDTH / 2, min(y0, y0 - sign * PENALTY_AREA_DEPTH)),
+                               PENALTY_AREA_WIDTH, PENALTY_AREA_DEPTH, **line))
+        ax.add_patch(Rectangle((-GOAL_AREA_WIDTH / 2, min(y0, y0 - sign * GOAL_AREA_DEPTH)),
+                               GOAL_AREA_WIDTH, GOAL_AREA_DEPTH, **line))
+    for name, (x1, y1, x2, y2, colour) in ZONES.items():
+        ax.add_patch(Rectangle((x1, y1), x2 - x1, y2 - y1, facecolor=colour, alpha=0.45,
+                               edgecolor=colour, linewidth=2))
+        ax.text((x1 + x2) / 2, (y1 + y2) / 2, f"{name}\n[{x1:g}, {x2:g}] x [{y1:g}, {y2:g}]",
+                ha="center", va="center", fontsize=8, color="white", weight="bold")
+    for name, (x, y) in TARGETS.items():
+        ax.plot([x], [y], marker="x", markersize=10, mew=2.5, color="red")
+        right = x > 0
+        ax.annotate(name, (x, y), xytext=(-4 if right else 4, 6), textcoords="offset points",
+                    fontsize=7, color="white", ha="right" if right else "left")
+    ax.annotate("opponent goal (+y)", (0, HL), xytext=(0, 8), textcoords="offset points",
+                ha="center", fontsize=8)
+    ax.set_xlim(-HW - 1, HW + 1)
+    ax.set_ylim(-HL - 1, HL + 1.2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m), across; left of an attacker is -x")
+    ax.set_ylabel("y (m), towards the opponent goal")
+    ax.set_title("tu vocabulary: ball zones, AttackerAssist zones, Table 2 targets", fontsize=9)
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    draw(Path(__file__).resolve().parent / "img" / "zones.png")
