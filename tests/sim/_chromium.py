@@ -21,6 +21,7 @@ CHROMIUM_FLAGS = (
     "--disable-quic",
     "--disable-extensions",
     "--disable-default-apps",
+    "--disable-dev-shm-usage",  # containers often have a tiny /dev/shm
 )
 
 
