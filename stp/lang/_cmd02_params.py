@@ -93,6 +93,9 @@ TACTICS: dict[str, tuple[ParamSpec, ...]] = {
     "dribble_to_region": (_p("region", "region"),),
     "position_for_rebound": (_p("region", "region"),),
     "position_for_deflection": (_p("region", "region"),),
+    "position": (_p("position", "coord"), _p("facing", "dir", True)),
+    "dribble_to_position": (_p("position", "coord"), _p("facing", "dir", True)),
+    "velocity": (_p("vx", "length"), _p("vy", "length"), _p("va", "number")),
     "success": (),
     "complete": (),
 }

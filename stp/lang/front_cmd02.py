@@ -237,6 +237,8 @@ class _PlayBuilder:
     # -- conditions
     def conjunction(self, terms: Iterable[Tree | Token], line: Tree) -> ir.Expr:
         exprs = [self.term(t) for t in terms if isinstance(t, Tree)]
+        if not exprs:  # an empty conjunction holds, as the release evaluates it
+            return ir.BoolLit(True, span=self.span(line))
         if len(exprs) == 1:
             return exprs[0]
         return ir.BoolOp(ir.BoolOperator.AND, tuple(exprs), span=self.span(line))
