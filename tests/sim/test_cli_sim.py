@@ -128,19 +128,34 @@ def test_playbook_with_errors_exits_1(in_tmp: Path, capsys: pytest.CaptureFixtur
     assert not (in_tmp / "x.rec").exists()
 
 
+_MINIMAL_PLAYBOOK = """\
+state ourBall: bool
+tactic Wait {
+  state waiting { after 1 -> done }
+  success state done
+}
+play JustWait {
+  pre ourBall
+  role 0 main { tactics Wait; target {0, 0} }
+}
+"""
+
+
 def test_valid_playbook_is_validated_then_scripted_run(in_tmp: Path,
                                                        capsys: pytest.CaptureFixture[str]) -> None:
     from stp.lang.loader import compile_file
 
+    (in_tmp / "mini.stp").write_text(_MINIMAL_PLAYBOOK)
     root = Path(__file__).resolve().parents[2] / "playbooks"
-    good = [p for p in sorted(root.rglob("*")) if p.is_file() and compile_file(p).ok]
-    if not good:
-        pytest.skip("no shipped playbook compiles yet (the language is in progress)")
-    code, out, err = _stp(capsys, "sim", str(good[0]), "--duration", "1", "--record", "x.rec")
+    candidates = [in_tmp / "mini.stp", *sorted(p for p in root.rglob("*") if p.is_file())]
+    good = next((p for p in candidates if compile_file(p).ok), None)
+    if good is None:
+        pytest.skip("no playbook compiles (the language is in progress)")
+    code, out, err = _stp(capsys, "sim", str(good), "--duration", "1", "--record", "x.rec")
     assert code == 0, err
-    assert "compiled" in err and "needs the STP runtime" in err
+    assert "compiled: " in err and "needs the STP runtime" in err
     meta = load_recording(in_tmp / "x.rec").header.meta
-    assert meta["playbook_ran"] is False and meta["playbook"] == str(good[0])
+    assert meta["playbook_ran"] is False and meta["playbook"] == str(good)
 
 
 def test_replay_of_a_foreign_file_exits_1(in_tmp: Path, capsys: pytest.CaptureFixture[str]) -> None:
