@@ -166,7 +166,8 @@ class ScriptedTeam:
         dx, dy = 0.0 - me.pos[0], gy - me.pos[1]
         n = math.hypot(dx, dy) or 1.0
         step = min(self.cfg.dribble_step_m, n)
-        target = (me.pos[0] + dx / n * step, me.pos[1] + dy / n * step)
+        lim_x = pitch.half_width_m - 0.6
+        target = (max(-lim_x, min(lim_x, me.pos[0] + dx / n * step)), me.pos[1] + dy / n * step)
         status = robot.run_skill("dribble_to", {"target": target})
         if status is SkillStatus.FAILED and rid != me.id:
             # Carrying limit reached: release the ball to the best teammate anyway.

@@ -99,7 +99,7 @@ class MotionConfig:
     max_speed_mps: float = 2.0
     max_accel_mps2: float = 3.0
     max_omega_radps: float = 6.0
-    heading_gain_per_s: float = 6.0
+    heading_gain_per_s: float = 10.0
     """Proportional gain of the heading controller (rad/s per rad of error)."""
     arrive_tolerance_m: float = 0.1
     """go_to_target succeeds within this distance (the catalogue's 0.1 m)."""
@@ -143,6 +143,10 @@ class KickConfig:
     shoot_aim_tolerance_rad: float = 0.04
     lead_iterations: int = 3
     """Fixed-point iterations when leading a moving receiver."""
+    max_lead_m: float = 1.5
+    """The aim is never further than this ahead of the receiver: receivers slow down
+    and stop (and receive_pass steps onto the ball's line), so extrapolating their
+    velocity over the whole flight overshoots."""
     regain_radius_m: float = 1.0
     """A kicking skill without the ball collects it when it is this close, and fails
     otherwise."""

@@ -50,7 +50,8 @@ def lead_point(me: RobotState, receiver: RobotState, cfg: SkillConfig) -> tuple[
     receiver will be when the ball gets there, by fixed-point iteration on the
     ball's travel time. Only the receiver's motion across the pass line and away
     from the passer is led: a receiver running towards the passer meets the ball
-    anyway, and leading that motion would aim at the passer's own feet."""
+    anyway, and leading that motion would aim at the passer's own feet. The lead
+    is capped at ``kick.max_lead_m``."""
     rx, ry = receiver.pos
     dx, dy = rx - me.pos[0], ry - me.pos[1]
     d0 = math.hypot(dx, dy)
@@ -67,7 +68,11 @@ def lead_point(me: RobotState, receiver: RobotState, cfg: SkillConfig) -> tuple[
         d = math.hypot(aim[0] - me.pos[0], aim[1] - me.pos[1])
         speed = pass_speed(d, cfg)
         t = _travel_time(d, speed, cfg.ball.rolling_decel_mps2)
-        aim = (rx + vx * t, ry + vy * t)
+        lx, ly = vx * t, vy * t
+        n = math.hypot(lx, ly)
+        if n > cfg.kick.max_lead_m:
+            lx, ly = lx / n * cfg.kick.max_lead_m, ly / n * cfg.kick.max_lead_m
+        aim = (rx + lx, ry + ly)
     return aim, speed
 
 
