@@ -189,3 +189,13 @@ def test_good_setup_file_runs(in_tmp: Path, capsys: pytest.CaptureFixture[str]) 
     assert rec.header.own_ids == (1, 5) and rec.header.opponent_ids == (3,)
     assert rec.frames[0].state.ball.pos == (1.0, -2.0)
     assert rec.frames[-1].t_s == pytest.approx(2.0)
+
+
+def test_replay_truncated_recording(in_tmp: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert _stp(capsys, "sim", "--duration", "2", "--record", "r.rec")[0] == 0
+    lines = gzip.decompress((in_tmp / "r.rec").read_bytes()).splitlines(keepends=True)
+    (in_tmp / "cut.rec").write_bytes(gzip.compress(b"".join(lines[: len(lines) // 2])))
+    code, _, err = _stp(capsys, "replay", "cut.rec", "--html", "c.html")
+    assert code == 1 and "truncated" in err and "cut.rec" in err
+    code, out, err = _stp(capsys, "replay", "cut.rec", "--html", "c.html", "--allow-truncated")
+    assert code == 0 and "incomplete" in err and (in_tmp / "c.html").exists()
