@@ -52,8 +52,8 @@ _ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "\\": "\\", "'": "'", '"': '"'}
 
 
 def unescape(quoted: str) -> str:
-    """The text of a quoted string or symbol literal (``\\n``, ``\\t``, ``\\\\``,
-    quote escapes; ``\\uXXXX``)."""
+    """The text of a quoted string or symbol literal (``\\n``, ``\\t``, ``\\r``,
+    ``\\\\``, quote escapes, ``\\uXXXX``, ``\\UXXXXXXXX``)."""
     body = quoted[1:-1]
     if "\\" not in body:
         return body
@@ -63,9 +63,12 @@ def unescape(quoted: str) -> str:
         c = body[i]
         if c == "\\" and i + 1 < len(body):
             nxt = body[i + 1]
-            if nxt == "u" and re.fullmatch(r"[0-9a-fA-F]{4}", body[i + 2:i + 6]):
-                out.append(chr(int(body[i + 2:i + 6], 16)))
-                i += 6
+            width = 4 if nxt == "u" else 8 if nxt == "U" else 0
+            digits = body[i + 2:i + 2 + width]
+            if width and re.fullmatch(r"[0-9a-fA-F]+", digits) and len(digits) == width \
+                    and int(digits, 16) <= 0x10FFFF:
+                out.append(chr(int(digits, 16)))
+                i += 2 + width
                 continue
             out.append(_ESCAPES.get(nxt, nxt))
             i += 2
@@ -438,7 +441,13 @@ class _Builder:
                        tuple(oroles), tuple(fixed), span=self.span(t))
 
     def role(self, t: Tree) -> ir.Role:
-        index = self.integer(t.children[0], "a role index")
+        toks = self.tokens(t)
+        value = parse_number(str(self.tokens(t, "NUMBER")[0]))
+        if toks[0].type == "MINUS":
+            value = -value
+        if value.denominator != 1:
+            raise self.problem(f"a role index must be a whole number, found `{value}`", t)
+        index = int(value)
         name_tokens = self.tokens(t, "NAME")
         name = str(name_tokens[0])
         role_type = str(name_tokens[1]) if len(name_tokens) > 1 else None

@@ -67,9 +67,7 @@ def quote(text: str, q: str = '"') -> str:
         elif c == "\r":
             out.append("\\r")
         elif not c.isprintable():
-            if ord(c) > 0xFFFF:
-                raise PrintError(f"cannot quote character U+{ord(c):X}")
-            out.append(f"\\u{ord(c):04x}")
+            out.append(f"\\u{ord(c):04x}" if ord(c) <= 0xFFFF else f"\\U{ord(c):08x}")
         else:
             out.append(c)
     out.append(q)

@@ -1,0 +1,25 @@
+"""Test helpers shipped for users: Hypothesis strategies over the IR.
+
+>>> from stp.testing import modules
+>>> m = modules().example()  # doctest: +SKIP
+"""
+
+from stp.testing.ir_strategies import (
+    comments,
+    exprs,
+    items,
+    modules,
+    names,
+    numbers,
+    params,
+    playbooks,
+    plays,
+    shapes,
+    tactics,
+    types,
+)
+
+__all__ = [
+    "names", "numbers", "exprs", "types", "shapes", "params", "items", "tactics", "plays",
+    "playbooks", "modules", "comments",
+]
