@@ -111,3 +111,10 @@ def test_looks_like() -> None:
     assert front_cmd.looks_like((PAPER / "table1.cmd").read_text()) > 0.9
     assert front_cmd.looks_like((PAPER / "table2.tu").read_text()) < 0.3
     assert front_cmd.looks_like("PLAY x\nAPPLICABLE offense\nROLE 1\n\tstop\n\tnone\n") < 0.3
+
+
+def test_windows_line_endings_and_no_final_newline() -> None:
+    text = (PAPER / "table1.cmd").read_text(encoding="utf-8")
+    plain = only_play(text)
+    assert only_play(text.replace("\n", "\r\n")) == plain
+    assert only_play(text.rstrip()) == plain

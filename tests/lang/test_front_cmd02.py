@@ -317,3 +317,19 @@ def test_looks_like() -> None:
     assert front_cmd02.looks_like((ROOT / "playbooks" / "paper" / "table1.cmd").read_text()) < 0.3
     assert front_cmd02.looks_like_playbook((SHIPPED / "main.plb").read_text()) > 0.8
     assert front_cmd02.looks_like_playbook(text) < 0.3
+
+
+def test_windows_line_endings_and_no_final_newline() -> None:
+    text = (SHIPPED / "two_attackers_corner_pass.ply").read_text(encoding="utf-8")
+    plain = play_of(text)
+    assert play_of(text.replace("\n", "\r\n")) == plain
+    assert play_of(text.rstrip()) == plain
+
+
+def test_empty_term_lists_hold_and_release_tactics() -> None:
+    play = play_of("PLAY P\nAPPLICABLE\nDONE completed\nROLE 1\n\tposition {B 100 0} 1\n"
+                   "\tdribble_to_position 0 0\n\tvelocity 100 0 1.5\n\tnone\n")
+    assert play.precondition == ir.BoolLit(True)
+    assert play.done == (ir.DoneCond(ir.Outcome.COMPLETED, ir.BoolLit(True)),)
+    assert [t.tactic for t in play.roles[0].tactics] == ["position", "dribble_to_position",
+                                                          "velocity"]

@@ -141,3 +141,10 @@ def test_looks_like() -> None:
     assert front_tu.looks_like((PAPER / "table2.tu").read_text()) > 0.9
     assert front_tu.looks_like((PAPER / "table1.cmd").read_text()) == 0.0
     assert front_tu.looks_like("play P { }") == 0.0
+
+
+def test_windows_line_endings_and_no_final_newline() -> None:
+    text = (PAPER / "table2.tu").read_text(encoding="utf-8")
+    plain = parse_ok(text)
+    assert parse_ok(text.replace("\n", "\r\n")) == plain
+    assert parse_ok(text.rstrip()) == plain
