@@ -178,8 +178,23 @@
       (e.robots.length ? " robots " + e.robots.join(", ") : "");
   }
 
+  // positions between two recorded frames, so that sparse recordings play smoothly
+  function interpolated(i, t) {
+    var a = frames[i], b = frames[i + 1];
+    if (!b || t <= a[0] || b[0] - a[0] > 0.25) return a;
+    var u = Math.min(1, (t - a[0]) / (b[0] - a[0])), out = a.slice();
+    out[0] = t; out[1] = a[1] + (b[1] - a[1]) * u; out[2] = a[2] + (b[2] - a[2]) * u;
+    for (var off = BASE; off < a.length; off += STRIDE) {
+      out[off] = a[off] + (b[off] - a[off]) * u;
+      out[off + 1] = a[off + 1] + (b[off + 1] - a[off + 1]) * u;
+      var dh = Math.atan2(Math.sin(b[off + 2] - a[off + 2]), Math.cos(b[off + 2] - a[off + 2]));
+      out[off + 2] = a[off + 2] + dh * u;
+    }
+    return out;
+  }
+
   function draw() {
-    var fr = frames[cur], rs = robots(fr), anns = {}, bound = {};
+    var fr = playing ? interpolated(cur, simT) : frames[cur], rs = robots(fr), anns = {}, bound = {};
     rs.forEach(function (r) {
       var a = annotation(r.key, cur); anns[r.key] = a;
       if (a && typeof a.zone === "string" && r.team === "o") bound[a.zone] = true;
@@ -316,7 +331,8 @@
       if (loop) { simT = frames[0][0]; } else { simT = end; cur = N - 1; markEvents(end); draw(); setPlaying(false); return; }
     }
     var nf = frameAt(simT);
-    if (nf !== cur || draws === 0) { cur = nf; markEvents(frames[cur][0]); draw(); }
+    if (nf !== cur) { cur = nf; markEvents(frames[cur][0]); }
+    draw();
     schedule();
   }
 
