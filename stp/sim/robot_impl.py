@@ -16,6 +16,7 @@ Typical loop (what :mod:`stp.sim.scripted` and the runtime do)::
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable, Mapping
 from dataclasses import replace
 from typing import Any
@@ -48,11 +49,14 @@ def catalogue() -> dict[str, tuple[str, tuple[tuple[str, str], ...]]]:
     return out
 
 
+def _real(c: object) -> bool:
+    return isinstance(c, numbers.Real) and not isinstance(c, bool)
+
+
 def _coerce(what: str, pname: str, kind: str, v: object) -> Value:
     ok: Value | None = None
     if kind == "point":
-        if (isinstance(v, (tuple, list)) and len(v) == 2
-                and all(isinstance(c, (int, float)) and not isinstance(c, bool) for c in v)):
+        if isinstance(v, (tuple, list)) and len(v) == 2 and _real(v[0]) and _real(v[1]):
             p = (float(v[0]), float(v[1]))
             if math.isfinite(p[0]) and math.isfinite(p[1]):
                 ok = p
@@ -60,11 +64,11 @@ def _coerce(what: str, pname: str, kind: str, v: object) -> Value:
         if isinstance(v, (Polygon, Disc)):
             ok = v
     elif kind == "role":
-        if isinstance(v, int) and not isinstance(v, bool):
-            ok = v
+        if not isinstance(v, bool) and isinstance(v, numbers.Integral):
+            ok = int(v)
     elif kind == "real":
-        if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v):
-            ok = float(v)
+        if _real(v) and math.isfinite(float(v)):  # type: ignore[arg-type]
+            ok = float(v)  # type: ignore[arg-type]
     elif kind == "symbol" and isinstance(v, str):
         ok = v
     if ok is None:
@@ -81,7 +85,8 @@ def _fast_ok(kind: str, v: object) -> bool:
     t = type(v)
     if kind == "point":
         return (t is tuple and len(v) == 2  # type: ignore[arg-type]
-                and type(v[0]) is float and type(v[1]) is float)  # type: ignore[index]
+                and type(v[0]) is float and type(v[1]) is float  # type: ignore[index]
+                and math.isfinite(v[0]) and math.isfinite(v[1]))  # type: ignore[index]
     if kind == "zone":
         return t is Polygon or t is Disc
     return kind == "role" and t is int

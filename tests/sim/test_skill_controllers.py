@@ -274,3 +274,16 @@ def test_opponents_clear_a_won_ball() -> None:
     view = world(defenders, [robot(0, 0.0, -3.0)], ball=(0.0, -5.63))
     cmds = ScriptedOpponents([0]).commands(view)
     assert cmds[0].kick_speed_mps > 0
+
+
+def test_sim_robot_accepts_exact_numbers_from_the_runtime() -> None:
+    from fractions import Fraction
+
+    r = SimRobot(0)
+    r.observe(world([robot(0, 0, 0), robot(1, 0, 5)], [robot(0, 3, 3)]))
+    assert r.run_skill("go_to_target", {"target": (Fraction(1, 2), 3)}) is SkillStatus.RUNNING
+    assert r.run_skill("mark", {"opponent": Fraction(0)}) is SkillStatus.RUNNING
+    with pytest.raises(RobotInterfaceError, match="expects a number"):
+        r.run_skill("mark", {"opponent": True})
+    with pytest.raises(RobotInterfaceError, match="expects a point"):
+        r.run_skill("go_to_target", {"target": (math.inf, 0.0)})
