@@ -118,6 +118,11 @@ class SimEnv:
         self._step = 0
         self._outcome: str | None = None
         self._terminated = False
+        r = self.config.physics.ball.radius_m
+        self._ball_box = (self.field.half_width_m + r, self.field.half_length_m + r)
+        """Beyond these |x|, |y| the ball is wholly over a line (the referee's check)."""
+        limit = self.scenario.time_limit_s
+        self._limit_steps = (int(round(limit / self.dt_s)) if limit is not None else 1 << 62)
 
     # ------------------------------------------------------------------ lifecycle
 
@@ -201,17 +206,21 @@ class SimEnv:
         if ph.events:
             self._drain(t)
         x, y = ph.ball_xy()
-        self.referee.check_ball(t, x, y)
-        events = _NO_EVENTS
-        if len(log) != n_log:
+        bx, by = self._ball_box
+        if not (-bx <= x <= bx and -by <= y <= by and self.referee.ball_in_play):
+            self.referee.check_ball(t, x, y)
+        if len(log) == n_log:
+            if not with_state and not observe:
+                return StepResult(t, n, _NO_EVENTS, self._terminated, n >= self._limit_steps,
+                                  self._outcome)
+            events = _NO_EVENTS
+        else:
             events = tuple(log[n_log:])
             if self._outcome is None:
                 self._outcome = self.scenario.outcome(log)
                 if self._outcome is not None:
                     self._terminated = True
-        limit = self.scenario.time_limit_s
-        truncated = limit is not None and t >= limit - 1e-9
-        return StepResult(t, n, events, self._terminated, truncated, self._outcome,
+        return StepResult(t, n, events, self._terminated, n >= self._limit_steps, self._outcome,
                           self.true_state() if with_state else None,
                           self.observations() if observe else None)
 
@@ -237,8 +246,9 @@ class SimEnv:
         ph.control_tick()
         if ph.events:
             self._drain(t)
-        vx, vy = ph.ball.velocity
-        self.referee.on_tick(t, math.hypot(vx, vy))
+        if self.referee.possession.in_flight:
+            vx, vy = ph.ball.velocity
+            self.referee.on_tick(t, math.hypot(vx, vy))
         sensing.tick(n)
         for team, pol in self._policies.items():
             for rid, c in pol.act(self, team).items():

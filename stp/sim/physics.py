@@ -428,7 +428,11 @@ class Physics:
         self._update_substeps()
 
     def _update_substeps(self) -> None:
-        vx, vy = self.ball.velocity
+        if _cp is not None:
+            v = _cp.cpBodyGetVelocity(self._ball_ptr)
+            vx, vy = v.x, v.y
+        else:  # pragma: no cover
+            vx, vy = self.ball.velocity
         rel = math.hypot(vx, vy) + 2.5
         n = max(1, math.ceil(rel * self.config.dt_s / self.config.max_ball_travel_m - 1e-9))
         self.substeps = n

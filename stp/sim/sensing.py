@@ -3,9 +3,10 @@ seeded noise and latency.
 
 - **Latency** is a delay line: a robot's world model at time ``t`` is built from
   the true state at ``t - latency`` (rounded to whole physics steps).
-- **Noise** is Gaussian, drawn at every control tick from that robot's own
-  random stream (so two robots see slightly different worlds, and a robot's noise
-  does not depend on whether others were observed). Every observed robot's pose
+- **Noise** is Gaussian, one vector per robot and control tick from that robot's
+  own random stream (drawn in blocks of ticks for speed), so two robots see
+  slightly different worlds and a robot's noise does not depend on whether it or
+  others were observed. Every observed robot's pose
   and velocity, and the ball's position and velocity, get independent noise.
 - **Frames**: a world model is in its team's frame. Ours are in the field frame;
   the opponents' are mirrored (``x, y -> -x, -y``, heading ``+ pi``), so that in
@@ -33,6 +34,8 @@ __all__ = ["SensingConfig", "Snapshot", "Sensing", "world_from_snapshot"]
 
 _PI = math.pi
 _TWO_PI = 2 * math.pi
+_BLOCK = 64
+"""Ticks of noise drawn at once per robot (the draws are the same as one per tick)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -143,11 +146,25 @@ class Sensing:
         self._k = 5 * len(self.robots) + 4
         self._line: deque[tuple[int, Snapshot]] = deque()
         self._current: Snapshot | None = None
-        self._noise: list[list[float] | None] = [None] * len(self.robots)
-        self._views: list[WorldState | None] = [None] * len(self.robots)
+        n = len(self.robots)
+        self._views: list[WorldState | None] = [None] * n
+        self._bases: dict[Team, tuple[np.ndarray, list[float]]] = {}
+        self._ids = [rid for _, rid in self.robots]
+        self._n_ours = sum(1 for t, _ in self.robots if t is Team.OURS)
+        if self.robots[: self._n_ours] != tuple(r for r in self.robots if r[0] is Team.OURS):
+            raise ValueError("robots must list our team first")
+        sp, sh, sv, sbp, sbv = self._scales
+        scale = np.concatenate([np.tile([sp, sp, sh, sv, sv], n), [sbp, sbp, sbv, sbv]])
+        self._scale = scale
+        self._true = [True] * n
+        self._block = np.empty((n, _BLOCK, self._k))
+        self._row = _BLOCK
+        self._rows: dict[Team, list[list[float]]] = {}
+        self._has = [False] * n
 
     def reset(self, step: int, snap: Snapshot) -> None:
         """Start with ``snap`` as the only (and oldest) known state."""
+        self._row = _BLOCK
         self._line.clear()
         self._line.append((step, snap))
         self._current = snap
@@ -168,9 +185,18 @@ class Sensing:
             line.popleft()
         self._current = line[0][1]
         if self._noisy:
-            k = self._k
-            self._noise = [g.standard_normal(k).tolist() for g in self.rngs]
-        self._views = [None] * len(self.robots)
+            r = self._row
+            if r == _BLOCK:
+                for i, g in enumerate(self.rngs):
+                    g.standard_normal(out=self._block[i])
+                r = 0
+            self._row = r + 1
+        n = len(self.robots)
+        self._views = [None] * n
+        self._bases = {}
+        self._rows = {}
+        h = self._current.holder
+        self._has = [j == h for j in range(n)]
 
     def view(self, i: int) -> WorldState:
         """The world model of the robot with world index ``i`` at the last tick."""
@@ -178,7 +204,58 @@ class Sensing:
         if v is None:
             if self._current is None:
                 raise RuntimeError("sensing used before reset")
-            v = world_from_snapshot(self._current, self.robots[i][0], self.robots,
-                                    self._noise[i] if self._noisy else None, self._scales)
+            team = self.robots[i][0]
+            if self._noisy:
+                v = self._noisy_view(team, i)
+            else:
+                v = world_from_snapshot(self._current, team, self.robots)
             self._views[i] = v
         return v
+
+    def _base(self, team: Team) -> tuple[np.ndarray, list[float]]:
+        """The true state in ``team``'s frame as one flat array (x, y, heading, vx, vy
+        per robot, then the ball's x, y, vx, vy) and the turn rates."""
+        b = self._bases.get(team)
+        if b is None:
+            snap = self._current
+            assert snap is not None
+            flat = [v for r in snap.robots for v in r[:5]] + list(snap.ball)
+            arr = np.array(flat)
+            if team is Team.THEIRS:
+                arr = -arr
+                arr[2: 5 * len(self.robots): 5] = np.array(flat[2: 5 * len(self.robots): 5]) + _PI
+            b = (arr, [r[5] for r in snap.robots])
+            self._bases[team] = b
+        return b
+
+    def _team_rows(self, team: Team) -> list[list[float]]:
+        """Every world model of ``team`` at this tick as flat rows (one numpy pass)."""
+        rows = self._rows.get(team)
+        if rows is None:
+            base, _ = self._base(team)
+            k, n = self._n_ours, len(self.robots)
+            sl = slice(0, k) if team is Team.OURS else slice(k, n)
+            arr = base + self._block[sl, self._row - 1, :] * self._scale
+            n5 = 5 * n
+            arr[:, 2:n5:5] = (arr[:, 2:n5:5] + _PI) % _TWO_PI - _PI
+            rows = arr.tolist()
+            self._rows[team] = rows
+        return rows
+
+    def _noisy_view(self, team: Team, i: int) -> WorldState:
+        snap = self._current
+        assert snap is not None
+        v = self._team_rows(team)[i if team is Team.OURS else i - self._n_ours]
+        omegas = self._base(team)[1]
+        n5 = 5 * len(self.robots)
+        states = list(map(RobotState, self._ids, zip(v[0:n5:5], v[1:n5:5], strict=True),
+                          v[2:n5:5], zip(v[3:n5:5], v[4:n5:5], strict=True), omegas, self._true,
+                          self._has))
+        k = self._n_ours
+        if team is Team.OURS:
+            own, opp = states[:k], states[k:]
+        else:
+            own, opp = states[k:], states[:k]
+        pos = Possession.NONE if snap.possession is None else snap.possession.possession(team)
+        ball = BallState((v[n5], v[n5 + 1]), (v[n5 + 2], v[n5 + 3]))
+        return WorldState(snap.t_s, ball, tuple(own), tuple(opp), pos)
