@@ -23,7 +23,7 @@ def test_go_to_target_arrives_and_avoids_a_robot_in_the_way() -> None:
     assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, 10.0)
     assert math.dist(run.own(1), (0.0, 4.0)) <= 0.1
     closest = min(math.dist(s.own[0].pos, s.own[1].pos) for s in run.states)
-    assert closest > 0.6  # two 0.52 m robots never touched
+    assert closest > 0.68  # two 0.52 m robots never came close to touching
     assert math.dist(run.own(2), (0.05, 0.0)) < 0.05  # and the other was not pushed
 
 
@@ -31,7 +31,8 @@ def test_go_to_target_avoids_an_opponent_too() -> None:
     run = Run([(US, 1, (-3.0, 0.0), 0.0), (THEM, 1, (0.0, 0.0), 0.0)], (5.0, 5.0),
               {1: ("go_to_target", {"target": (3.0, 0.0)})})
     assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, 10.0)
-    assert min(math.dist(s.own[0].pos, s.opponents[0].pos) for s in run.states) > 0.6
+    assert min(math.dist(s.own[0].pos, s.opponents[0].pos) for s in run.states) > 0.68
+    assert math.dist(run.state.opponents[0].pos, (0.0, 0.0)) < 0.05  # not pushed
 
 
 def test_intercept_reaches_a_rolling_ball() -> None:
