@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from stp.geometry import Zone, rect
-from stp.robot import Command, SkillStatus
+from stp.robot import Command, SkillStatus, Value
 from stp.sim.robot_impl import SimRobot, skill_config_for
 from stp.sim.skills import SkillConfig
 from stp.sim.skills.decisions import lane_clearance
@@ -71,6 +71,8 @@ class ScriptedTeam:
         self.keeper_id = keeper_id
         self.cfg = cfg if cfg is not None else ScriptedConfig()
         self.support_zones = tuple(support_zones)
+        self._support_args: tuple[dict[str, Value], ...] = tuple(
+            {"zone": z, "target": z.centroid()} for z in self.support_zones)
         self._shot_goal: dict[int, Vec] = {}
 
     def commands(self) -> dict[int, Command]:
@@ -179,8 +181,7 @@ class ScriptedTeam:
     def _support(self, robot: SimRobot, world: WorldState, me: RobotState) -> SkillStatus:
         players = sorted(r.id for r in self._field_players(world))
         k = players.index(me.id) if me.id in players else 0
-        zone = self.support_zones[k % len(self.support_zones)]
-        return robot.run_skill("position_in_zone", {"zone": zone, "target": zone.centroid()})
+        return robot.run_skill("position_in_zone", self._support_args[k % len(self._support_args)])
 
 
 class ScriptedPolicy:

@@ -65,13 +65,14 @@ class PositionInZone(SkillController):
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
         zone = args["zone"]
         target = _point(args, "target")
-        key = (zone, target)
-        if (self._spot is None or key != self._key
+        key = self._key
+        same = key is not None and (key[0] is zone or key[0] == zone) and key[1] == target
+        if (self._spot is None or not same
                 or world.t_s - self._spot_t >= self.cfg.position.refresh_s):
             assert not isinstance(zone, (bool, int, float, str, tuple))
             z: Zone = zone
             self._spot = find_optimal_position(world, self.robot_id, z, self.cfg, target)
-            self._spot_t, self._key = world.t_s, key
+            self._spot_t, self._key = world.t_s, (zone, target)
         m = self.cfg.motion
         omega = face_omega(me, angle_to(me.pos, world.ball.pos), m)
         if math.hypot(self._spot[0] - me.pos[0], self._spot[1] - me.pos[1]) <= m.arrive_tolerance_m:
