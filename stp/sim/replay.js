@@ -193,6 +193,30 @@
     return out;
   }
 
+  // the timeline strip under the field: one tick per event, the current time as a bar
+  var tl = document.getElementById("timeline"), tctx = tl.getContext("2d");
+  var EVCOL = { goal: "#d4a000", shot: "#e41a1c", pass: "#1f5fd1", pass_completed: "#2ca02c",
+                interception: "#9467bd", out: "#555", tackle: "#8c564b" };
+  function tlx(t) {
+    var t0 = frames[0][0], t1 = frames[N - 1][0];
+    return t1 > t0 ? (t - t0) / (t1 - t0) * (tl.width - 2) + 1 : 1;
+  }
+  function drawTimeline(t) {
+    tctx.clearRect(0, 0, tl.width, tl.height);
+    D.events.forEach(function (e) {
+      var c = EVCOL[e.kind];
+      if (!c) return;  // captures, kicks and possession changes would crowd the strip
+      tctx.fillStyle = c;
+      tctx.fillRect(Math.round(tlx(e.t)) - 1, e.kind === "goal" ? 1 : 5, 3, e.kind === "goal" ? 16 : 10);
+    });
+    tctx.fillStyle = "rgba(0,0,0,0.7)";
+    tctx.fillRect(Math.round(tlx(t)), 0, 2, tl.height);
+  }
+  tl.addEventListener("click", function (ev) {
+    var b = tl.getBoundingClientRect(), u = (ev.clientX - b.left) / b.width;
+    seekTime(frames[0][0] + u * (frames[N - 1][0] - frames[0][0]));
+  });
+
   function draw() {
     var fr = playing ? interpolated(cur, simT) : frames[cur], rs = robots(fr), anns = {}, bound = {};
     rs.forEach(function (r) {
@@ -224,6 +248,7 @@
       ctx.fillStyle = "#fff"; ctx.fillText(e.kind.toUpperCase() + (e.team ? " (" + e.team + ")" : ""),
                                             canvas.width / 2, 30);
     }
+    drawTimeline(fr[0]);
     draws++;
     if (!seen[cur]) { seen[cur] = true; distinct++; }
     updatePanel(fr, rs, anns);
