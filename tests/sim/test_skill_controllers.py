@@ -21,6 +21,7 @@ from stp.sim.skills.kicking import lead_point, pass_speed
 from stp.world import BallState, Possession, RobotState, WorldState
 
 CFG = SkillConfig()
+DOWN_ = -math.pi / 2
 coord_x = st.floats(-7, 7, allow_nan=False)
 coord_y = st.floats(-10.5, 11, allow_nan=False)
 
@@ -287,3 +288,21 @@ def test_sim_robot_accepts_exact_numbers_from_the_runtime() -> None:
         r.run_skill("mark", {"opponent": True})
     with pytest.raises(RobotInterfaceError, match="expects a point"):
         r.run_skill("go_to_target", {"target": (math.inf, 0.0)})
+
+
+def test_intercept_does_not_tackle_a_teammate() -> None:
+    r = SimRobot(0)
+    r.observe(world([robot(0, 0.0, 0.0), robot(1, 0.0, 2.0, heading=DOWN_, has_ball=True)],
+                    ball=(0.0, 1.63)))
+    assert r.run_skill("intercept_ball", {}) is SkillStatus.RUNNING
+    assert r.command.vel == (0.0, 0.0)
+
+
+def test_keeper_takes_a_slow_ball_in_the_goal_area() -> None:
+    r = SimRobot(0)
+    r.observe(world([robot(0, 0.0, -10.6)], ball=(1.0, -10.5)))
+    r.run_skill("keep_goal", {})
+    assert r.command.vel[0] > 0.1  # goes for the ball
+    r.observe(world([robot(0, 0.0, -10.6)], ball=(1.0, -7.0)))
+    r.run_skill("keep_goal", {})
+    assert abs(r.command.vel[1]) < 0.2  # a ball outside the area: stays on its arc

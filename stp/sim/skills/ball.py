@@ -102,7 +102,8 @@ class InterceptBall(SkillController):
     """Get to the (moving) ball and take it. Predicts the ball's rolling path,
     drives to the first point of it reachable in time, faces the ball and closes in
     slowly. SUCCEEDED when the robot holds the ball; never fails (a ball held by an
-    opponent is approached, i.e. tackled)."""
+    opponent is approached, i.e. tackled; while a teammate holds it the robot waits,
+    facing it)."""
 
     name = "intercept_ball"
     params = ()
@@ -111,6 +112,10 @@ class InterceptBall(SkillController):
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
         if me.has_ball:
             return Command(omega=0.0), SkillStatus.SUCCEEDED
+        if any(r.has_ball and r.id != me.id for r in world.own):
+            # A teammate has it: do not tackle our own robot; wait facing the ball.
+            return Command(omega=face_omega(me, angle_to(me.pos, world.ball.pos), self.cfg.motion)), \
+                SkillStatus.RUNNING
         return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
 
 

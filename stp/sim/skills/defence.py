@@ -15,6 +15,7 @@ from stp.sim.skills._common import (
     drive_velocity,
     face_omega,
 )
+from stp.sim.skills.ball import approach_ball
 from stp.world import RobotState, Vec, WorldState
 
 __all__ = ["Block", "KeepGoal", "Mark", "block_point", "keeper_point", "mark_point"]
@@ -82,9 +83,20 @@ class Block(SkillController):
             SkillStatus.RUNNING
 
 
+def _loose_in_goal_area(world: WorldState, cfg: SkillConfig) -> bool:
+    """A slow ball nobody holds, in our goal area (grown by 0.3 m): the keeper takes it."""
+    if any(r.has_ball for r in world.own) or any(r.has_ball for r in world.opponents):
+        return False
+    (bx, by), (vx, vy) = world.ball.pos, world.ball.vel
+    p = cfg.pitch
+    return (math.hypot(vx, vy) < 1.0 and abs(bx) <= p.goal_area_half_width_m + 0.3
+            and -p.half_length_m < by <= -p.half_length_m + p.goal_area_depth_m + 0.3)
+
+
 class KeepGoal(SkillController):
     """Goalkeeper: stay between the ball and the goal centre, on the shot line when a
-    shot comes (:func:`keeper_point`), facing the ball. Always RUNNING."""
+    shot comes (:func:`keeper_point`), facing the ball; a slow loose ball in the goal
+    area is taken (as by intercept_ball). Always RUNNING."""
 
     name = "keep_goal"
     params = ()
@@ -92,6 +104,8 @@ class KeepGoal(SkillController):
     def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
         m = self.cfg.motion
+        if _loose_in_goal_area(world, self.cfg):
+            return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
         target = keeper_point(world, self.cfg)
         vel = drive_velocity(world, me, target, m, avoid=False)
         return Command(vel=vel, omega=face_omega(me, angle_to(me.pos, world.ball.pos), m)), \
