@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from stp.errors import ConfigError
-from stp.sim.field import FieldGeometry, MSL_18x12, MSL_22x14
+from stp.sim.field import CONSTANT_NAMES, FieldGeometry, MSL_18x12, MSL_22x14
 
 
 def test_msl_22x14_preset() -> None:
@@ -78,5 +78,7 @@ def test_presets_equal_the_vocabulary(prelude: str, preset: FieldGeometry) -> No
     got = FieldGeometry.from_constants(consts, base=preset)
     assert got == preset, {k: (v, preset.to_dict()[k]) for k, v in got.to_dict().items()
                            if v != preset.to_dict()[k]}
-    named = {k for k in consts if k in ("FIELD_LENGTH", "FIELD_WIDTH")}
-    assert named == {"FIELD_LENGTH", "FIELD_WIDTH"}
+    covered = {CONSTANT_NAMES[k] for k in consts if k in CONSTANT_NAMES}
+    assert covered >= {"length_m", "width_m", "penalty_area_width_m", "penalty_area_depth_m",
+                       "goal_area_width_m", "goal_area_depth_m", "goal_width_m", "goal_depth_m",
+                       "centre_circle_radius_m", "runoff_m"}, "the vocabulary states the field"
