@@ -58,12 +58,24 @@ def test_registry_matches_the_vocabulary() -> None:
         from stp.lang.native import parse
     except ImportError as e:  # pragma: no cover - depends on another helper's progress
         pytest.skip(f"native front end not importable: {e}")
-    module, diags = parse(MSL.read_text(encoding="utf-8"), str(MSL))
-    assert not diags, [d.message for d in diags]
     declared: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {}
-    for item in module.items:
-        if isinstance(item, ir.SkillDecl):
-            declared[item.name] = ("skill", tuple((p.name, _kind(p.type)) for p in item.params))
-        elif isinstance(item, ir.DecisionDecl):
-            declared[item.name] = ("decision", tuple((p.name, _kind(p.type)) for p in item.params))
+    # msl.stp and the prelude files it imports (msl_base, msl_tactics, ...).
+    todo, seen = [MSL], set()
+    while todo:
+        path = todo.pop()
+        if path in seen:
+            continue
+        seen.add(path)
+        module, diags = parse(path.read_text(encoding="utf-8"), str(path))
+        assert not diags, [d.message for d in diags]
+        for item in module.items:
+            if isinstance(item, ir.Import):
+                nxt = MSL.parent / f"{item.path}.stp"
+                if nxt.exists():
+                    todo.append(nxt)
+            elif isinstance(item, ir.SkillDecl):
+                declared[item.name] = ("skill", tuple((p.name, _kind(p.type)) for p in item.params))
+            elif isinstance(item, ir.DecisionDecl):
+                declared[item.name] = ("decision",
+                                       tuple((p.name, _kind(p.type)) for p in item.params))
     assert declared == catalogue()
