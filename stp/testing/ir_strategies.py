@@ -72,7 +72,7 @@ def _leaves() -> st.SearchStrategy[ir.Expr]:
     return st.one_of(
         numbers().map(ir.NumLit),
         st.booleans().map(ir.BoolLit),
-        st.text(st.characters(codec="utf-8", exclude_categories=("Cs",)), max_size=6).map(ir.Symbol),
+        st.text(st.characters(codec="utf-8", exclude_categories=["Cs"]), max_size=6).map(ir.Symbol),
         names().map(ir.Name),
     )
 
@@ -202,7 +202,7 @@ def playbooks() -> st.SearchStrategy[ir.Playbook]:
                      st.none() | names(), st.none() | exprs(4), comments=comments())
 
 
-_PATH_CHARS = st.characters(codec="utf-8", exclude_categories=("Cs",))
+_PATH_CHARS = st.characters(codec="utf-8", exclude_categories=["Cs"])
 
 
 def items() -> st.SearchStrategy[ir.Item]:
