@@ -22,7 +22,7 @@ from stp.lang import ir
 from stp.lang._syntax import SyntaxProblem, Token, Tree, parse_text, span_of
 
 __all__ = ["parse", "parse_expr", "WORDS", "GROUPS", "parse_number", "unescape", "SHAPES",
-           "TYPE_NAMES", "leading_comments"]
+           "TYPE_NAMES", "leading_comments", "file_comments"]
 
 WORDS = {
     "TERMINAL": "`success` or `failure`",
@@ -36,8 +36,13 @@ WORDS = {
 _EXPR_START = frozenset({"NAME", "NUMBER", "SYMBOL", "LPAR", "MINUS", "BANG", "TRUE", "FALSE",
                          "COUNT", "LBRACE"})
 _BINOP = frozenset({"CMPOP", "ADDOP", "MULOP", "IN", "DOT", "__ANON_2", "__ANON_3"})
+_ITEM_START = frozenset({"IMPORT", "CONST", "ENUM", "GAMESTATES", "STATE", "POINT", "ZONE", "PRED",
+                         "CONSTRAINT", "SKILL", "DECISION", "ROLETYPE", "SETTING", "TACTIC", "PLAY",
+                         "PLAYBOOK"})
 GROUPS = (
     ("an expression", frozenset({"NAME", "NUMBER", "LPAR"}), _EXPR_START),
+    ("a declaration (`play`, `tactic`, `pred`, `const`, `import`...)",
+     frozenset({"IMPORT", "PLAY", "TACTIC"}), _ITEM_START),
     ("an operator", frozenset({"CMPOP", "ADDOP", "MULOP"}), _BINOP),
 )
 """Groups of terminals described by one word in syntax errors."""
@@ -573,22 +578,36 @@ def _inline_comment(line: str) -> str | None:
     return text[1:] if text.startswith(" ") else text
 
 
-def leading_comments(text: str, spans: list[Span | None]) -> tuple[list[tuple[str, ...]], tuple[str, ...]]:
-    """For items at ``spans`` (in order), the comments that belong to each: the
-    comment lines since the previous item, then comments inside the item (they
-    move before it when printed). Also returns the comments after the last item."""
+def leading_comments(text: str, spans: list[Span | None]
+                     ) -> tuple[tuple[str, ...], list[tuple[str, ...]], tuple[str, ...]]:
+    """Where the comments of a file belong, for items at ``spans`` (in order):
+
+    - the file header: comment lines before the first item that a blank line
+      separates from it;
+    - for each item, the comment lines since the previous item (or the header),
+      then comments inside the item (they move before it when printed);
+    - the comments after the last item.
+
+    Returns ``(header, per_item, trailing)``. Without items every comment is trailing."""
     lines = text.split("\n")
-    result: list[tuple[str, ...]] = []
+    per_item: list[tuple[str, ...]] = []
     prev_end = 0  # last line (1-based) of the previous item
-    for sp in spans:
+    header: list[str] = []
+    for k, sp in enumerate(spans):
         if sp is None:
-            result.append(())
+            per_item.append(())
             continue
         found: list[str] = []
-        for n in range(prev_end + 1, sp.line):
-            c = _comment_text(lines[n - 1])
-            if c is not None:
-                found.append(c)
+        before = [(n, _comment_text(lines[n - 1])) for n in range(prev_end + 1, sp.line)]
+        comment_lines = [(n, c) for n, c in before if c is not None]
+        if k == 0 and comment_lines:
+            # The header ends at the last blank line between comments and the item.
+            blank_after = [n for n, c in before if c is None and not lines[n - 1].strip()
+                           and n > comment_lines[0][0]]
+            cut = max(blank_after) if blank_after else 0
+            header = [c for n, c in comment_lines if n < cut]
+            comment_lines = [(n, c) for n, c in comment_lines if n > cut]
+        found.extend(c for _, c in comment_lines)
         for n in range(max(sp.line, prev_end + 1), min(sp.end_line, len(lines)) + 1):
             line = lines[n - 1]
             if n == sp.line:
@@ -598,22 +617,27 @@ def leading_comments(text: str, spans: list[Span | None]) -> tuple[list[tuple[st
                 c = _inline_comment(line)
             if c is not None:
                 found.append(c)
-        result.append(tuple(found))
+        per_item.append(tuple(found))
         prev_end = sp.end_line
-    trailing = []
-    for n in range(prev_end + 1, len(lines) + 1):
-        c = _comment_text(lines[n - 1])
-        if c is None and n == prev_end and prev_end:  # pragma: no cover
-            continue
-        if c is not None:
-            trailing.append(c)
-    return result, tuple(trailing)
+    trailing = [c for n in range(prev_end + 1, len(lines) + 1)
+                if (c := _comment_text(lines[n - 1])) is not None]
+    return tuple(header), per_item, tuple(trailing)
+
+
+def file_comments(text: str, module: ir.Module) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The header and trailing comments of ``text``, parsed as ``module``: what
+    ``stp fmt`` keeps around the items. (:func:`parse` puts the header at the
+    front of the first item's comments.)"""
+    header, _, trailing = leading_comments(text, [i.span for i in module.items])
+    return header, trailing
 
 
 def _build(text: str, file: str) -> Callable[[Tree], tuple[ir.Item, ...]]:
     def build(tree: Tree) -> tuple[ir.Item, ...]:
         items = _Builder(file).module(tree)
-        comments, _ = leading_comments(text, [i.span for i in items])
+        header, comments, _ = leading_comments(text, [i.span for i in items])
+        if comments:
+            comments[0] = header + comments[0]
         return tuple(_with_comments(i, c) for i, c in zip(items, comments, strict=True))
     return build
 

@@ -283,7 +283,7 @@ def _state(s: ir.TacticState) -> list[str]:
         clauses.append(f"{_trigger(tr.trigger)} -> {_ident(tr.target, 'state')}")
     if not clauses:
         return ["  " + head]
-    return _block(head, clauses, "  ", one_line_max=2)
+    return _block(head, clauses, "  ", one_line_max=1)
 
 
 def _tactic(t: ir.Tactic) -> list[str]:
@@ -403,11 +403,15 @@ def print_item(item: ir.Item) -> str:
     return "\n".join(_comment_lines(item.comments) + _item_lines(item))
 
 
-def print_module(m: ir.Module, trailing_comments: Sequence[str] = ()) -> str:
+def print_module(m: ir.Module, trailing_comments: Sequence[str] = (),
+                 header_comments: Sequence[str] = ()) -> str:
     """The canonical native text of a module. Items keep their order and their
     leading comments; single-line items of one kind are grouped, blocks are set
-    apart by blank lines. ``trailing_comments`` go after the last item."""
+    apart by blank lines. ``header_comments`` open the file (followed by a blank
+    line), ``trailing_comments`` go after the last item."""
     out: list[str] = []
+    if header_comments:
+        out.extend(_comment_lines(header_comments))
     prev_kind: type | None = None
     prev_multi = False
     for item in m.items:

@@ -1,0 +1,106 @@
+"""``stp fmt FILE... [--check]``: rewrite native ``stp`` files in the canonical layout.
+
+The layout is the printer's (:mod:`stp.lang.printer`). Comments are kept: the
+file's header comment, comments before and inside each item (printed before the
+item) and comments at the end. A file is only rewritten if its IR is unchanged
+by the rewrite, which is checked by parsing the result again.
+
+Exit codes: 0 every file is (now) canonical; 1 a file has syntax errors, cannot
+be read, or (with ``--check``) would change; 2 usage errors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import dataclasses
+import os
+import shutil
+import sys
+
+from stp.diagnostics import Diagnostic, Severity, Span
+
+__all__ = ["add_arguments", "run", "format_text"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of ``stp fmt``."""
+    parser.add_argument("files", metavar="FILE", nargs="+", help="native .stp files to format")
+    parser.add_argument("--check", action="store_true",
+                        help="do not write; list the files that would change (exit 1 if any)")
+
+
+def format_text(text: str, path: str) -> tuple[str | None, list[Diagnostic]]:
+    """The canonical text of native source ``text``, or ``None`` and the
+    diagnostics when it does not parse."""
+    from stp.lang import ir
+    from stp.lang.native import file_comments, parse
+    from stp.lang.printer import print_module
+
+    module, diags = parse(text, path)
+    if any(d.severity >= Severity.ERROR for d in diags):
+        return None, diags
+    header, trailing = file_comments(text, module)
+    items = list(module.items)
+    if header and items:
+        first = items[0]
+        items[0] = dataclasses.replace(first, comments=first.comments[len(header):])
+    out = print_module(ir.Module(tuple(items)), trailing_comments=trailing, header_comments=header)
+    again, diags2 = parse(out, path)
+    if diags2 or again != module:
+        return None, [Diagnostic("E015", Severity.ERROR, Span.point(path, 1, 1),
+                                 "internal error: the canonical layout of this file does not "
+                                 "parse back to the same program; the file was left unchanged",
+                                 check="fmt")]
+    return out, diags
+
+
+def run(args: argparse.Namespace) -> int:
+    """Format (or check) every file; returns the exit code."""
+    from stp.lang.dialects import detect
+    from stp.lang.render import render_all
+    from stp.lang.source import read_source
+
+    failed = False
+    changed: list[str] = []
+    for path in args.files:
+        src, diags = read_source(path)
+        if src.text is None:
+            sys.stderr.write(render_all(diags))
+            failed = True
+            continue
+        dialect = detect(path, src.text)
+        if dialect != "stp":
+            print(f"stp fmt: {path} is in the `{dialect}` dialect; stp fmt formats native files "
+                  f"(convert it with `stp compile {path} --format stp`)", file=sys.stderr)
+            failed = True
+            continue
+        out, diags = format_text(src.text, path)
+        if out is None:
+            sys.stderr.write(render_all(diags, {path: src.text}))
+            failed = True
+            continue
+        if out == src.text:
+            continue
+        changed.append(path)
+        if args.check:
+            print(f"would reformat {path}")
+            continue
+        tmp = f"{path}.stp-fmt.tmp"
+        try:
+            with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
+                fh.write(out)
+            shutil.copymode(path, tmp)
+            os.replace(tmp, path)
+        except OSError as exc:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+            print(f"stp fmt: cannot write {path}: {exc.strerror or exc}", file=sys.stderr)
+            failed = True
+            continue
+        print(f"reformatted {path}")
+    if args.check and changed:
+        n = len(changed)
+        print(f"{n} file{'s' if n != 1 else ''} would be reformatted", file=sys.stderr)
+        return 1
+    return 1 if failed else 0
