@@ -19,7 +19,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from stp.cli import main
-from stp.lang.loader import compile_file, compile_text
+from stp.lang.loader import PRELUDES, compile_file, compile_text
 
 ROOT = Path(__file__).parents[2]
 EXTENSIONS = (".stp", ".tu", ".cmd", ".ply", ".plb", ".txt")
@@ -28,6 +28,10 @@ SHIPPED = sorted(
     if base.exists()
     for p in base.rglob("*") if p.suffix in EXTENSIONS[:-1] and p.is_file()
 )
+
+
+# Prelude parts (msl_base, msl_tactics) are only meaningful through the prelude that imports them.
+COMPILABLE = [p for p in SHIPPED if p.parent.name != "prelude" or p.stem in PRELUDES]
 
 
 def run_cli(path: Path, *extra: str) -> tuple[int, str, str]:
@@ -104,9 +108,12 @@ def test_mutated_shipped_playbooks(workdir: Path, case: tuple[Path, str]) -> Non
     assert_clean(code, err)
 
 
-@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: str(p.relative_to(ROOT)))
+@pytest.mark.parametrize("path", COMPILABLE, ids=lambda p: str(p.relative_to(ROOT)))
 def test_shipped_files_compile(path: Path) -> None:
     code, out, err = run_cli(path)
+    if "missing" in path.stem:  # a fixture for the missing-play error
+        assert code == 1 and "E030" in err
+        return
     assert code == 0, err
     assert out.startswith("{")
 
