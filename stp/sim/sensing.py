@@ -4,10 +4,12 @@ seeded noise and latency.
 - **Latency** is a delay line: a robot's world model at time ``t`` is built from
   the true state at ``t - latency`` (rounded to whole physics steps).
 - **Noise** is Gaussian, one vector per robot and control tick from that robot's
-  own random stream (drawn in blocks of ticks for speed), so two robots see
-  slightly different worlds and a robot's noise does not depend on whether it or
-  others were observed. Every observed robot's pose
-  and velocity, and the ball's position and velocity, get independent noise.
+  own random stream (drawn in blocks of ticks for speed), so a robot's noise does
+  not depend on whether it or others were observed. As on real MSL teams, each
+  robot localises itself and broadcasts its estimate: a robot's pose and velocity
+  carry *its own* localisation noise, and its teammates see that same estimate.
+  The ball and the opponents carry each observer's own vision noise, so two
+  robots of a team see slightly different worlds.
 - **Frames**: a world model is in its team's frame. Ours are in the field frame;
   the opponents' are mirrored (``x, y -> -x, -y``, heading ``+ pi``), so that in
   every world model the robot's own goal is at ``y = -L/2`` and the skills and
@@ -124,7 +126,8 @@ def world_from_snapshot(snap: Snapshot, team: Team, robots: Sequence[tuple[Team,
 
 class Sensing:
     """Per-robot world models for one run. ``robots`` lists ``(team, id)`` by world
-    index; ``rngs`` gives each robot its own random stream."""
+    index, our team first, each team by id; ``rngs`` gives each robot its own
+    random stream."""
 
     def __init__(self, config: SensingConfig, robots: Sequence[tuple[Team, int]], dt_s: float,
                  rngs: Sequence[np.random.Generator]) -> None:
@@ -148,18 +151,12 @@ class Sensing:
         self._current: Snapshot | None = None
         n = len(self.robots)
         self._views: list[WorldState | None] = [None] * n
-        self._bases: dict[Team, tuple[np.ndarray, list[float]]] = {}
         self._ids = [rid for _, rid in self.robots]
         self._n_ours = sum(1 for t, _ in self.robots if t is Team.OURS)
         if self.robots[: self._n_ours] != tuple(r for r in self.robots if r[0] is Team.OURS):
             raise ValueError("robots must list our team first")
-        sp, sh, sv, sbp, sbv = self._scales
-        scale = np.concatenate([np.tile([sp, sp, sh, sv, sv], n), [sbp, sbp, sbv, sbv]])
-        self._scale = scale
-        self._true = [True] * n
         self._block = np.empty((n, _BLOCK, self._k))
         self._row = _BLOCK
-        self._rows: dict[Team, list[list[float]]] = {}
         self._has = [False] * n
 
     def reset(self, step: int, snap: Snapshot) -> None:
@@ -193,8 +190,6 @@ class Sensing:
             self._row = r + 1
         n = len(self.robots)
         self._views = [None] * n
-        self._bases = {}
-        self._rows = {}
         h = self._current.holder
         self._has = [j == h for j in range(n)]
 
@@ -206,56 +201,44 @@ class Sensing:
                 raise RuntimeError("sensing used before reset")
             team = self.robots[i][0]
             if self._noisy:
-                v = self._noisy_view(team, i)
+                self._team_views(team)
+                v = self._views[i]
+                assert v is not None
             else:
                 v = world_from_snapshot(self._current, team, self.robots)
-            self._views[i] = v
+                self._views[i] = v
         return v
 
-    def _base(self, team: Team) -> tuple[np.ndarray, list[float]]:
-        """The true state in ``team``'s frame as one flat array (x, y, heading, vx, vy
-        per robot, then the ball's x, y, vx, vy) and the turn rates."""
-        b = self._bases.get(team)
-        if b is None:
-            snap = self._current
-            assert snap is not None
-            flat = [v for r in snap.robots for v in r[:5]] + list(snap.ball)
-            arr = np.array(flat)
-            if team is Team.THEIRS:
-                arr = -arr
-                arr[2: 5 * len(self.robots): 5] = np.array(flat[2: 5 * len(self.robots): 5]) + _PI
-            b = (arr, [r[5] for r in snap.robots])
-            self._bases[team] = b
-        return b
-
-    def _team_rows(self, team: Team) -> list[list[float]]:
-        """Every world model of ``team`` at this tick as flat rows (one numpy pass)."""
-        rows = self._rows.get(team)
-        if rows is None:
-            base, _ = self._base(team)
-            k, n = self._n_ours, len(self.robots)
-            sl = slice(0, k) if team is Team.OURS else slice(k, n)
-            arr = base + self._block[sl, self._row - 1, :] * self._scale
-            n5 = 5 * n
-            arr[:, 2:n5:5] = (arr[:, 2:n5:5] + _PI) % _TWO_PI - _PI
-            rows = arr.tolist()
-            self._rows[team] = rows
-        return rows
-
-    def _noisy_view(self, team: Team, i: int) -> WorldState:
+    def _team_views(self, team: Team) -> None:
+        """Build every world model of ``team`` for this tick (plain Python: on 2-vectors
+        it beats numpy's per-call overhead)."""
         snap = self._current
         assert snap is not None
-        v = self._team_rows(team)[i if team is Team.OURS else i - self._n_ours]
-        omegas = self._base(team)[1]
-        n5 = 5 * len(self.robots)
-        states = list(map(RobotState, self._ids, zip(v[0:n5:5], v[1:n5:5], strict=True),
-                          v[2:n5:5], zip(v[3:n5:5], v[4:n5:5], strict=True), omegas, self._true,
-                          self._has))
-        k = self._n_ours
-        if team is Team.OURS:
-            own, opp = states[:k], states[k:]
-        else:
-            own, opp = states[k:], states[:k]
+        n, k = len(self.robots), self._n_ours
+        sp, sh, sv, sbp, sbv = self._scales
+        r = self._row - 1
+        ids, has, robots = self._ids, self._has, snap.robots
+        m, hoff = (-1.0, _PI) if team is Team.THEIRS else (1.0, 0.0)
+        off, end = (0, k) if team is Team.OURS else (k, n)
+        oa, ob = (k, n) if team is Team.OURS else (0, k)
+        noises = [self._block[i, r].tolist() for i in range(off, end)]
+
+        def state(j: int, z: list[float]) -> RobotState:
+            q = 5 * j
+            x, y, h, vx, vy, w = robots[j]
+            return RobotState(ids[j], (m * x + sp * z[q], m * y + sp * z[q + 1]),
+                              (h + hoff + sh * z[q + 2] + _PI) % _TWO_PI - _PI,
+                              (m * vx + sv * z[q + 3], m * vy + sv * z[q + 4]), w, True, has[j])
+
+        # each robot's self-estimate comes from its own stream; teammates share it
+        own = tuple([state(i, noises[i - off]) for i in range(off, end)])
         pos = Possession.NONE if snap.possession is None else snap.possession.possession(team)
-        ball = BallState((v[n5], v[n5 + 1]), (v[n5 + 2], v[n5 + 3]))
-        return WorldState(snap.t_s, ball, tuple(own), tuple(opp), pos)
+        bx, by, bvx, bvy = snap.ball
+        q = 5 * n
+        views = self._views
+        for i in range(off, end):
+            z = noises[i - off]
+            opp = tuple([state(j, z) for j in range(oa, ob)])
+            ball = BallState((m * bx + sbp * z[q], m * by + sbp * z[q + 1]),
+                             (m * bvx + sbv * z[q + 2], m * bvy + sbv * z[q + 3]))
+            views[i] = WorldState(snap.t_s, ball, own, opp, pos)

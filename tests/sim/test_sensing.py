@@ -41,8 +41,12 @@ def test_noisy_models_differ_per_robot_and_repeat_per_seed() -> None:
     assert a.observe(2) == b.observe(2)
     assert a.observe(2) != a.observe(3)
     assert a.observe(2) != c.observe(2)
+    assert a.observe(2).ball != a.observe(3).ball
+    assert a.observe(2).opponents != a.observe(3).opponents
+    assert a.observe(2).own == a.observe(3).own, "teammates share their self-estimates"
     w = a.observe(2)
     assert w.ball.pos != (1.0, 2.0)
+    assert w.own[1].pos != (-2.0, -4.0) and math.dist(w.own[1].pos, (-2.0, -4.0)) < 0.1
     assert math.dist(w.ball.pos, (1.0, 2.0)) < 0.2
     assert abs(w.own[0].pos[1] + 10.0) < 0.1
 
@@ -70,6 +74,7 @@ def test_noise_scales_with_its_configuration() -> None:
         s.tick(k)
         w = s.view(0)
         errs.append(w.own[1].pos[0] - (-2.0))
+        assert s.view(1).own == w.own
         assert w.ball.pos == (0.0, 0.0)
         assert w.own[1].heading == 0.0
     assert np.std(errs) == pytest.approx(0.1, rel=0.2)
