@@ -106,3 +106,27 @@ def test_output_file_option(tmp_path: Path) -> None:
     code, stdout, err = run_cli(PAPER / "table1.cmd", "-o", str(out))
     assert code == 0 and stdout == ""
     assert json.loads(out.read_text())["plays"][0]["name"] == "table1"
+
+
+def test_public_api_resolves() -> None:
+    import stp.lang as lang
+
+    for name in lang.__all__:
+        assert getattr(lang, name) is not None, name
+    with pytest.raises(AttributeError):
+        _ = lang.no_such_name  # type: ignore[attr-defined]
+
+
+def test_compiling_imports_nothing_heavy() -> None:
+    _need(PAPER / "table2.tu")
+    code = (
+        "import sys, io, contextlib\n"
+        "from stp.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    rc = main(['compile', {str(PAPER / 'table2.tu')!r}])\n"
+        "heavy = sorted(m for m in ('numpy', 'z3', 'scipy', 'matplotlib', 'pymunk', 'networkx')"
+        " if m in sys.modules)\n"
+        "print(rc, heavy)\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.stdout.strip() == "0 []", proc.stdout + proc.stderr
