@@ -9,8 +9,9 @@ and decision functions of :class:`~stp.sim.robot_impl.SimRobot`):
 * a teammate the ball is rolling towards receives it (``receive_pass``);
 * otherwise the field player nearest the ball (by its own belief; ties to the
   lower id) is the *attacker*: it intercepts the ball, then shoots when near the
-  goal with an open shooting lane, else passes when a lane is open, else dribbles
-  towards the goal (and passes anyway when the 3 m carrying limit stops it);
+  goal with an open shooting lane, else passes when a lane is open (a less open one
+  will do when an opponent is close), else dribbles towards the goal (and passes
+  anyway when the 3 m carrying limit stops it);
 * the other field players position in support zones (left-front, right-front,
   then a defensive zone), by fixed id order so that zones do not swap.
 """
@@ -50,7 +51,11 @@ class ScriptedConfig:
     shot_lane_clearance_m: float = 0.4
     """...and no opponent is this close to the shot's path."""
     pass_lane_clearance_m: float = 0.7
-    """Pass only when no opponent is this close to the pass path."""
+    """Pass only when no opponent is this close to the pass path..."""
+    pressed_lane_clearance_m: float = 0.5
+    """...or this close (a robot half-width plus a ball and a margin), when an opponent
+    is within ``pressure_radius_m``."""
+    pressure_radius_m: float = 1.2
     dribble_step_m: float = 2.0
     """Dribble towards the goal in steps of this length."""
     receive_lateral_m: float = 1.0
@@ -74,6 +79,7 @@ class ScriptedTeam:
         self._support_args: tuple[dict[str, Value], ...] = tuple(
             {"zone": z, "target": z.centroid()} for z in self.support_zones)
         self._shot_goal: dict[int, Vec] = {}
+        self._pass_target: dict[int, int] = {}
 
     def commands(self) -> dict[int, Command]:
         """Run one control tick for every robot and return their commands."""
@@ -158,12 +164,22 @@ class ScriptedTeam:
                 self._shot_goal[me.id] = aim
         if aim is not None:
             return robot.run_skill("shoot_at_target", {"target": aim})
+        # Keep an aimed pass going unless its lane closes; otherwise pass when a lane
+        # is open (less open will do under pressure), else dribble.
+        cur = self._pass_target.get(me.id) if robot.skill == "pass_to" else None
+        if cur is not None:
+            mate = world.robot(cur)
+            if mate is not None and lane_clearance(ball, mate.pos, world.opponents, 2.0) >= 0.3:
+                return robot.run_skill("pass_to", {"receiver": cur})
         rid = robot.decide("choose_pass_receiver", {})
         assert isinstance(rid, int)
         mate = world.robot(rid)
-        lane_open = mate is not None and rid != me.id and lane_clearance(
-            ball, mate.pos, world.opponents, 2.0) >= self.cfg.pass_lane_clearance_m
-        if lane_open and robot.skill != "dribble_to":
+        pressed = any(math.hypot(o.pos[0] - me.pos[0], o.pos[1] - me.pos[1])
+                      < self.cfg.pressure_radius_m for o in world.opponents if o.active)
+        need = (self.cfg.pressed_lane_clearance_m if pressed else self.cfg.pass_lane_clearance_m)
+        if mate is not None and rid != me.id and lane_clearance(
+                ball, mate.pos, world.opponents, 2.0) >= need:
+            self._pass_target[me.id] = rid
             return robot.run_skill("pass_to", {"receiver": rid})
         dx, dy = 0.0 - me.pos[0], gy - me.pos[1]
         n = math.hypot(dx, dy) or 1.0

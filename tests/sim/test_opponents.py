@@ -63,7 +63,7 @@ def test_defenders_follow_the_ball_between_it_and_their_goal() -> None:
 
 
 def test_defenders_intercept_a_pass_through_their_lane() -> None:
-    run = Run([(US, 1, (0.0, 0.0), UP), (US, 2, (0.0, 7.0), DOWN), (THEM, 1, (1.5, 3.5), DOWN)],
+    run = Run([(US, 1, (0.0, 0.0), UP), (US, 2, (0.0, 7.0), DOWN), (THEM, 1, (0.9, 3.5), DOWN)],
               (0.0, 0.37), {1: ("pass_to", {"receiver": 2}), 2: ("receive_pass", {})},
               holder=(US, 1), opp_policy=DefendersPolicy())
     assert run.until(lambda r: r.env.holder() is not None and r.env.holder() != (US, 1)

@@ -66,10 +66,17 @@ def test_go_to_target_reports_success_within_tolerance() -> None:
 
 
 def test_pass_speed_grows_with_distance_and_is_clamped() -> None:
-    speeds = [pass_speed(d, CFG) for d in (0.5, 3.0, 5.0, 8.0, 60.0)]
+    from dataclasses import replace
+
+    cfg = replace(CFG, kick=replace(CFG.kick, min_pass_speed_mps=4.0))
+    speeds = [pass_speed(d, cfg) for d in (0.5, 3.0, 5.0, 8.0, 100.0)]
     assert speeds == sorted(speeds)
-    assert speeds[0] == CFG.kick.min_pass_speed_mps
-    assert speeds[-1] == CFG.kick.max_pass_speed_mps
+    assert speeds[0] == 4.0
+    assert speeds[-1] == cfg.kick.max_pass_speed_mps
+    # Still rolling at the arrival speed at the receiver (v^2 = v0^2 - 2 a d).
+    v0 = pass_speed(5.0, CFG)
+    assert v0 ** 2 - 2 * CFG.ball.rolling_decel_mps2 * 5.0 == pytest.approx(
+        CFG.kick.pass_arrival_speed_mps ** 2)
 
 
 def test_pass_leads_a_moving_receiver() -> None:

@@ -93,15 +93,21 @@ def test_pass_with_noisy_sensing_arrives() -> None:
 
 
 def test_pass_leads_a_moving_receiver() -> None:
-    receiver = _pass_then_receive(("go_to_target", {"target": (4.0, 6.0)}))
-    run = Run([(US, 1, (0.0, 0.0), UP), (US, 2, (-3.0, 6.0), 0.0)], (0.0, 0.37),
-              {1: ("pass_to", {"receiver": 2}), 2: receiver}, holder=(US, 1))
-    assert run.until(lambda r: r.status(1) is SkillStatus.SUCCEEDED, 4.0)
-    kicked_at = run.own(2)
+    def passer(robot: SimRobot, world: WorldState) -> tuple[str, Mapping[str, Value]]:
+        return ("stop", {}) if world.t_s < 1.0 else ("pass_to", {"receiver": 2})
+
+    receiver = _pass_then_receive(("go_to_target", {"target": (5.0, 6.0)}))
+    run = Run([(US, 1, (0.0, 0.0), UP), (US, 2, (-4.0, 6.0), 0.0)], (0.0, 0.37),
+              {1: passer, 2: receiver}, holder=(US, 1))
+    assert run.until(lambda r: EventKind.KICK in r.kinds(), 4.0)
+    at_kick = run.state.robot(2)
+    assert at_kick is not None and at_kick.vel[0] > 1.0  # running across
     assert run.until(holds(US, 2), 10.0)
-    # The receiver was running across: it took the ball well ahead of where it was
-    # at the kick, i.e. the pass was aimed ahead of it.
-    assert run.own(2)[0] > kicked_at[0] + 1.0
+    # The ball was aimed ahead of the receiver: it left the passer heading to the
+    # right of where the receiver was at the kick, and the receiver took it there.
+    kick_dir = math.atan2(run.states[-1].ball.pos[1], run.states[-1].ball.pos[0])
+    assert run.own(2)[0] > at_kick.pos[0] + 1.0
+    assert kick_dir < math.atan2(at_kick.pos[1], at_kick.pos[0])
 
 
 def test_pass_to_point_rolls_through_the_point() -> None:

@@ -132,12 +132,12 @@ class KickConfig:
     """Kicker limit (about 10 m/s, as the issue states for MSL kickers)."""
     shoot_speed_mps: float = 10.0
     """Shots are kicked at the kicker's limit."""
-    pass_arrival_speed_mps: float = 1.5
+    pass_arrival_speed_mps: float = 3.0
     """Pass speed is chosen so that the ball still rolls at about this speed at the
-    receiver: fast enough not to stop short under rolling resistance, slow enough to
-    be received."""
-    min_pass_speed_mps: float = 2.0
-    max_pass_speed_mps: float = 6.0
+    receiver: a firm pass (a slow one gives defenders seconds to reach its path),
+    well inside what the ball handler absorbs (7 m/s closing speed)."""
+    min_pass_speed_mps: float = 3.0
+    max_pass_speed_mps: float = 8.0
     pass_aim_tolerance_rad: float = 0.05
     """Kick when the heading is within this of the aim (0.25 m off at 5 m)."""
     shoot_aim_tolerance_rad: float = 0.04
