@@ -234,6 +234,8 @@ class SimRobot:
         if hit is not None and 0.0 <= world.t_s - hit[0] < self.decision_refresh_s:
             return hit[1]
         value = spec.fn(world, self._id, checked, self.cfg)
+        if len(self._decision_cache) >= 64:  # arguments that change every call
+            self._decision_cache.clear()
         self._decision_cache[key] = (world.t_s, value)
         return value
 
