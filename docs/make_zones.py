@@ -25,13 +25,13 @@ HL, HW = FIELD_LENGTH / 2, FIELD_WIDTH / 2
 ZONES = {  # name: (x1, y1, x2, y2, colour)
     "ballZone1": (-7, -8, 7, -3, "tab:orange"),
     "ballZone2": (-7, -2, 7, 4, "tab:purple"),
-    "ZONE_A": (-HW + 0.5, 4.5, -2, HL - 1.5, "tab:blue"),
-    "ZONE_B": (2, 4.5, HW - 0.5, HL - 1.5, "tab:cyan"),
+    "ZONE_A": (-HW + 0.5, 4.5, -2, HL - PENALTY_AREA_DEPTH, "tab:blue"),
+    "ZONE_B": (2, 4.5, HW - 0.5, HL - PENALTY_AREA_DEPTH, "tab:cyan"),
 }
 TARGETS = {  # Table 2's role targets
-    "GOAL (keeper)": (0, -HL),
-    "PENALTYAREA_CORNER_LEFT": (-PENALTY_AREA_WIDTH / 2, HL - PENALTY_AREA_DEPTH),
-    "PENALTYAREA_CORNER_RIGHT": (PENALTY_AREA_WIDTH / 2, HL - PENALTY_AREA_DEPTH),
+    "Goalkeeper target (own goal)": (0, -HL),
+    "PENALTYAREA_\nCORNER_LEFT": (-PENALTY_AREA_WIDTH / 2, HL - PENALTY_AREA_DEPTH),
+    "PENALTYAREA_\nCORNER_RIGHT": (PENALTY_AREA_WIDTH / 2, HL - PENALTY_AREA_DEPTH),
     "{0, -CIRCLERADIUS}": (0, -CIRCLERADIUS),
 }
 
@@ -57,9 +57,12 @@ def draw(out: Path) -> None:
                 ha="center", va="center", fontsize=8, color="white", weight="bold")
     for name, (x, y) in TARGETS.items():
         ax.plot([x], [y], marker="x", markersize=10, mew=2.5, color="red")
-        right = x > 0
-        ax.annotate(name, (x, y), xytext=(-4 if right else 4, 6), textcoords="offset points",
-                    fontsize=7, color="white", ha="right" if right else "left")
+        if x == 0:
+            offset, ha = (6, 6), "left"
+        else:  # the corner labels go inwards, below their crosses
+            offset, ha = ((-6, -24), "right") if x > 0 else ((6, -24), "left")
+        ax.annotate(name, (x, y), xytext=offset, textcoords="offset points", fontsize=7,
+                    color="white", ha=ha)
     ax.annotate("opponent goal (+y)", (0, HL), xytext=(0, 8), textcoords="offset points",
                 ha="center", fontsize=8)
     ax.set_xlim(-HW - 1, HW + 1)
