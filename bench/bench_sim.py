@@ -72,6 +72,7 @@ def bare_space(g: FieldGeometry, placement: Placement, cfg: PhysicsConfig,
     no callbacks and no handler: plain pymunk."""
     space = pymunk.Space()
     space.iterations = cfg.iterations
+    space.collision_slop = cfg.collision_slop_m
     st = space.static_body
     wx, wy = g.wall_half_extents
     corners = [(-wx, -wy), (wx, -wy), (wx, wy), (-wx, wy)]

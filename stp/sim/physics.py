@@ -71,6 +71,7 @@ class Physics:
         self.space = space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.iterations = cfg.iterations
+        space.collision_slop = cfg.collision_slop_m
         self._build_field()
         b = cfg.ball
         self.ball = pymunk.Body(b.mass_kg, math.inf)
@@ -244,17 +245,16 @@ class Physics:
         """True if the ball touches (within ``slack_m``) robot ``i``'s front, inside the mouth."""
         lx, ly = self.bodies[i].world_to_local(self.ball.position)
         r = self.config.ball.radius_m
-        return (self._front[i] < lx <= self._front[i] + r + slack_m + 0.01
+        return (self._front[i] < lx <= self._front[i] + r + slack_m + 0.02
                 and abs(ly) <= self.config.handler.mouth_half_width_m)
 
     def _grab(self, i: int) -> None:
         if self.holder >= 0:
             self._release("tackled")
         body = self.bodies[i]
-        d = self._front[i] + self.config.ball.radius_m
+        d = self._front[i] + self.config.ball.radius_m + self.config.handler.hold_gap_m
         j = pymunk.PivotJoint(body, self.ball, (d, 0.0), (0.0, 0.0))
         j.max_force = self.config.handler.grip_force_n
-        j.collide_bodies = False
         self.space.add(j)
         self._hold_joint = j
         self.holder = i
@@ -311,7 +311,7 @@ class Physics:
         if self.holder >= 0:
             i = self.holder
             body = self.bodies[i]
-            d = self._front[i] + self.config.ball.radius_m
+            d = self._front[i] + self.config.ball.radius_m + self.config.handler.hold_gap_m
             mx, my = body.local_to_world((d, 0.0))
             bx, by = self.ball.position
             if math.hypot(bx - mx, by - my) > self.config.handler.release_distance_m:
@@ -386,7 +386,7 @@ class Physics:
         if self.holder >= 0:
             self._release("placed")
         body = self.bodies[i]
-        d = self._front[i] + self.config.ball.radius_m
+        d = self._front[i] + self.config.ball.radius_m + self.config.handler.hold_gap_m
         self.ball.position = body.local_to_world((d, 0.0))
         self.ball.velocity = body.velocity
         self._grab(i)

@@ -99,6 +99,20 @@ def _sample_free(rng: np.random.Generator, lo: Vec, hi: Vec, taken: list[Vec],
     raise ConfigError(f"could not place a robot in [{lo}, {hi}] with {min_gap_m} m clearance")
 
 
+def _sample_near(rng: np.random.Generator, c: Vec, r_min: float, r_max: float, hw: float,
+                 taken: list[Vec], min_gap_m: float) -> Vec:
+    """A point ``r_min``-``r_max`` from ``c`` on the -y side of it (uniform in radius
+    and angle), inside ``|x| <= hw``, clear of the taken points."""
+    for _ in range(200):
+        r = float(rng.uniform(r_min, r_max))
+        a = float(rng.uniform(math.pi, 2 * math.pi))
+        p = (c[0] + r * math.cos(a), c[1] + r * math.sin(a))
+        if abs(p[0]) <= hw and all(math.dist(p, q) >= min_gap_m for q in taken):
+            taken.append(p)
+            return p
+    raise ConfigError(f"could not place a robot near {c}")
+
+
 @dataclass(frozen=True)
 class Attack(Scenario):
     """An attack from ball zone 1 or 2 (paper, Section 5)."""
@@ -118,10 +132,13 @@ class Attack(Scenario):
             raise ConfigError("an attack needs robots on both teams")
 
     def place(self, rng: np.random.Generator) -> Placement:
-        """Ball uniform in the zone; our keeper on our goal line; the attackers
-        uniform in the band from our penalty area to 2 m beyond the ball; the
-        defenders uniform between the ball and their goal, 2-6 m goal-side of the
-        ball. Robots keep 0.8 m from each other and the ball."""
+        """The ball lies loose, uniform in the zone (the paper's attacks start as
+        the AttackerMain intercepts it). Our keeper (first id) stands on our goal
+        line; the next attacker uniformly 1-2.5 m from the ball on our side of it;
+        the other attackers uniform in the band from our penalty area to 2 m beyond
+        the ball; the defenders uniform 3-7 m goal-side of the ball, within 4 m
+        across (defending between the ball and their goal). Everything keeps 0.8 m
+        from everything else."""
         g = self.field
         zone = attack_zone(self.zone)
         (x0, y0), (x1, y1) = zone.vertices[0], zone.vertices[2]
@@ -133,12 +150,15 @@ class Attack(Scenario):
         taken.append(keeper)
         robots.append(RobotPlacement(Team.OURS, self.own_ids[0], keeper, math.pi / 2))
         lo_y = -hl + g.penalty_area_depth_m + 0.5
-        for rid in self.own_ids[1:]:
-            p = _sample_free(rng, (-hw, lo_y), (hw, min(ball[1] + 2.0, hl - 3.0)), taken, 0.8)
+        for k, rid in enumerate(self.own_ids[1:]):
+            if k == 0:
+                p = _sample_near(rng, ball, 1.0, 2.5, hw, taken, 0.8)
+            else:
+                p = _sample_free(rng, (-hw, lo_y), (hw, min(ball[1] + 2.0, hl - 3.0)), taken, 0.8)
             robots.append(RobotPlacement(Team.OURS, rid, p, _heading_to(p, ball)))
         for rid in self.opp_ids:
-            lo = (max(-hw, ball[0] - 4.0), ball[1] + 2.0)
-            hi = (min(hw, ball[0] + 4.0), min(ball[1] + 6.0, hl - 1.0))
+            lo = (max(-hw, ball[0] - 4.0), ball[1] + 3.0)
+            hi = (min(hw, ball[0] + 4.0), min(ball[1] + 7.0, hl - 1.0))
             p = _sample_free(rng, lo, hi, taken, 0.8)
             robots.append(RobotPlacement(Team.THEIRS, rid, p, _heading_to(p, ball)))
         return Placement(ball, tuple(robots))

@@ -74,7 +74,11 @@ class HandlerSpec:
     release_distance_m: float = 0.15
     """The ball is lost when pushed this far from the mouth point."""
     grip_force_n: float = 30.0
-    """Force with which the handler keeps the ball in the mouth."""
+    """Force with which the handler keeps the ball in the mouth (the ball still
+    collides with the holder, so a robot pressing on it pushes the holder)."""
+    hold_gap_m: float = 0.01
+    """The held ball sits this far in front of the robot's face (so it does not
+    rest in contact with its holder)."""
     tackle_time_s: float = 0.5
     """An opponent keeping the held ball in its own mouth this long takes it."""
     tackle_cooldown_s: float = 1.0
@@ -95,6 +99,8 @@ class PhysicsConfig:
     to a robot at full speed (half the smallest obstacle plus the ball's radius)."""
     iterations: int = 10
     """Chipmunk solver iterations (its default)."""
+    collision_slop_m: float = 0.005
+    """Overlap Chipmunk leaves uncorrected (its default, 0.1, assumes pixel units)."""
     ball: BallSpec = field(default_factory=BallSpec)
     handler: HandlerSpec = field(default_factory=HandlerSpec)
     wall_elasticity: float = 0.6

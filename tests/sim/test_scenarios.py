@@ -43,7 +43,8 @@ def test_attack_placement(zone: int) -> None:
         theirs = [r for r in p.robots if r.team is Team.THEIRS]
         assert [r.id for r in ours] == [1, 2, 3, 4] and len(theirs) == 2
         assert ours[0].pos == (0.0, -10.5), "robot 1 keeps goal"
-        assert all(r.pos[1] > p.ball_pos[1] for r in theirs), "defenders goal-side of the ball"
+        assert all(r.pos[1] >= p.ball_pos[1] + 3.0 for r in theirs), "defenders goal-side"
+        assert 1.0 <= math.dist(ours[1].pos, p.ball_pos) <= 2.5 and ours[1].pos[1] <= p.ball_pos[1]
         pts = [r.pos for r in p.robots] + [p.ball_pos]
         assert min(math.dist(a, b) for k, a in enumerate(pts) for b in pts[:k]) >= 0.8
         assert all(sc.field.in_field(q) for q in pts)
