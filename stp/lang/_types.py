@@ -78,6 +78,8 @@ def compatible(got: Ty, want: Ty) -> bool:
 
 
 def _num(v: Fraction) -> str:
+    if max(v.numerator.bit_length(), v.denominator.bit_length()) > 256:
+        return "<a very large number>"
     if v.denominator == 1:
         return str(v.numerator)
     # Exact decimal if the denominator has only factors 2 and 5.

@@ -34,7 +34,7 @@ from stp.lang._types import POINT, REAL, ROBOT, ROLE, ZONE, from_ir, suggest
 from stp.lang.program import Program, link
 
 __all__ = ["PASSES", "check_program", "check_modules", "lower_module", "lower_expr",
-           "KNOWN_SETTINGS"]
+           "KNOWN_SETTINGS", "MAX_NUMBER_BITS"]
 
 KNOWN_SETTINGS = (BARE_INT_SETTING,)
 """Vocabulary settings the compiler understands."""
@@ -312,7 +312,59 @@ def check_playbooks(prog: Program) -> list[Diagnostic]:
     return diags
 
 
+MAX_NUMBER_BITS = 256
+"""Numbers whose numerator or denominator needs more bits (about 77 decimal digits) are
+refused (``E124``): nothing on a field needs them, and printing them is slow."""
+
+
+def _too_big(v: object) -> bool:
+    if isinstance(v, bool):
+        return False
+    if isinstance(v, int):
+        return v.bit_length() > MAX_NUMBER_BITS
+    if isinstance(v, Fraction):
+        return max(v.numerator.bit_length(), v.denominator.bit_length()) > MAX_NUMBER_BITS
+    return False
+
+
+def check_numbers(prog: Program) -> list[Diagnostic]:
+    """``E124`` for every number too large to handle exactly (run first: the other
+    passes and the JSON output may print numbers)."""
+    diags: list[Diagnostic] = []
+    ec = ExprChecker(prog, diags)
+    seen: set[int] = set()
+
+    def walk(node: Any, span: Span | None) -> None:
+        cls = type(node)
+        if cls is tuple:
+            for x in node:
+                walk(x, span)
+            return
+        if _too_big(node):
+            ec.error("E124", span, "this number is too large: at most "
+                     f"{MAX_NUMBER_BITS} bits (about 77 digits) in its numerator and denominator")
+            return
+        if cls in _LEAF_TYPES and cls not in _NUMERIC_LEAVES:
+            return
+        if not dataclasses.is_dataclass(node) or isinstance(node, enum.Enum):
+            return
+        if id(node) in seen:
+            return
+        seen.add(id(node))
+        here = getattr(node, "span", None) or span
+        for name in _fields_of(cls):
+            walk(getattr(node, name), here)
+
+    items: list[Any] = [*prog.vocabulary.values(), *prog.role_types.values(), *prog.tactics.values(),
+                        *prog.plays.values(), *prog.playbooks.values(), *prog.constraints.values(),
+                        *prog.settings.values()]
+    for item in items:
+        walk(item, getattr(item, "span", None))
+    return diags
+
+
 PASSES: tuple[Callable[[Program], list[Diagnostic]], ...] = (
+    check_numbers,
     check_vocabulary,
     check_tactics,
     check_plays,
@@ -326,6 +378,8 @@ def check_program(prog: Program) -> list[Diagnostic]:
     out: list[Diagnostic] = []
     for p in PASSES:
         out.extend(p(prog))
+        if p is check_numbers and out:
+            break
     return out
 
 
@@ -350,6 +404,7 @@ _LEAVES = (str, int, bool, Fraction, ir.Name, ir.NumLit, ir.BoolLit, ir.Symbol, 
            ir.IntType, ir.RealType, ir.EnumType, ir.PointType, ir.ZoneType, ir.RoleRefType,
            ir.RobotType, ir.OpponentRole)
 _LEAF_TYPES = frozenset(_LEAVES) | {type(None)}
+_NUMERIC_LEAVES = frozenset({ir.NumLit, ir.OnTimeout, ir.IntType, ir.RealType, ir.OpponentRole})
 _FIELDS: dict[type, tuple[str, ...]] = {}
 
 

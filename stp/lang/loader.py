@@ -21,6 +21,7 @@ import hashlib
 import importlib
 import json
 import os
+import re
 import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -45,6 +46,11 @@ PRELUDES = ("msl", "msl18", "tu", "cmd", "cmd02")
 """Import names that refer to shipped vocabularies rather than files."""
 
 _PRELUDE_DISPLAY = "<stp>/prelude/"
+
+# A literal such as 1e99999999 would take minutes to expand exactly; refuse it before parsing.
+# So would a literal of thousands of digits (Python also refuses to convert those).
+_HUGE_EXPONENT = re.compile(
+    r"(?<![\w.])[0-9]+(?:\.[0-9]*)?(?:\([0-9]+\))?[eE][+-]?0*[0-9]{5,}|[0-9]{300,}")
 
 
 def prelude_path(name: str) -> Path:
@@ -135,6 +141,16 @@ class _Loader:
         except ImportError:
             self.diags.append(_diag("E005", Span.point(display, 1, 1),
                                     f"the `{dialect}` front end is not available in this installation"))
+            return None
+        huge = _HUGE_EXPONENT.search(text)
+        if huge is not None:
+            line = text.count("\n", 0, huge.start()) + 1
+            col = huge.start() - (text.rfind("\n", 0, huge.start()) + 1) + 1
+            self.diags.append(_diag("E124", Span(display, line, col, line, col + len(huge.group())),
+                                    f"the number `{huge.group()[:40]}` is too large: its exponent "
+                                    "has more than 4 digits" if "e" in huge.group().lower() else
+                                    f"the number `{huge.group()[:20]}...` is too large: it has "
+                                    f"{len(huge.group())} digits"))
             return None
         try:
             if dialect == "cmd02" and is_playbook_file(display, text):

@@ -69,7 +69,8 @@ def test_random_bytes(workdir: Path, data: bytes, ext: str) -> None:
 
 
 _ALPHABET = st.sampled_from(list("{}()[],;:.!&|<>=-+*/#'\"\t\n 0123456789AaBdSO_") + [
-    "&&", "||", "->", "role", "play", "PRECOND", "ROLE", "none", "state", "..", "\\", "\x00", "é"])
+    "&&", "||", "->", "role", "play", "PRECOND", "ROLE", "none", "state", "..", "\\", "\x00", "é",
+    "1e9999", "1e99999999", "9" * 5000, "0.(3)"])
 
 
 @st.composite
