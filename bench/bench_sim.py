@@ -155,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print its figures."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--runs", type=int, default=4, help="attack runs per repetition")
+    ap.add_argument("--runs", type=int, default=8, help="attack runs (seeds) per repetition")
     ap.add_argument("--seconds", type=float, default=30.0, help="simulated seconds per run")
     args = ap.parse_args(argv if argv is not None else [])
     print(f"python {sys.version.split()[0]}, pymunk {pymunk.version}, {_pin_one_core()}")

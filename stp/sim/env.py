@@ -262,9 +262,8 @@ class SimEnv:
         evs = list(ph.events)
         ph.events.clear()
         ball, robots = ph.read_all()
-        positions = [(r[0], r[1]) for r in robots]
         for ev in evs:
-            self.referee.on_physics(t, ev, ball, positions)
+            self.referee.on_physics(t, ev, ball, robots)
 
     def _snapshot(self) -> Snapshot:
         ph = self.physics

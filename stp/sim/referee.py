@@ -42,9 +42,12 @@ class EventKind(enum.StrEnum):
     """A kick towards a teammate (within ``pass_lane_m`` of its line, ahead, within
     reach); ``robots`` = (kicker, intended receiver)."""
     PASS_COMPLETED = "pass_completed"
-    """A teammate of the kicker took the pass; ``robots`` = (kicker, receiver)."""
+    """A teammate of the kicker took the kicked ball (a pass, or a kick that was not
+    recognised as one: ``data['announced']`` says which); ``robots`` = (kicker,
+    receiver)."""
     INTERCEPTION = "interception"
-    """``team`` took the other team's pass or shot; ``robots`` = (interceptor, kicker)."""
+    """``team`` took the other team's kicked ball in flight (``data['of']``: pass,
+    shot or kick); ``robots`` = (interceptor, kicker)."""
     CAPTURE = "capture"
     """A robot took the ball into its handler."""
     LOSS = "loss"
@@ -74,8 +77,8 @@ class RefereeConfig:
     """How the referee classifies kicks."""
 
     pass_lane_m: float = 1.0
-    """A teammate within this distance of the kick's line (ahead of it) is the
-    pass's receiver."""
+    """A teammate within this distance of the kick's line (ahead of it, where its
+    current velocity takes it by the time the ball arrives) is the pass's receiver."""
     reach_margin_m: float = 1.0
     """A pass or shot counts if the ball's rolling reach plus this covers the distance."""
     possession: PossessionConfig = field(default_factory=PossessionConfig)
@@ -123,8 +126,9 @@ class Referee:
     # ------------------------------------------------------------------ inputs
 
     def on_physics(self, t: float, ev: PhysicsEvent, ball: tuple[float, float, float, float],
-                   positions: Sequence[tuple[float, float]]) -> None:
-        """Handle one ball-handler event; ``positions`` are the robots' positions by index."""
+                   robots: Sequence[Sequence[float]]) -> None:
+        """Handle one ball-handler event; ``robots`` are the robots' states
+        ``(x, y, heading, vx, vy, omega)`` by index."""
         team, rid = self.robots[ev.robot]
         self._last_touch = ev.robot
         if ev.kind == "capture":
@@ -133,14 +137,15 @@ class Referee:
             if pend is not None:
                 pteam, kicker, what = pend
                 kid = self.robots[kicker][1]
-                if pteam is team and kicker != ev.robot and what == "pass":
-                    self._emit(t, EventKind.PASS_COMPLETED, team, (kid, rid))
-                elif pteam is not team and what in ("pass", "shot"):
+                if pteam is team and kicker != ev.robot and what != "shot":
+                    self._emit(t, EventKind.PASS_COMPLETED, team, (kid, rid),
+                               announced=what == "pass")
+                elif pteam is not team:
                     self._emit(t, EventKind.INTERCEPTION, team, (rid, kid), of=what)
             if self.possession.on_capture(team):
                 self._possession_changed(t)
         elif ev.kind == "kick":
-            what = self._classify_kick(t, ev.robot, ball, positions)
+            what = self._classify_kick(t, ev.robot, ball, robots)
             self._pending = (team, ev.robot, what)
             if self.possession.on_kick(team):
                 self._possession_changed(t)
@@ -157,7 +162,7 @@ class Referee:
             self._emit(t, EventKind.CARRY_LIMIT, team, (rid,), distance_m=round(ev.value, 3))
 
     def _classify_kick(self, t: float, i: int, ball: tuple[float, float, float, float],
-                       positions: Sequence[tuple[float, float]]) -> str:
+                       robots: Sequence[Sequence[float]]) -> str:
         team, rid = self.robots[i]
         x0, y0, vx, vy = ball
         speed = math.hypot(vx, vy)
@@ -170,7 +175,11 @@ class Referee:
         for j, (tm, _) in enumerate(self.robots):
             if j == i or tm is not team:
                 continue
-            dx, dy = positions[j][0] - x0, positions[j][1] - y0
+            rx, ry, _, rvx, rvy, _ = robots[j]
+            # where the teammate will be when the ball gets there (passes lead a runner)
+            along0 = (rx - x0) * ux + (ry - y0) * uy
+            ahead = max(0.0, min(along0 / speed, 3.0))
+            dx, dy = rx + rvx * ahead - x0, ry + rvy * ahead - y0
             along = dx * ux + dy * uy
             perp = abs(dx * uy - dy * ux)
             if 0 < along <= reach and perp <= best_perp:

@@ -108,3 +108,32 @@ def test_ball_back_in_play_after_out() -> None:
     assert not r.check_ball(2.0, 0.0, 0.0)
     assert r.ball_in_play
     assert [e.kind for e in r.log] == [EventKind.OUT]
+
+
+def test_pass_leading_a_running_receiver_is_a_pass() -> None:
+    """The receiver runs across; the kick aims where it will be, not where it is."""
+    env = setup_env([(2, (0.0, -4.0), math.pi / 2), (3, (-4.0, 0.0), -math.pi / 2)],
+                    holder=(US, 2))
+    steps(env, 1.5, {3: Command(vel=(2.0, 0.0))})  # the receiver reaches full speed
+    x3 = env.true_state().robot(3).pos[0]  # type: ignore[union-attr]
+    assert x3 < -1.5, "still well off the kick's line"
+    env.step({2: Command(kick_speed_mps=4.0)})
+    p = [e for e in env.events if e.kind is EventKind.PASS]
+    assert len(p) == 1 and p[0].robots == (2, 3)
+
+
+def test_a_kick_a_teammate_takes_is_a_completed_pass_and_opponents_intercept_kicks() -> None:
+    env = setup_env([(2, (0.0, -4.0), math.pi / 2), (3, (0.0, 1.5), -math.pi / 2)],
+                    holder=(US, 2))
+    env.step({2: Command(kick_speed_mps=1.2)})  # rolls 1.8 m: the teammate is out of reach
+    assert "pass" not in kinds(env) and "kick" in [e.kind.value for e in env.events]
+    steps(env, 2.5, {3: Command(vel=(0.0, -1.5))})  # the teammate runs onto it
+    assert env.holder() == (US, 3)
+    c = [e for e in env.events if e.kind is EventKind.PASS_COMPLETED]
+    assert len(c) == 1 and c[0].data["announced"] is False and c[0].robots == (2, 3)
+    env2 = setup_env([(2, (3.0, -4.0), math.pi / 2)], [(1, (3.0, -1.0), -math.pi / 2)],
+                     holder=(US, 2))
+    env2.step({2: Command(kick_speed_mps=4.0)})
+    steps(env2, 1.5)
+    i = [e for e in env2.events if e.kind is EventKind.INTERCEPTION]
+    assert len(i) == 1 and i[0].data["of"] == "kick"
