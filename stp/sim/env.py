@@ -40,6 +40,7 @@ from stp.world import WorldState
 __all__ = ["SimConfig", "StepResult", "SimEnv"]
 
 _NO_EVENTS: tuple[Event, ...] = ()
+_isfinite = math.isfinite
 
 
 @dataclass(frozen=True, slots=True)
@@ -235,6 +236,9 @@ class SimEnv:
     def _apply(self, i: int, c: Command) -> None:
         assert self.physics is not None
         vx, vy = c.vel
+        if not _isfinite(vx + vy + c.omega + c.kick_speed_mps):
+            team, rid = self.robots[i]
+            raise ConfigError(f"command for {team.value} robot {rid} is not finite: {c}")
         if self._mirror[i]:
             vx, vy = -vx, -vy
         self.physics.set_command(i, vx, vy, c.omega, c.kick_speed_mps, c.dribble)

@@ -118,3 +118,4 @@ def test_bad_sensing_config_is_a_clear_error() -> None:
     from stp.errors import ConfigError
     with pytest.raises(ConfigError, match="pos_noise_m"):
         Sensing(SensingConfig(pos_noise_m=-1.0), [(US, 1)], 0.01, [np.random.default_rng(0)])
+
