@@ -151,3 +151,29 @@ def test_every_scenario_runs_with_its_policies(name: str, tmp_path: Path) -> Non
         moved = max(moved, math.dist(a.pos, b.pos))
     assert moved > 0.5, "the policies drive the robots"
     assert r.t_s == pytest.approx(3.0)
+
+
+def test_ball_zones_equal_the_tu_vocabulary() -> None:
+    loader = pytest.importorskip("stp.lang.loader", reason="the language loader is not there yet")
+    from stp.lang import ir
+    path = loader.prelude_path("tu")
+    if not path.exists():
+        pytest.skip("tu.stp is not written yet")
+    res = loader.compile_file(path, "stp")
+    assert res.ok, res.render_diagnostics()
+
+    def num(e: object) -> float:
+        if isinstance(e, ir.NumLit):
+            return float(e.value)
+        if isinstance(e, ir.Neg):
+            return -num(e.operand)
+        raise AssertionError(f"not a literal number: {e}")
+
+    for name, zone in (("BALL_ZONE_1", ZONE_1), ("BALL_ZONE_2", ZONE_2)):
+        decl = res.vocabulary[name]
+        assert isinstance(decl, ir.ZoneDecl) and isinstance(decl.shape, ir.RectShape)
+        c1, c2 = decl.shape.corner1, decl.shape.corner2
+        assert isinstance(c1, ir.PointLit) and isinstance(c2, ir.PointLit)
+        xs = sorted([num(c1.x), num(c2.x)])
+        ys = sorted([num(c1.y), num(c2.y)])
+        assert zone.vertices == ((xs[0], ys[0]), (xs[1], ys[0]), (xs[1], ys[1]), (xs[0], ys[1]))
