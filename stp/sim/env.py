@@ -31,7 +31,7 @@ from stp.errors import ConfigError
 from stp.robot import Command
 from stp.sim.physics import Physics, PhysicsConfig, RobotSetup, RobotSpec
 from stp.sim.policy import TeamPolicy, make_policy
-from stp.sim.referee import Event, Referee, RefereeConfig
+from stp.sim.referee import Event, EventKind, Referee, RefereeConfig
 from stp.sim.scenarios import Attack, Placement, Scenario
 from stp.sim.sensing import Sensing, SensingConfig, Snapshot, world_from_snapshot
 from stp.sim.teams import Team
@@ -119,6 +119,7 @@ class SimEnv:
         self._step = 0
         self._outcome: str | None = None
         self._terminated = False
+        self._restart: tuple[int, tuple[float, float]] | None = None
         r = self.config.physics.ball.radius_m
         self._ball_box = (self.field.half_width_m + r, self.field.half_length_m + r)
         """Beyond these |x|, |y| the ball is wholly over a line (the referee's check)."""
@@ -166,6 +167,7 @@ class SimEnv:
         self._step = 0
         self._outcome = None
         self._terminated = False
+        self._restart = None
         self.referee.reset(holder)
         sense_rngs = [np.random.default_rng(s) for s in s_sense.spawn(len(self.robots))]
         self.sensing = Sensing(self.config.sensing, self.robots, self.dt_s, sense_rngs)
@@ -188,6 +190,11 @@ class SimEnv:
         n = self._step
         log = self.referee.log
         n_log = len(log)
+        if self._restart is not None and n >= self._restart[0]:
+            pos = self._restart[1]
+            self._restart = None
+            ph.place_ball(pos)
+            self.referee.on_restart(n * self.dt_s, pos)
         phase = n % self.control_every
         if phase == self._snap_phase:
             sensing.push(n, self._snapshot())
@@ -217,6 +224,11 @@ class SimEnv:
             events = _NO_EVENTS
         else:
             events = tuple(log[n_log:])
+            for e in events:
+                if e.kind is EventKind.GOAL or e.kind is EventKind.OUT:
+                    r = self.scenario.restart(e)
+                    if r is not None:
+                        self._restart = (n + max(1, int(round(r[0] / self.dt_s))), r[1])
             if self._outcome is None:
                 self._outcome = self.scenario.outcome(log)
                 if self._outcome is not None:

@@ -58,6 +58,9 @@ class EventKind(enum.StrEnum):
     """Team possession changed; ``team`` is the new one (``None``: nobody's)."""
     CARRY_LIMIT = "carry_limit"
     """A robot carried the ball further than the rules' 3 m limit."""
+    RESTART = "restart"
+    """Play restarted with the ball placed at ``data['x_m'], data['y_m']`` (scenarios
+    with a simplified referee, such as a match)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -223,6 +226,14 @@ class Referee:
         if self.possession.on_out():
             self._possession_changed(t)
         return True
+
+    def on_restart(self, t: float, pos: tuple[float, float]) -> None:
+        """The ball was put back into play at ``pos`` (nobody's)."""
+        self._pending = None
+        self.ball_in_play = True
+        self._emit(t, EventKind.RESTART, None, (), x_m=round(pos[0], 3), y_m=round(pos[1], 3))
+        if self.possession.on_out():
+            self._possession_changed(t)
 
     def on_tick(self, t: float, ball_speed_mps: float) -> None:
         """Control-rate check: a pass or shot that has come to rest has ended."""

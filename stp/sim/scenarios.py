@@ -82,6 +82,11 @@ class Scenario:
         """The run's outcome so far, from its event log (``None``: undecided)."""
         return None
 
+    def restart(self, event: Event) -> tuple[float, Vec] | None:
+        """After a ``goal`` or ``out`` event: ``(delay_s, ball position)`` at which
+        play restarts, or ``None`` (the default: no restarts, the ball stays out)."""
+        return None
+
 
 def _heading_to(p: Vec, q: Vec) -> float:
     return math.atan2(q[1] - p[1], q[0] - p[0])
@@ -207,6 +212,8 @@ class Match(Scenario):
     name: str = "match"
     opp_policy: str | None = "scripted"
     time_limit_s: float | None = 600.0
+    restart_delay_s: float = 2.0
+    """Play restarts this long after the ball went out or into a goal."""
 
     def __post_init__(self) -> None:
         if not 1 <= len(self.own_ids) <= len(_FORMATION) or not 1 <= len(self.opp_ids) <= len(
@@ -227,6 +234,18 @@ class Match(Scenario):
                 robots.append(RobotPlacement(team, rid, p, m * math.pi / 2))
         b = rng.uniform(-0.1, 0.1, size=2).tolist()
         return Placement((b[0], b[1]), tuple(robots))
+
+    def restart(self, event: Event) -> tuple[float, Vec] | None:
+        """A simplified referee: after a goal the ball goes back to the centre spot;
+        after it went out, to the point 0.5 m inside the field nearest to where it
+        crossed (standing in for throw-ins, corners and goal kicks)."""
+        if event.kind is EventKind.GOAL:
+            return (self.restart_delay_s, (0.0, 0.0))
+        if event.kind is EventKind.OUT:
+            x, y = float(event.data.get("x_m", 0.0)), float(event.data.get("y_m", 0.0))
+            hw, hl = self.field.half_width_m - 0.5, self.field.half_length_m - 0.5
+            return (self.restart_delay_s, (max(-hw, min(hw, x)), max(-hl, min(hl, y))))
+        return None
 
 
 def eleven_v_eleven(field: FieldGeometry = MSL_22x14) -> Match:

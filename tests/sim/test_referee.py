@@ -137,3 +137,26 @@ def test_a_kick_a_teammate_takes_is_a_completed_pass_and_opponents_intercept_kic
     steps(env2, 1.5)
     i = [e for e in env2.events if e.kind is EventKind.INTERCEPTION]
     assert len(i) == 1 and i[0].data["of"] == "kick"
+
+
+def test_match_restarts_after_out_and_goal() -> None:
+    from stp.sim.env import SimEnv
+    from stp.sim.scenarios import Match, Placement, RobotPlacement
+
+    sc = Match(own_ids=(2,), opp_ids=(1,), own_policy=None, opp_policy=None)
+    pl = Placement((0.0, 0.0), (RobotPlacement(US, 2, (5.0, 0.0), 0.0),
+                                RobotPlacement(T, 1, (0.0, 8.0), -math.pi / 2)), holder=(US, 2))
+    env = SimEnv(sc)
+    env.reset(seed=0, options={"placement": pl})
+    env.step({2: Command(kick_speed_mps=5.0)})
+    steps(env, 1.0)
+    assert "out" in kinds(env) and "restart" not in kinds(env)
+    steps(env, 2.0)
+    rs = [e for e in env.events if e.kind is EventKind.RESTART]
+    assert len(rs) == 1 and rs[0].data["x_m"] == 6.5 and abs(float(rs[0].data["y_m"])) < 0.5
+    assert env.referee.ball_in_play and MSL_22x14.in_field(env.true_state().ball.pos)
+    env.physics.place_ball((0.5, 9.0), (0.0, 6.0))  # type: ignore[union-attr]
+    steps(env, 3.0)
+    assert "goal" in kinds(env)
+    assert [e.data["x_m"] for e in env.events if e.kind is EventKind.RESTART][-1] == 0.0
+    assert Attack().restart(Event(0.0, EventKind.GOAL, "ours")) is None
