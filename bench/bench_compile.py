@@ -12,6 +12,7 @@ Run: ``python bench/bench_compile.py`` (``make bench`` runs it via bench/run.py)
 from __future__ import annotations
 
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -61,10 +62,16 @@ def _command() -> list[str]:
     return [sys.executable, "-m", "stp.cli"]
 
 
+_CPU: list[float] = []
+
+
 def _run_once(cmd: list[str], env: dict[str, str]) -> float:
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     elapsed = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    _CPU.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
     if proc.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stderr[-2000:]}")
     return elapsed
@@ -84,10 +91,12 @@ def bench_table2() -> bool:
     finally:
         shutil.rmtree(cache, ignore_errors=True)
     med = statistics.median(warm)
+    cpu = statistics.median(_CPU[1:])
     ok = med < STARTUP_TARGET_S
     print(f"stp compile table2.tu (subprocess, start-up included): cold {cold * 1000:.0f} ms, "
           f"warm median of {RUNS} {med * 1000:.0f} ms (min {min(warm) * 1000:.0f}, "
-          f"max {max(warm) * 1000:.0f})")
+          f"max {max(warm) * 1000:.0f}); CPU time median {cpu * 1000:.0f} ms; "
+          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     verdict = "met" if ok else f"MISSED by {(med - STARTUP_TARGET_S) * 1000:.0f} ms"
     print(f"target warm < {STARTUP_TARGET_S * 1000:.0f} ms: {verdict}")
     return ok

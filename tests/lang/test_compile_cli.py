@@ -95,6 +95,7 @@ def test_legacy_to_native_gives_the_same_ir(path: Path, tmp_path: Path) -> None:
     native_path.write_text(native_text, encoding="utf-8")
     native = compile_file(native_path)
     assert native.ok, native.render_diagnostics()
+    assert native.root == legacy.root  # as parsed, before lowering
     assert native.modules[-1] == legacy.modules[-1]
     assert native.plays == legacy.plays
     assert native.playbooks == legacy.playbooks
