@@ -11,8 +11,9 @@ Prints, on one core, headless:
     second, and how many times slower the full simulator is, target <= 2.5x;
 (c) the 11 v 11 scene: real-time factor (reported, no target).
 
-Each figure is the best of ``--repeat`` runs (the machine is shared), and the
-median is printed next to it.
+Times are the process's CPU seconds (one core; other load on a shared machine
+does not count). Each figure is the best of ``--repeat`` runs, with the median
+next to it.
 """
 
 from __future__ import annotations
@@ -35,16 +36,12 @@ from stp.sim.field import FieldGeometry, MSL_22x14  # noqa: E402
 from stp.sim.physics import PhysicsConfig  # noqa: E402
 from stp.sim.scenarios import Attack, Placement, eleven_v_eleven  # noqa: E402
 
+_clock = time.process_time
+"""CPU time of this (single-threaded) process: "one core", and not distorted by
+other load on a shared machine."""
+
 RTF_TARGET = 200.0
 RATIO_TARGET = 2.5
-
-
-def _pin_one_core() -> str:
-    try:
-        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
-        return "pinned to one core"
-    except (AttributeError, OSError):
-        return "not pinned"
 
 
 def run_env(scenario: Attack | object, seeds: range, sim_seconds: float,
@@ -58,10 +55,10 @@ def run_env(scenario: Attack | object, seeds: range, sim_seconds: float,
         env.reset(seed=seed)
         n = int(round(sim_seconds / env.dt_s))
         step = env.step
-        t0 = time.perf_counter()
+        t0 = _clock()
         for _ in range(n):
             step()
-        wall += time.perf_counter() - t0
+        wall += _clock() - t0
         steps += n
     return wall, steps
 
@@ -109,14 +106,14 @@ def run_bare(placement: Placement, steps: int, dt: float) -> float:
     space, bodies = bare_space(MSL_22x14, placement, PhysicsConfig())
     cmds = [(math.cos(k * 1.3), math.sin(k * 1.3)) for k in range(len(bodies))]
     flip = int(round(2.0 / dt))
-    t0 = time.perf_counter()
+    t0 = _clock()
     for n in range(steps):
         sgn = 1.0 if (n // flip) % 2 == 0 else -1.0
         for b, (vx, vy) in zip(bodies, cmds, strict=True):
             b.velocity = (sgn * vx, sgn * vy)
             b.angular_velocity = 0.0
         space.step(dt)
-    return time.perf_counter() - t0
+    return _clock() - t0
 
 
 def run_core(placement: Placement, steps: int) -> float:
@@ -135,11 +132,11 @@ def run_core(placement: Placement, steps: int) -> float:
         cmds.append(({rid: c[k] for k, rid in enumerate(ours)},
                      {rid: c[len(ours) + k] for k, rid in enumerate(theirs)}))
     step = env.step
-    t0 = time.perf_counter()
+    t0 = _clock()
     for n in range(steps):
         a, b = cmds[(n // flip) % 2]
         step(a, b)
-    return time.perf_counter() - t0
+    return _clock() - t0
 
 
 def _best(fn: Callable[[], float], repeat: int) -> tuple[float, float]:
@@ -158,7 +155,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--runs", type=int, default=8, help="attack runs (seeds) per repetition")
     ap.add_argument("--seconds", type=float, default=30.0, help="simulated seconds per run")
     args = ap.parse_args(argv if argv is not None else [])
-    print(f"python {sys.version.split()[0]}, pymunk {pymunk.version}, {_pin_one_core()}")
+    print(f"python {sys.version.split()[0]}, pymunk {pymunk.version}; single-threaded, "
+          f"timed in process CPU seconds")
     dt = PhysicsConfig().dt_s
 
     def attack() -> float:
