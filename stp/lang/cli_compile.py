@@ -18,7 +18,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare the options of ``stp compile``."""
     from stp.lang.dialects import DIALECTS
 
-    parser.add_argument("file", metavar="FILE", help="the playbook file to compile")
+    parser.add_argument("file", metavar="FILE",
+                        help="the playbook file to compile (`-` reads standard input)")
     parser.add_argument("--dialect", default="auto", choices=("auto", *DIALECTS),
                         help="input dialect (default: by file extension, then by content)")
     parser.add_argument("--format", dest="output_format", default="json", choices=("json", "stp"),
@@ -37,7 +38,17 @@ def run(args: argparse.Namespace) -> int:
     from stp.lang.loader import compile_file
     from stp.lang.render import render_all
 
-    result = compile_file(args.file, args.dialect, use_cache=not args.no_cache)
+    if args.file == "-":
+        from stp.lang.loader import compile_text
+        from stp.lang.source import decode_source
+
+        text, problems = decode_source(sys.stdin.buffer.read(), "<stdin>")
+        if text is None:
+            sys.stderr.write(render_all(problems))
+            return 1
+        result = compile_text(text, "<stdin>", args.dialect, use_cache=not args.no_cache)
+    else:
+        result = compile_file(args.file, args.dialect, use_cache=not args.no_cache)
     shown = [d for d in result.diagnostics
              if not (args.no_warnings and d.severity < Severity.ERROR)]
     if shown:

@@ -131,3 +131,15 @@ def test_compiling_imports_nothing_heavy() -> None:
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.stdout.strip() == "0 []", proc.stdout + proc.stderr
+
+
+def test_standard_input() -> None:
+    _need(PAPER / "table2.tu")
+    text = (PAPER / "table2.tu").read_bytes()
+    proc = subprocess.run([sys.executable, "-m", "stp.cli", "compile", "-", "--dialect", "tu"],
+                          input=text, capture_output=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["plays"][0]["name"] == "AttackWithThree"
+    proc = subprocess.run([sys.executable, "-m", "stp.cli", "compile", "-"], input=b"\xff\xfe",
+                          capture_output=True, timeout=60)
+    assert proc.returncode == 1 and b"E001" in proc.stderr and b"Traceback" not in proc.stderr
