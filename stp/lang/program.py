@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from fractions import Fraction
 from typing import Any
 
 from stp.diagnostics import Diagnostic, Related, Severity, Span
@@ -51,6 +52,37 @@ class Program:
     settings: dict[str, ir.SettingDecl] = field(default_factory=dict)
     imports: tuple[ir.Import, ...] = ()
     game_states: ir.GameStatesDecl | None = None
+
+    def tactics_of(self, role: ir.Role) -> tuple[ir.TacticCall, ...]:
+        """The tactic sequence a role runs: its own, else its role type's."""
+        if role.tactics:
+            return role.tactics
+        rt = self.role_types.get(role.role_type or "")
+        return rt.tactics if rt is not None else ()
+
+    def target_of(self, role: ir.Role) -> ir.Expr | None:
+        """The role's target for assignment cost: its own, else its role type's default."""
+        if role.target is not None:
+            return role.target
+        rt = self.role_types.get(role.role_type or "")
+        return rt.default_target if rt is not None else None
+
+    def zone_of(self, role: ir.Role) -> ir.Expr | None:
+        """The zone bounding the role's positioning: its own, else its role type's default."""
+        if role.zone is not None:
+            return role.zone
+        rt = self.role_types.get(role.role_type or "")
+        return rt.default_zone if rt is not None else None
+
+    def plays_of(self, playbook: ir.Playbook) -> list[tuple[ir.Play, Fraction]]:
+        """The playbook's plays in order, each with its effective weight (the
+        playbook's override, else the play's own); unknown names are skipped."""
+        out = []
+        for ref in playbook.plays:
+            play = self.plays.get(ref.play)
+            if play is not None:
+                out.append((play, ref.weight if ref.weight is not None else play.weight))
+        return out
 
     def enum_members(self) -> dict[str, list[str]]:
         """Member name -> the enums that have it (``GameState`` included)."""

@@ -143,3 +143,20 @@ def test_standard_input() -> None:
     proc = subprocess.run([sys.executable, "-m", "stp.cli", "compile", "-"], input=b"\xff\xfe",
                           capture_output=True, timeout=60)
     assert proc.returncode == 1 and b"E001" in proc.stderr and b"Traceback" not in proc.stderr
+
+
+def test_program_resolves_role_defaults() -> None:
+    _need(PAPER / "table2.tu")
+    r = compile_file(PAPER / "table2.tu")
+    play = r.play("AttackWithThree")
+    keeper, main = play.roles[0], play.roles[1]
+    assert r.program.tactics_of(keeper), "Goalkeeper's role type names its tactics"
+    assert all(c.tactic in r.program.tactics for c in r.program.tactics_of(main))
+    assert r.program.target_of(main) == ir.Name("BALL_POS")
+    assert r.program.zone_of(play.roles[2]) == ir.Name("ZONE_A")
+    cmd02 = compile_file(ROOT / "playbooks" / "cmd02" / "main.plb")
+    assert cmd02.ok
+    book = cmd02.playbooks[0]
+    weighted = cmd02.program.plays_of(book)
+    assert [p.name for p, _ in weighted] == [p.name for p in cmd02.plays]
+    assert all(w == ref.weight for (_, w), ref in zip(weighted, book.plays, strict=True))
