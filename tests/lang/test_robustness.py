@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -94,18 +95,26 @@ def mutations(draw: st.DrawFn) -> tuple[Path, str]:
     return path, text
 
 
+@pytest.fixture(scope="module")
+def copies(workdir: Path) -> dict[Path, Path]:
+    """A private copy of every folder holding a shipped file, so that relative imports and
+    .plb play look-ups resolve while nothing is ever written next to the real files."""
+    out: dict[Path, Path] = {}
+    for i, folder in enumerate(sorted({p.parent for p in SHIPPED})):
+        dest = workdir / f"copy{i}"
+        shutil.copytree(folder, dest, ignore=shutil.ignore_patterns("__pycache__"))
+        out[folder] = dest
+    return out
+
+
 @pytest.mark.skipif(not SHIPPED, reason="no shipped playbooks yet")
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(case=mutations())
-def test_mutated_shipped_playbooks(workdir: Path, case: tuple[Path, str]) -> None:
+def test_mutated_shipped_playbooks(copies: dict[Path, Path], case: tuple[Path, str]) -> None:
     original, text = case
-    # Keep the folder so that relative imports and .plb play look-ups still resolve.
-    path = original.parent / f".fuzz-{os.getpid()}{original.suffix}"
-    try:
-        path.write_text(text, encoding="utf-8")
-        code, _, err = run_cli(path)
-    finally:
-        path.unlink(missing_ok=True)
+    path = copies[original.parent] / f"mutated{original.suffix}"
+    path.write_text(text, encoding="utf-8")
+    code, _, err = run_cli(path)
     assert_clean(code, err)
 
 
