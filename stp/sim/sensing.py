@@ -222,23 +222,27 @@ class Sensing:
         off, end = (0, k) if team is Team.OURS else (k, n)
         oa, ob = (k, n) if team is Team.OURS else (0, k)
         noises = [self._block[i, r].tolist() for i in range(off, end)]
-
-        def state(j: int, z: list[float]) -> RobotState:
-            q = 5 * j
-            x, y, h, vx, vy, w = robots[j]
-            return RobotState(ids[j], (m * x + sp * z[q], m * y + sp * z[q + 1]),
-                              (h + hoff + sh * z[q + 2] + _PI) % _TWO_PI - _PI,
-                              (m * vx + sv * z[q + 3], m * vy + sv * z[q + 4]), w, True, has[j])
-
+        rs = RobotState
+        # the truth in this team's frame, heading shifted by +pi for the wrap below
+        pre = [(ids[j], m * x, m * y, h + hoff + _PI, m * vx, m * vy, w, has[j], 5 * j)
+               for j, (x, y, h, vx, vy, w) in enumerate(robots)]
         # each robot's self-estimate comes from its own stream; teammates share it
-        own = tuple([state(i, noises[i - off]) for i in range(off, end)])
+        own = tuple([rs(rid, (tx + sp * z[q], ty + sp * z[q + 1]), (th + sh * z[q + 2]) % _TWO_PI - _PI,
+                        (tvx + sv * z[q + 3], tvy + sv * z[q + 4]), w, True, hb)
+                     for (rid, tx, ty, th, tvx, tvy, w, hb, q), z in zip(pre[off:end], noises,
+                                                                           strict=True)])
+        others = pre[oa:ob]
         pos = Possession.NONE if snap.possession is None else snap.possession.possession(team)
         bx, by, bvx, bvy = snap.ball
-        q = 5 * n
+        bx, by, bvx, bvy = m * bx, m * by, m * bvx, m * bvy
+        qb = 5 * n
         views = self._views
         for i in range(off, end):
             z = noises[i - off]
-            opp = tuple([state(j, z) for j in range(oa, ob)])
-            ball = BallState((m * bx + sbp * z[q], m * by + sbp * z[q + 1]),
-                             (m * bvx + sbv * z[q + 2], m * bvy + sbv * z[q + 3]))
+            opp = tuple([rs(rid, (tx + sp * z[q], ty + sp * z[q + 1]),
+                            (th + sh * z[q + 2]) % _TWO_PI - _PI,
+                            (tvx + sv * z[q + 3], tvy + sv * z[q + 4]), w, True, hb)
+                         for rid, tx, ty, th, tvx, tvy, w, hb, q in others])
+            ball = BallState((bx + sbp * z[qb], by + sbp * z[qb + 1]),
+                             (bvx + sbv * z[qb + 2], bvy + sbv * z[qb + 3]))
             views[i] = WorldState(snap.t_s, ball, own, opp, pos)
