@@ -66,3 +66,12 @@ def test_checker_detects_nondeterminism() -> None:
 
     rep = check_determinism(make_scenario("attack", zone=1), steps=50, own_policy=Jittery())
     assert not rep.same_seed_identical and rep.first_mismatch_step is not None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["attack1", "attack2", "5v5", "11v11", "file"])
+def test_every_scenario_is_deterministic_over_a_long_run(name: str, tmp_path: Path) -> None:
+    rep = check_determinism(_scenario(name, tmp_path), steps=1500 if name == "11v11" else 4000,
+                            seed=21, other_seed=22)
+    assert rep.ok, rep
+    assert rep.events > 0
