@@ -1,8 +1,8 @@
 """The compiler driver: read, parse (any dialect), follow imports, link, type-check, lower.
 
->>> r = compile_text('const A = 1\\npred p = A > 2 && bogus\\n', "demo.stp")  # doctest: +SKIP
->>> [d.code for d in r.diagnostics]  # doctest: +SKIP
-['E101']
+>>> r = compile_text('const A = 1\\npred p = A > 2 && bogus\\n', "demo.stp")
+>>> [(d.code, str(d.span), d.message) for d in r.diagnostics]
+[('E101', 'demo.stp:2:19', 'unknown name `bogus`')]
 
 Imports are relative paths (``import "tactics.stp"``; ``.stp`` may be left off) or
 prelude names (:data:`PRELUDES`), shipped as package data in ``stp/lang/prelude``.

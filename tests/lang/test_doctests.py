@@ -1,0 +1,17 @@
+"""The examples in the docstrings of the driver, checker and writers hold."""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+
+import pytest
+
+MODULES = ["stp.lang.loader", "stp.lang.check", "stp.lang.json_ir", "stp.lang.dialects",
+           "stp.lang.source"]
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_doctests(name: str) -> None:
+    result = doctest.testmod(importlib.import_module(name))
+    assert result.attempted > 0 and result.failed == 0
