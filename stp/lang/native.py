@@ -19,10 +19,10 @@ from typing import Any
 
 from stp.diagnostics import Diagnostic, Span
 from stp.lang import ir
-from stp.lang._syntax import SyntaxProblem, Token, Tree, parse_text, span_of
+from stp.lang._syntax import CODE_TOO_DEEP, SyntaxProblem, Token, Tree, parse_text, span_of
 
 __all__ = ["parse", "parse_expr", "WORDS", "GROUPS", "parse_number", "unescape", "SHAPES",
-           "TYPE_NAMES", "leading_comments", "file_comments"]
+           "TYPE_NAMES", "leading_comments", "file_comments", "MAX_EXPR_DEPTH"]
 
 WORDS = {
     "TERMINAL": "`success` or `failure`",
@@ -41,11 +41,16 @@ _ITEM_START = frozenset({"IMPORT", "CONST", "ENUM", "GAMESTATES", "STATE", "POIN
                          "PLAYBOOK"})
 GROUPS = (
     ("an expression", frozenset({"NAME", "NUMBER", "LPAR"}), _EXPR_START),
+    ("a number", frozenset({"NUMBER", "MINUS"}), frozenset({"NUMBER", "MINUS"})),
     ("a declaration (`play`, `tactic`, `pred`, `const`, `import`...)",
      frozenset({"IMPORT", "PLAY", "TACTIC"}), _ITEM_START),
     ("an operator", frozenset({"CMPOP", "ADDOP", "MULOP"}), _BINOP),
 )
 """Groups of terminals described by one word in syntax errors."""
+
+MAX_EXPR_DEPTH = 200
+"""Expressions nested deeper than this are refused (``E013``): every later pass
+walks expressions recursively."""
 
 SHAPES = {"rect": 2, "polygon": -1, "rotrect": 4, "disc": 2}
 """Zone shape constructors and their argument counts (-1: three or more)."""
@@ -100,6 +105,7 @@ class _Builder:
 
     def __init__(self, file: str) -> None:
         self.file = file
+        self.depth = 0
 
     def span(self, node: Tree | Token) -> Span | None:
         return span_of(node, self.file)
@@ -507,6 +513,17 @@ class _Builder:
     # ---------------------------------------------------------------- expressions
 
     def expr(self, node: Any) -> ir.Expr:
+        self.depth += 1
+        try:
+            if self.depth > MAX_EXPR_DEPTH:
+                raise SyntaxProblem(f"expression nested more than {MAX_EXPR_DEPTH} levels deep",
+                                    self.span(node), code=CODE_TOO_DEEP,
+                                    notes=("help: split it into named predicates or constants",))
+            return self._expr(node)
+        finally:
+            self.depth -= 1
+
+    def _expr(self, node: Any) -> ir.Expr:
         if isinstance(node, Token):  # pragma: no cover - every expression token is wrapped
             raise self.problem("unexpected token in expression", node)
         sp = self.span(node)

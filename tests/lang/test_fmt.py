@@ -1,0 +1,107 @@
+"""``stp fmt``: canonical rewrite, ``--check``, comments kept, exit codes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from stp.cli import main
+from stp.lang.cli_fmt import format_text
+from stp.lang.native import parse
+
+MESSY = """# The header of the file.
+
+import   "msl"
+# about the play
+play  P{pre ourBall&&ballZone1 ; inv ourBall  # keep the ball
+ role 0 keeper :Goalkeeper{pin 1}
+ role 1 main : AttackerMain
+}
+const A=1
+const B = 0.50
+# trailing words
+"""
+
+CANONICAL = """# The header of the file.
+
+import "msl"
+
+# about the play
+# keep the ball
+play P {
+  pre ourBall && ballZone1
+  inv ourBall
+  robots 1..2
+  role 0 keeper: Goalkeeper { pin 1 }
+  role 1 main: AttackerMain
+}
+
+const A = 1
+const B = 0.5
+
+# trailing words
+"""
+
+
+def test_format_text_is_canonical_and_idempotent() -> None:
+    out, diags = format_text(MESSY, "m.stp")
+    assert diags == []
+    assert out == CANONICAL
+    assert format_text(CANONICAL, "m.stp") == (CANONICAL, [])
+    assert parse(out, "m.stp")[0] == parse(MESSY, "m.stp")[0]
+
+
+def test_fmt_rewrites_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    f = tmp_path / "m.stp"
+    f.write_text(MESSY, encoding="utf-8")
+    assert main(["fmt", str(f)]) == 0
+    assert f.read_text(encoding="utf-8") == CANONICAL
+    assert "reformatted" in capsys.readouterr().out
+    assert main(["fmt", str(f)]) == 0
+    assert capsys.readouterr().out == ""
+
+
+def test_check_reports_without_writing(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    messy, clean = tmp_path / "a.stp", tmp_path / "b.stp"
+    messy.write_text(MESSY, encoding="utf-8")
+    clean.write_text(CANONICAL, encoding="utf-8")
+    assert main(["fmt", "--check", str(messy), str(clean)]) == 1
+    out = capsys.readouterr()
+    assert f"would reformat {messy}" in out.out and str(clean) not in out.out
+    assert "1 file would be reformatted" in out.err
+    assert messy.read_text(encoding="utf-8") == MESSY
+    assert main(["fmt", "--check", str(clean)]) == 0
+
+
+def test_syntax_errors_exit_1_with_location(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    f = tmp_path / "bad.stp"
+    f.write_text("play P {\n  pre &&\n}\n", encoding="utf-8")
+    assert main(["fmt", str(f)]) == 1
+    err = capsys.readouterr().err
+    assert "error[E010]: expected an expression, found `&&`" in err
+    assert f"{f}:2:7" in err
+    assert f.read_text(encoding="utf-8") == "play P {\n  pre &&\n}\n"
+
+
+def test_unreadable_and_foreign_files_exit_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["fmt", str(tmp_path / "missing.stp")]) == 1
+    assert "E002" in capsys.readouterr().err
+    binary = tmp_path / "bin.stp"
+    binary.write_bytes(b"play \xff\xfe")
+    assert main(["fmt", str(binary)]) == 1
+    assert "E001" in capsys.readouterr().err
+    legacy = tmp_path / "t.tu"
+    legacy.write_text("P\nPRECOND ourBall\n", encoding="utf-8")
+    assert main(["fmt", str(legacy)]) == 1
+    assert "stp compile" in capsys.readouterr().err
+
+
+def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["fmt"])
+    assert exc.value.code == 2
+    with pytest.raises(SystemExit) as exc:
+        main(["fmt", "--frobnicate", "x.stp"])
+    assert exc.value.code == 2
+    capsys.readouterr()
