@@ -23,7 +23,14 @@ from fractions import Fraction
 
 from stp.diagnostics import Diagnostic
 from stp.lang import ir
-from stp.lang._legacy import ExprBuilder, base_name, ensure_final_newline, error, fraction_of
+from stp.lang._legacy import (
+    ExprBuilder,
+    base_name,
+    ensure_final_newline,
+    error,
+    fraction_of,
+    identifier,
+)
 from stp.lang._syntax import SyntaxProblem, Tree, parse_text, span_between
 
 __all__ = ["parse", "looks_like", "DIALECT", "VOCABULARY"]
@@ -88,6 +95,7 @@ class _Builder:
 
     def start(self, tree: Tree) -> ir.Play:
         name: str | None = None
+        raw_name: str | None = None
         pre: ir.Expr | None = None
         inv: ir.Expr | None = None
         count: tuple[int, int] | None = None
@@ -108,7 +116,8 @@ class _Builder:
                                               f"`{keyword}` appears twice in this play"))
             seen.add(kind)
             if kind == "play_name":
-                name = str(node.children[1]).strip()
+                raw_name = str(node.children[1]).strip()
+                name = identifier(raw_name, "play")
             elif kind == "bare_name":
                 name = str(keyword)
             elif kind == "precond":
@@ -137,6 +146,7 @@ class _Builder:
             roles=tuple(roles),
             timeout_s=timeout,
             span=self.x.span(tree),
+            comments=(f"PLAY {raw_name}",) if raw_name is not None and raw_name != name else (),
         )
 
     def role(self, node: Tree, position: int) -> ir.Role:

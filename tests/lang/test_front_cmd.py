@@ -63,7 +63,8 @@ def test_name_lines_timeout_and_tactic_lines() -> None:
         "  wait\n"
         "ROLE 1\n"
         "  Defender\n")
-    assert play.name == "Corner attack, left"
+    assert play.name == "Corner_attack_left"  # a native name; the line is kept as a comment
+    assert play.comments == ("PLAY Corner attack, left",)
     assert play.precondition == ir.BoolOp(ir.BoolOperator.OR, (ir.Name("offense"),
                                                                ir.Name("their_side")))
     assert (play.min_robots, play.max_robots) == (2, 3)
