@@ -144,8 +144,8 @@ def _best(fn: Callable[[], float], repeat: int) -> tuple[float, float]:
     return max(vals), statistics.median(vals)
 
 
-def _verdict(ok: bool) -> str:
-    return "target met" if ok else "target MISSED"
+def _verdict(ok: bool, by: str = "") -> str:
+    return "target met" if ok else f"target MISSED{' by ' + by if by else ''}"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -167,7 +167,9 @@ def main(argv: list[str] | None = None) -> int:
     sps = rtf / dt
     print(f"(a) attack, 4 scripted attackers + 2 defenders: {rtf:7.0f}x real time "
           f"(median {rtf_med:.0f}x; {sps:,.0f} steps/s at dt = {dt * 1000:.0f} ms, "
-          f"control every 5th step)  [{_verdict(rtf >= RTF_TARGET)}: >= {RTF_TARGET:.0f}x]")
+          f"control every 5th step)  "
+          f"[{_verdict(rtf >= RTF_TARGET, f'{100 * (1 - rtf / RTF_TARGET):.0f}%')}: "
+          f">= {RTF_TARGET:.0f}x]")
 
     placement = Attack(zone=1).place(__import__("numpy").random.default_rng(0))
     n_bare = 20000
@@ -179,7 +181,8 @@ def main(argv: list[str] | None = None) -> int:
     ratio = bare_sps / sps
     print(f"(b) bare pymunk, same bodies, same step, trivial command: {bare_sps:,.0f} steps/s "
           f"(median {bare_med:,.0f}); the simulator is {ratio:.2f}x slower  "
-          f"[{_verdict(ratio <= RATIO_TARGET)}: <= {RATIO_TARGET}x]")
+          f"[{_verdict(ratio <= RATIO_TARGET, f'a factor {ratio / RATIO_TARGET:.1f}')}: "
+          f"<= {RATIO_TARGET}x]")
 
     def core() -> float:
         return n_bare / run_core(placement, n_bare)
