@@ -22,7 +22,8 @@ from stp.lang import ir
 from stp.lang._syntax import CODE_TOO_DEEP, SyntaxProblem, Token, Tree, parse_text, span_of
 
 __all__ = ["parse", "parse_expr", "WORDS", "GROUPS", "parse_number", "unescape", "SHAPES",
-           "TYPE_NAMES", "leading_comments", "file_comments", "MAX_EXPR_DEPTH"]
+           "TYPE_NAMES", "leading_comments", "file_comments", "MAX_EXPR_DEPTH",
+           "MAX_NUMBER_DIGITS", "NumberTooLarge"]
 
 WORDS = {
     "TERMINAL": "`success` or `failure`",
@@ -88,9 +89,25 @@ def unescape(quoted: str) -> str:
     return "".join(out)
 
 
+MAX_NUMBER_DIGITS = 400
+"""Number literals with more digits, or an exponent beyond +-MAX_NUMBER_DIGITS, are
+refused (``E124``): nothing on a field needs them and exact arithmetic on them is slow."""
+
+
+class NumberTooLarge(ValueError):
+    """A number literal beyond :data:`MAX_NUMBER_DIGITS`."""
+
+
 def parse_number(text: str) -> Fraction:
     """The exact value of a number literal: ``12``, ``0.5``, ``1e-3``, or a repeating
-    decimal ``0.1(6)`` (= 1/6)."""
+    decimal ``0.1(6)`` (= 1/6). Raises :class:`NumberTooLarge` for literals with
+    more than :data:`MAX_NUMBER_DIGITS` digits or such an exponent."""
+    mantissa, _, exponent = text.lower().partition("e")
+    if sum(ch.isdigit() for ch in mantissa) > MAX_NUMBER_DIGITS or (
+            exponent and (len(exponent.lstrip("+-").lstrip("0")) > 3
+                          or abs(int(exponent)) > MAX_NUMBER_DIGITS)):
+        shown = text if len(text) <= 40 else text[:37] + "..."
+        raise NumberTooLarge(f"the number `{shown}` is too large to handle exactly")
     m = re.fullmatch(r"(\d+)\.(\d*)\((\d+)\)", text)
     if m is None:
         return Fraction(text)
@@ -123,9 +140,17 @@ class _Builder:
     def tokens(node: Tree, kind: str | None = None) -> list[Token]:
         return [c for c in node.children if isinstance(c, Token) and (kind is None or c.type == kind)]
 
+    def number(self, token: Token) -> Fraction:
+        try:
+            return parse_number(str(token))
+        except NumberTooLarge as exc:
+            raise SyntaxProblem(str(exc), self.span(token), code="E124",
+                                notes=(f"note: at most {MAX_NUMBER_DIGITS} digits and an exponent "
+                                       f"of at most {MAX_NUMBER_DIGITS}",)) from None
+
     def signed(self, node: Tree) -> Fraction:
         toks = self.tokens(node)
-        value = parse_number(str(toks[-1]))
+        value = self.number(toks[-1])
         return -value if toks[0].type == "MINUS" else value
 
     def integer(self, node: Tree, what: str) -> int:
@@ -453,7 +478,7 @@ class _Builder:
 
     def role(self, t: Tree) -> ir.Role:
         toks = self.tokens(t)
-        value = parse_number(str(self.tokens(t, "NUMBER")[0]))
+        value = self.number(self.tokens(t, "NUMBER")[0])
         if toks[0].type == "MINUS":
             value = -value
         if value.denominator != 1:
@@ -530,7 +555,7 @@ class _Builder:
         kind = node.data
         ch = node.children
         if kind == "number":
-            return ir.NumLit(parse_number(str(ch[0])), span=sp)
+            return ir.NumLit(self.number(ch[0]), span=sp)
         if kind == "name":
             return ir.Name(str(ch[0]), span=sp)
         if kind == "paren":
@@ -549,7 +574,7 @@ class _Builder:
         if kind == "neg":
             inner = ch[0]
             if isinstance(inner, Tree) and inner.data == "number":
-                return ir.NumLit(-parse_number(str(inner.children[0])), span=sp)
+                return ir.NumLit(-self.number(inner.children[0]), span=sp)
             return ir.Neg(self.expr(inner), span=sp)
         if kind == "attr":
             return ir.Attr(self.expr(ch[0]), str(ch[1]), span=sp)

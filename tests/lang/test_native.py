@@ -359,6 +359,13 @@ def test_deep_nesting_is_a_clean_diagnostic() -> None:
     assert error("const X = " + "!" * 5000 + "a")[0] == "E013"
 
 
+def test_huge_numbers_are_refused_quickly() -> None:
+    assert error("const X = 1e99999999")[0] == "E124"
+    assert error("const X = " + "9" * 5000)[0] == "E124"
+    assert error("play P { timeout 1e999999 }")[0] == "E124"
+    assert expr("1e400") == ir.NumLit(F(10) ** 400)
+
+
 def test_empty_file_is_an_empty_module() -> None:
     assert parse("", "t.stp") == (ir.Module(()), [])
     assert parse("# only a comment\n", "t.stp")[0].items == ()

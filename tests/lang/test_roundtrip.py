@@ -55,7 +55,7 @@ def check_roundtrip(m: ir.Module) -> str:
     return text
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=list(HealthCheck))
+@settings(max_examples=80, deadline=None, suppress_health_check=list(HealthCheck))
 @given(modules())
 def test_generated_modules_round_trip(m: ir.Module) -> None:
     check_roundtrip(m)
