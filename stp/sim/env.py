@@ -35,7 +35,7 @@ from stp.sim.referee import Event, EventKind, Referee, RefereeConfig
 from stp.sim.scenarios import Attack, Placement, Scenario
 from stp.sim.sensing import Sensing, SensingConfig, Snapshot, world_from_snapshot
 from stp.sim.teams import Team
-from stp.world import WorldState
+from stp.world import GameState, WorldState
 
 __all__ = ["SimConfig", "StepResult", "SimEnv"]
 
@@ -285,8 +285,9 @@ class SimEnv:
         ph = self.physics
         assert ph is not None
         ball, robots = ph.read_all()
-        return Snapshot(self._step * self.dt_s, ball, robots, ph.holder,
-                        self.referee.possession.team)
+        ref = self.referee
+        return Snapshot(self._step * self.dt_s, ball, robots, ph.holder, ref.possession.team,
+                        GameState.RUNNING if ref.ball_in_play else GameState.STOPPED)
 
     # ------------------------------------------------------------------ views
 

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from stp.sim.teams import Team
-from stp.world import BallState, Possession, RobotState, WorldState
+from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
 __all__ = ["SensingConfig", "Snapshot", "Sensing", "world_from_snapshot"]
 
@@ -69,13 +69,15 @@ class SensingConfig:
 class Snapshot:
     """The true state at one moment, as raw numbers: ball ``(x, y, vx, vy)``, each
     robot ``(x, y, heading, vx, vy, omega)`` by world index, the holder's index
-    (-1: nobody) and the team in possession."""
+    (-1: nobody), the team in possession and the game state (``STOPPED`` while the
+    ball is out of play)."""
 
     t_s: float
     ball: tuple[float, float, float, float]
     robots: tuple[tuple[float, float, float, float, float, float], ...]
     holder: int
     possession: Team | None
+    game: GameState = GameState.RUNNING
 
 
 def world_from_snapshot(snap: Snapshot, team: Team, robots: Sequence[tuple[Team, int]],
@@ -121,7 +123,8 @@ def world_from_snapshot(snap: Snapshot, team: Team, robots: Sequence[tuple[Team,
     if mirror:
         bx, by, bvx, bvy = -bx, -by, -bvx, -bvy
     pos = Possession.NONE if snap.possession is None else snap.possession.possession(team)
-    return WorldState(snap.t_s, BallState((bx, by), (bvx, bvy)), tuple(own), tuple(opp), pos)
+    return WorldState(snap.t_s, BallState((bx, by), (bvx, bvy)), tuple(own), tuple(opp), pos,
+                      snap.game)
 
 
 class Sensing:
@@ -245,4 +248,4 @@ class Sensing:
                          for rid, tx, ty, th, tvx, tvy, w, hb, q in others])
             ball = BallState((bx + sbp * z[qb], by + sbp * z[qb + 1]),
                              (bvx + sbv * z[qb + 2], bvy + sbv * z[qb + 3]))
-            views[i] = WorldState(snap.t_s, ball, own, opp, pos)
+            views[i] = WorldState(snap.t_s, ball, own, opp, pos, snap.game)

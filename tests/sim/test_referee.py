@@ -10,6 +10,7 @@ from stp.sim.field import MSL_22x14
 from stp.sim.referee import Event, EventKind, Referee
 from stp.sim.scenarios import Attack
 from stp.sim.teams import Team
+from stp.world import GameState
 from tests.sim._envs import kinds, setup_env, steps
 
 US, T = Team.OURS, Team.THEIRS
@@ -151,10 +152,13 @@ def test_match_restarts_after_out_and_goal() -> None:
     env.step({2: Command(kick_speed_mps=5.0)})
     steps(env, 1.0)
     assert "out" in kinds(env) and "restart" not in kinds(env)
+    assert env.true_state().game is GameState.STOPPED
+    assert env.observe(1, T).game is GameState.STOPPED
     steps(env, 2.0)
     rs = [e for e in env.events if e.kind is EventKind.RESTART]
     assert len(rs) == 1 and rs[0].data["x_m"] == 6.5 and abs(float(rs[0].data["y_m"])) < 0.5
     assert env.referee.ball_in_play and MSL_22x14.in_field(env.true_state().ball.pos)
+    assert env.true_state().game is GameState.RUNNING
     env.physics.place_ball((0.5, 9.0), (0.0, 6.0))  # type: ignore[union-attr]
     steps(env, 3.0)
     assert "goal" in kinds(env)
