@@ -157,6 +157,36 @@ def _expr_prec(e: ir.Expr) -> tuple[str, int]:
     raise PrintError(f"not an expression: {e!r}")
 
 
+def _wrapped(prefix: str, e: ir.Expr, indent: str, suffix: str = "") -> str:
+    """``prefix + expr + suffix``; a boolean operation too long for one line is
+    broken before its operators, continuation lines indented under ``indent``."""
+    one = prefix + print_expr(e) + suffix
+    if len(indent) + len(one) <= LINE_WIDTH or not isinstance(e, ir.BoolOp):
+        return one
+    if e.op is ir.BoolOperator.AND:
+        parts = [_expr(o, _NOT) for o in e.operands]
+    else:
+        parts = [_expr(o, _AND) for o in e.operands]
+    cont = "\n" + indent + "    " + e.op.value + " "
+    return prefix + cont.join(parts) + suffix
+
+
+def _wrapped_names(head: str, members: Sequence[str]) -> list[str]:
+    one = f"{head} {_names(members)}"
+    if len(one) <= LINE_WIDTH:
+        return [one]
+    lines, line = [f"{head} {{"], "  "
+    for k, m in enumerate(members):
+        word = _ident(m, "member") + ("," if k < len(members) - 1 else "")
+        if len(line) + len(word) + 1 > LINE_WIDTH and line.strip():
+            lines.append(line.rstrip())
+            line = "  "
+        line += word + " "
+    lines.append(line.rstrip())
+    lines.append("}")
+    return lines
+
+
 # ---------------------------------------------------------------------------
 # Declarations
 
@@ -314,15 +344,15 @@ def _role(r: ir.Role) -> list[str]:
 
 def _play(p: ir.Play) -> list[str]:
     lines = [f"play {_ident(p.name)} {{",
-             f"  pre {print_expr(p.precondition)}",
-             f"  inv {print_expr(p.invariant)}",
+             *_wrapped("  pre ", p.precondition, "  ").split("\n"),
+             *_wrapped("  inv ", p.invariant, "  ").split("\n"),
              f"  robots {p.min_robots}..{p.max_robots}"]
     if p.timeout_s is not None:
         lines.append(f"  timeout {format_number(p.timeout_s)}")
     if p.weight != 1:
         lines.append(f"  weight {format_number(p.weight)}")
     for d in p.done:
-        lines.append(f"  done {d.outcome.value} when {print_expr(d.condition)}")
+        lines.extend(_wrapped(f"  done {d.outcome.value} when ", d.condition, "  ").split("\n"))
     for o in p.opponent_roles:
         lines.append(f"  orole {o.index} = {_ident(o.function, 'function')}")
     if p.fixed_roles:
@@ -339,7 +369,7 @@ def _playbook(b: ir.Playbook) -> list[str]:
     if b.default_play is not None:
         lines.append(f"  default {_ident(b.default_play, 'play')}")
     if b.coverage is not None:
-        lines.append(f"  coverage {print_expr(b.coverage)}")
+        lines.extend(_wrapped("  coverage ", b.coverage, "  ").split("\n"))
     for ref in b.plays:
         w = f" weight {format_number(ref.weight)}" if ref.weight is not None else ""
         lines.append(f"  play {_ident(ref.play, 'play')}{w}")
@@ -353,9 +383,9 @@ def _item_lines(item: ir.Item) -> list[str]:
     if isinstance(item, ir.ConstDecl):
         return [f"const {_ident(item.name)} = {print_expr(item.value)}"]
     if isinstance(item, ir.EnumDecl):
-        return [f"enum {_ident(item.name)} {_names(item.members)}"]
+        return _wrapped_names(f"enum {_ident(item.name)}", item.members)
     if isinstance(item, ir.GameStatesDecl):
-        return [f"gamestates {_names(item.members)}"]
+        return _wrapped_names("gamestates", item.members)
     if isinstance(item, ir.StateVarDecl):
         b = f" = {_binding(item.binding)}" if item.binding is not None else ""
         return [f"state {_ident(item.name)}: {_type(item.type)}{b}"]
@@ -365,13 +395,14 @@ def _item_lines(item: ir.Item) -> list[str]:
         return [f"zone {_ident(item.name)} = {_shape(item.shape)}"]
     if isinstance(item, ir.PredicateDecl):
         text = f"pred {_ident(item.name)}{_params(item.params)}"
+        hold = f" hold {format_number(item.hold_s)}" if item.hold_s is not None else ""
         if item.body is not None:
-            text += f" = {print_expr(item.body)}"
-        if item.hold_s is not None:
-            text += f" hold {format_number(item.hold_s)}"
-        return [text]
+            text = _wrapped(text + " = ", item.body, "", hold)
+        else:
+            text += hold
+        return text.split("\n")
     if isinstance(item, ir.ConstraintDecl):
-        return [f"constraint {_ident(item.name)}: {print_expr(item.expr)}"]
+        return _wrapped(f"constraint {_ident(item.name)}: ", item.expr, "").split("\n")
     if isinstance(item, ir.SkillDecl):
         return [f"skill {_ident(item.name)}{_params(item.params, always=True)}"]
     if isinstance(item, ir.DecisionDecl):

@@ -112,3 +112,19 @@ def test_strings_and_bindings_are_quoted_when_needed() -> None:
 def test_invalid_ir_is_refused(bad: ir.Item) -> None:
     with pytest.raises(PrintError):
         print_item(bad)
+
+
+def test_long_conditions_and_name_lists_wrap() -> None:
+    ops = tuple(ir.Compare(ir.CmpOp.EQ, ir.Name("game"), ir.Name(f"state_number_{k}")) for k in range(6))
+    pred = ir.PredicateDecl("setpiece", (), ir.BoolOp(ir.BoolOperator.OR, ops), F(1, 5))
+    text = print_item(pred)
+    lines = text.split("\n")
+    assert lines[0] == "pred setpiece = game == state_number_0"
+    assert lines[1] == "    || game == state_number_1"
+    assert lines[-1].endswith(" hold 0.2")
+    members = tuple(f"member_{k}" for k in range(20))
+    enum_text = print_item(ir.EnumDecl("E", members))
+    assert enum_text.startswith("enum E {\n  member_0, member_1,") and enum_text.endswith("\n}")
+    assert all(len(line) <= 100 for line in enum_text.split("\n"))
+    m = ir.Module((pred, ir.EnumDecl("E", members)))
+    assert parse(print_module(m), "t.stp") == (m, [])
