@@ -39,6 +39,7 @@ __all__ = [
     "fraction_of",
     "identifier",
     "base_name",
+    "comments_between",
     "CHECK",
 ]
 
@@ -57,6 +58,18 @@ def identifier(text: str, kind: str = "play") -> str:
     if not ident or ident[0].isdigit():
         ident = f"{kind}_{ident}" if ident else kind
     return ident
+
+
+def comments_between(text: str, first_line: int, last_line: int) -> tuple[str, ...]:
+    """The ``#`` comment lines of ``text`` from ``first_line`` up to ``last_line``
+    (1-based, inclusive), as item comments (without ``#`` and one space)."""
+    out = []
+    for line in text.splitlines()[max(first_line - 1, 0):max(last_line, 0)]:
+        stripped = line.strip()
+        if stripped.startswith("#"):
+            body = stripped[1:]
+            out.append((body[1:] if body.startswith(" ") else body).rstrip())
+    return tuple(out)
 
 
 def base_name(path: str) -> str:

@@ -18,6 +18,7 @@ The grammar is ``stp/lang/grammars/cmd.lark``; the names get their meaning from
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from fractions import Fraction
 
@@ -26,6 +27,7 @@ from stp.lang import ir
 from stp.lang._legacy import (
     ExprBuilder,
     base_name,
+    comments_between,
     ensure_final_newline,
     error,
     fraction_of,
@@ -65,6 +67,10 @@ def parse(text: str, path: str) -> tuple[ir.Module, list[Diagnostic]]:
                                words=_WORDS)
     items: list[ir.Item] = [ir.Import(VOCABULARY)]
     if result is not None:
+        start = result.span.line if result.span is not None else 1
+        notes = comments_between(text, 1, start - 1)
+        if notes:
+            result = dataclasses.replace(result, comments=notes + result.comments)
         items.append(result)
     return ir.Module(tuple(items), dialect=DIALECT, path=path), diags + builder.diagnostics
 

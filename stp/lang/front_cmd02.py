@@ -26,6 +26,7 @@ is the base name of a ``.ply`` file in the same folder
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import os
 import re
@@ -35,7 +36,15 @@ from fractions import Fraction
 from stp.diagnostics import Diagnostic, Span, has_errors
 from stp.lang import ir
 from stp.lang._cmd02_params import LENGTH_PREDICATES, TACTICS, ParamReader, length
-from stp.lang._legacy import ensure_final_newline, error, fraction_of, identifier, number, warning
+from stp.lang._legacy import (
+    comments_between,
+    ensure_final_newline,
+    error,
+    fraction_of,
+    identifier,
+    number,
+    warning,
+)
 from stp.lang._syntax import SyntaxProblem, Token, Tree, parse_text, span_of
 
 __all__ = ["parse", "parse_playbook", "looks_like", "looks_like_playbook", "DIALECT",
@@ -82,6 +91,11 @@ def _parse_play(text: str, path: str) -> tuple[ir.Play | None, list[Diagnostic]]
     builder = _PlayBuilder(path)
     play, diags = parse_text("cmd02", ensure_final_newline(text), path, builder.start,
                              words=_WORDS)
+    if play is not None:
+        start = builder.first_line or 1
+        notes = comments_between(text, 1, start - 1)
+        if notes:
+            play = dataclasses.replace(play, comments=notes + play.comments)
     return play, diags + builder.diagnostics
 
 
@@ -116,6 +130,7 @@ class _PlayBuilder:
     def __init__(self, path: str) -> None:
         self.path = path
         self.diagnostics: list[Diagnostic] = []
+        self.first_line: int | None = None
 
     def span(self, node: Tree | Token | None) -> Span | None:
         return span_of(node, self.path) if node is not None else None
@@ -136,6 +151,7 @@ class _PlayBuilder:
                 continue
             if first_line is None:
                 first_line = node
+                self.first_line = node.meta.line if not node.meta.empty else None
             kind = node.data
             keyword = node.children[0]
             if kind == "play_line":

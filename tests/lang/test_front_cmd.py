@@ -119,3 +119,8 @@ def test_windows_line_endings_and_no_final_newline() -> None:
     plain = only_play(text)
     assert only_play(text.replace("\n", "\r\n")) == plain
     assert only_play(text.rstrip()) == plain
+
+
+def test_leading_comments_are_kept() -> None:
+    play = only_play("# a note\nPRECOND offense\nROLE 0\n  Goalkeeper\n")
+    assert play.comments == ("a note",)

@@ -333,3 +333,9 @@ def test_empty_term_lists_hold_and_release_tactics() -> None:
     assert play.done == (ir.DoneCond(ir.Outcome.COMPLETED, ir.BoolLit(True)),)
     assert [t.tactic for t in play.roles[0].tactics] == ["position", "dribble_to_position",
                                                           "velocity"]
+
+
+def test_leading_comments_and_the_play_line_become_comments() -> None:
+    play = play_of((SHIPPED / "naive_offense.ply").read_text())
+    assert play.comments == ("Our ball in their half: shoot, with two screens and a defender.",
+                             "PLAY Naive Offense")

@@ -148,3 +148,10 @@ def test_windows_line_endings_and_no_final_newline() -> None:
     plain = parse_ok(text)
     assert parse_ok(text.replace("\n", "\r\n")) == plain
     assert parse_ok(text.rstrip()) == plain
+
+
+def test_comments_before_a_play_become_its_comments() -> None:
+    text = "# first\n#second  \nA\nrole[0]\n  G\n  T\n# about B\n\nB\nrole[0]\n  G\n  T\n"
+    a, b = plays(parse_ok(text))
+    assert a.comments == ("first", "second")
+    assert b.comments == ("about B",)
