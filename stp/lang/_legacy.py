@@ -39,7 +39,7 @@ __all__ = [
     "fraction_of",
     "identifier",
     "base_name",
-    "comments_between",
+    "comments_before",
     "CHECK",
 ]
 
@@ -60,16 +60,21 @@ def identifier(text: str, kind: str = "play") -> str:
     return ident
 
 
-def comments_between(text: str, first_line: int, last_line: int) -> tuple[str, ...]:
-    """The ``#`` comment lines of ``text`` from ``first_line`` up to ``last_line``
-    (1-based, inclusive), as item comments (without ``#`` and one space)."""
-    out = []
-    for line in text.splitlines()[max(first_line - 1, 0):max(last_line, 0)]:
-        stripped = line.strip()
+def comments_before(text: str, line: int) -> tuple[str, ...]:
+    """The block of ``#`` comment lines (blank lines allowed) just above ``line``
+    (1-based), as item comments: without ``#`` and one space."""
+    lines = text.splitlines()
+    out: list[str] = []
+    n = min(line - 1, len(lines))
+    while n >= 1:
+        stripped = lines[n - 1].strip()
         if stripped.startswith("#"):
             body = stripped[1:]
             out.append((body[1:] if body.startswith(" ") else body).rstrip())
-    return tuple(out)
+        elif stripped:
+            break
+        n -= 1
+    return tuple(reversed(out))
 
 
 def base_name(path: str) -> str:

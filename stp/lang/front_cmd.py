@@ -27,7 +27,7 @@ from stp.lang import ir
 from stp.lang._legacy import (
     ExprBuilder,
     base_name,
-    comments_between,
+    comments_before,
     ensure_final_newline,
     error,
     fraction_of,
@@ -67,8 +67,7 @@ def parse(text: str, path: str) -> tuple[ir.Module, list[Diagnostic]]:
                                words=_WORDS)
     items: list[ir.Item] = [ir.Import(VOCABULARY)]
     if result is not None:
-        start = result.span.line if result.span is not None else 1
-        notes = comments_between(text, 1, start - 1)
+        notes = comments_before(text, builder.first_line) if builder.first_line else ()
         if notes:
             result = dataclasses.replace(result, comments=notes + result.comments)
         items.append(result)
@@ -98,6 +97,7 @@ class _Builder:
         self.path = path
         self.x = ExprBuilder(path)
         self.diagnostics: list[Diagnostic] = []
+        self.first_line: int | None = None
 
     def start(self, tree: Tree) -> ir.Play:
         name: str | None = None
@@ -111,6 +111,8 @@ class _Builder:
         for node in tree.children:
             if not isinstance(node, Tree):
                 continue
+            if self.first_line is None and not node.meta.empty:
+                self.first_line = node.meta.line
             kind = node.data
             if kind == "role":
                 roles.append(self.role(node, len(roles)))

@@ -37,7 +37,7 @@ from stp.diagnostics import Diagnostic, Span, has_errors
 from stp.lang import ir
 from stp.lang._cmd02_params import LENGTH_PREDICATES, TACTICS, ParamReader, length
 from stp.lang._legacy import (
-    comments_between,
+    comments_before,
     ensure_final_newline,
     error,
     fraction_of,
@@ -92,8 +92,7 @@ def _parse_play(text: str, path: str) -> tuple[ir.Play | None, list[Diagnostic]]
     play, diags = parse_text("cmd02", ensure_final_newline(text), path, builder.start,
                              words=_WORDS)
     if play is not None:
-        start = builder.first_line or 1
-        notes = comments_between(text, 1, start - 1)
+        notes = comments_before(text, builder.first_line) if builder.first_line else ()
         if notes:
             play = dataclasses.replace(play, comments=notes + play.comments)
     return play, diags + builder.diagnostics

@@ -24,7 +24,7 @@ import re
 
 from stp.diagnostics import Diagnostic
 from stp.lang import ir
-from stp.lang._legacy import ExprBuilder, base_name, comments_between, ensure_final_newline, error
+from stp.lang._legacy import ExprBuilder, base_name, comments_before, ensure_final_newline, error
 from stp.lang._syntax import SyntaxProblem, Token, Tree, parse_text, span_between
 
 __all__ = ["parse", "looks_like", "DIALECT", "VOCABULARY"]
@@ -56,12 +56,9 @@ def parse(text: str, path: str) -> tuple[ir.Module, list[Diagnostic]]:
                                words=_WORDS)
     items: list[ir.Item] = [ir.Import(VOCABULARY)]
     if result is not None:
-        previous_end = 0
         for play in result:
-            start = play.span.line if play.span is not None else 1
-            notes = comments_between(text, previous_end + 1, start - 1)
+            notes = comments_before(text, play.span.line) if play.span is not None else ()
             items.append(dataclasses.replace(play, comments=notes) if notes else play)
-            previous_end = play.span.end_line if play.span is not None else start
     diags = diags + builder.diagnostics
     return ir.Module(tuple(items), dialect=DIALECT, path=path), diags
 
