@@ -148,6 +148,9 @@ class Attack(Scenario):
         zone = attack_zone(self.zone)
         (x0, y0), (x1, y1) = zone.vertices[0], zone.vertices[2]
         hw, hl = g.half_width_m - 0.5, g.half_length_m
+        # the zones are the 22 x 14 m field's; on a smaller field, their part on it
+        bw, bl = g.half_width_m - 0.11, g.half_length_m - 0.11
+        x0, x1, y0, y1 = max(x0, -bw), min(x1, bw), max(y0, -bl), min(y1, bl)
         ball = (float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
         taken: list[Vec] = [ball]
         robots: list[RobotPlacement] = []

@@ -177,3 +177,16 @@ def test_ball_zones_equal_the_tu_vocabulary() -> None:
         xs = sorted([num(c1.x), num(c2.x)])
         ys = sorted([num(c1.y), num(c2.y)])
         assert zone.vertices == ((xs[0], ys[0]), (xs[1], ys[0]), (xs[1], ys[1]), (xs[0], ys[1]))
+
+
+def test_attack_on_the_small_field_stays_on_it() -> None:
+    from stp.sim.field import MSL_18x12
+    sc = Attack(zone=1, field=MSL_18x12)
+    for seed in range(20):
+        p = sc.place(np.random.default_rng(seed))
+        assert MSL_18x12.in_field(p.ball_pos) and ZONE_1.contains(p.ball_pos)
+        assert all(MSL_18x12.in_field(r.pos) for r in p.robots)
+    env = SimEnv(sc)
+    env.reset(seed=2)
+    for _ in range(100):
+        env.step()
