@@ -260,10 +260,9 @@ class _PlayBuilder:
 
     def term(self, node: Tree) -> ir.Expr:
         sp = self.span(node)
-        kids = list(node.children)
-        negate = bool(kids) and isinstance(kids[0], Token) and kids[0].type == "BANG"
-        if negate:
-            kids = kids[1:]
+        bangs = [k for k in node.children if isinstance(k, Token) and k.type == "BANG"]
+        kids = [k for k in node.children if not (isinstance(k, Token) and k.type == "BANG")]
+        negate = len(bangs) % 2 == 1  # `!{!pred 1}` is `pred(1)`
         word = str(kids[0])
         expr: ir.Expr
         if len(kids) > 1:

@@ -85,6 +85,12 @@ def test_play_line_applicable_done_timeout_fixedroles_orole() -> None:
     assert [(r.index, r.name) for r in play.roles] == [(0, "role1"), (1, "role2"), (2, "role3")]
 
 
+def test_negation_outside_braces() -> None:
+    play = play_of("PLAY P\nAPPLICABLE !{ball_x_gt 500} !{!our_side}\nROLE 1\n\tstop\n\tnone\n")
+    assert play.precondition == ir.BoolOp(ir.BoolOperator.AND, (
+        ir.Not(ir.Call("ball_x_gt", (mm(500),))), ir.Name("our_side")))
+
+
 def test_single_applicable_line_and_default_timeout_and_timeout_zero() -> None:
     play = play_of("PLAY P\nAPPLICABLE our_kickoff\nROLE 1\n\tposition_for_kick\n\tnone\n")
     assert play.precondition == ir.Name("our_kickoff")
