@@ -37,6 +37,7 @@ __all__ = [
     "error",
     "warning",
     "fraction_of",
+    "integer_of",
     "identifier",
     "base_name",
     "comments_before",
@@ -92,12 +93,34 @@ def warning(code: str, span: Span | None, message: str, *notes: str) -> Diagnost
     return Diagnostic(code, Severity.WARNING, span, message, check=CHECK, notes=tuple(notes))
 
 
+MAX_NUMBER_DIGITS = 400
+"""Longer number literals, or exponents beyond +-400, are refused (``E124``, as
+natively): nothing on a field needs them, and exact arithmetic on them is slow."""
+
+_NUMBER = re.compile(r"^[+-]?([0-9]*)\.?([0-9]*)(?:[eE]([+-]?[0-9]+))?$")
+
+
 def fraction_of(text: str, span: Span | None) -> Fraction:
     """The exact value of a decimal literal (never via float)."""
-    try:
-        return Fraction(text)
-    except (ValueError, ZeroDivisionError):
-        raise SyntaxProblem(f"`{text}` is not a number", span, "E033") from None
+    m = _NUMBER.match(text)
+    if m is None or not (m.group(1) or m.group(2)):
+        raise SyntaxProblem(f"`{text}` is not a number", span, "E033")
+    exponent = m.group(3) or "0"
+    if len(m.group(1)) + len(m.group(2)) > MAX_NUMBER_DIGITS or \
+            len(exponent.lstrip("+-")) > 4 or abs(int(exponent)) > MAX_NUMBER_DIGITS:
+        raise SyntaxProblem(f"the number `{text[:20]}{'...' if len(text) > 20 else ''}` is too large",
+                            span, "E124",
+                            (f"note: at most {MAX_NUMBER_DIGITS} digits and an exponent of at "
+                             f"most {MAX_NUMBER_DIGITS}",))
+    return Fraction(text)
+
+
+def integer_of(text: str, span: Span | None, what: str = "a whole number") -> int:
+    """The value of an integer literal, refusing absurdly long ones."""
+    value = fraction_of(text, span)
+    if value.denominator != 1:
+        raise SyntaxProblem(f"expected {what}, found `{text}`", span, "E032")
+    return int(value)
 
 
 def number(value: Fraction, span: Span | None = None) -> ir.Expr:

@@ -32,6 +32,7 @@ from stp.lang._legacy import (
     error,
     fraction_of,
     identifier,
+    integer_of,
 )
 from stp.lang._syntax import SyntaxProblem, Tree, parse_text, span_between
 
@@ -133,7 +134,8 @@ class _Builder:
             elif kind == "invariant":
                 inv = self.x.expr(node.children[1])
             elif kind == "numrobots":
-                lo, hi = int(str(node.children[1])), int(str(node.children[2]))
+                lo = integer_of(str(node.children[1]), self.x.span(node.children[1]))
+                hi = integer_of(str(node.children[2]), self.x.span(node.children[2]))
                 if lo > hi:
                     self.diagnostics.append(error(
                         "E032", self.x.span(node),
@@ -159,7 +161,7 @@ class _Builder:
 
     def role(self, node: Tree, position: int) -> ir.Role:
         number_tok = node.children[1]
-        index = int(str(number_tok))
+        index = integer_of(str(number_tok), self.x.span(number_tok), "a role number")
         if index != position:
             self.diagnostics.append(error(
                 "E032", self.x.span(number_tok),

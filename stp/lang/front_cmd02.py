@@ -392,9 +392,9 @@ def parse_playbook(text: str, path: str, read: Callable[[str], str | None],
         weight_text, name = parts[0], parts[1].strip()
         wspan = Span(path, lineno, col, lineno, col + len(weight_text))
         try:
-            weight = Fraction(weight_text)
-        except (ValueError, ZeroDivisionError):
-            diags.append(error("E031", wspan, f"the weight `{weight_text}` is not a number"))
+            weight = fraction_of(weight_text, wspan)
+        except SyntaxProblem:
+            diags.append(error("E031", wspan, f"the weight `{weight_text[:20]}` is not a number"))
             continue
         if weight < 0:
             diags.append(error("E031", wspan, f"the weight {weight_text} is negative"))

@@ -24,7 +24,14 @@ import re
 
 from stp.diagnostics import Diagnostic
 from stp.lang import ir
-from stp.lang._legacy import ExprBuilder, base_name, comments_before, ensure_final_newline, error
+from stp.lang._legacy import (
+    ExprBuilder,
+    base_name,
+    comments_before,
+    ensure_final_newline,
+    error,
+    integer_of,
+)
 from stp.lang._syntax import SyntaxProblem, Token, Tree, parse_text, span_between
 
 __all__ = ["parse", "looks_like", "DIALECT", "VOCABULARY"]
@@ -147,7 +154,7 @@ class _Builder:
         kids = [c for c in node.children if c is not None]
         # ROLE "[" INT "]" NAME expr expr?
         number_tok = kids[1]
-        index = int(str(number_tok))
+        index = integer_of(str(number_tok), self.x.span(number_tok), "a role number")
         if index != position:
             self.diagnostics.append(error(
                 "E032", self.x.span(number_tok),

@@ -124,3 +124,8 @@ def test_windows_line_endings_and_no_final_newline() -> None:
 def test_leading_comments_are_kept() -> None:
     play = only_play("# a note\nPRECOND offense\nROLE 0\n  Goalkeeper\n")
     assert play.comments == ("a note",)
+
+
+def test_huge_numbers_are_refused() -> None:
+    _, diags = front_cmd.parse("NUMROBOTS 1 " + "9" * 5000 + "\nROLE 0\n  A\n", "huge.cmd")
+    assert [d.code for d in diags] == ["E124"]

@@ -345,3 +345,13 @@ def test_leading_comments_and_the_play_line_become_comments() -> None:
     play = play_of((SHIPPED / "naive_offense.ply").read_text())
     assert play.comments == ("Our ball in their half: shoot, with two screens and a defender.",
                              "PLAY Naive Offense")
+
+
+@pytest.mark.parametrize("text", [
+    "PLAY P\nAPPLICABLE offense\nTIMEOUT 1e999999999\nROLE 1\n\tstop\n\tnone\n",
+    "PLAY P\nAPPLICABLE {ball_x_gt " + "9" * 5000 + "}\nROLE 1\n\tstop\n\tnone\n",
+    "PLAY P\nAPPLICABLE offense\nROLE 1\n\tblock 1e-99999999 1 0\n\tnone\n",
+])
+def test_huge_numbers_are_refused_quickly(text: str) -> None:
+    _, diags = front_cmd02.parse(text, "huge.ply")
+    assert [d.code for d in diags if d.severity == Severity.ERROR] == ["E124"]
