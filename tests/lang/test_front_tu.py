@@ -158,7 +158,7 @@ def test_comments_before_a_play_become_its_comments() -> None:
 
 
 @pytest.mark.parametrize("text", ["P\nrole[" + "9" * 5000 + "]\n  A\n  B\n",
-                                  "P\nPRECOND x > 1e99999999\nrole[0]\n  A\n  B\n"])
+                                  "P\nPRECOND x > 0." + "1" * 5000 + "\nrole[0]\n  A\n  B\n"])
 def test_huge_numbers_are_refused(text: str) -> None:
     _, diags = front_tu.parse(text, "huge.tu")
     assert [d.code for d in diags] == ["E124"]
