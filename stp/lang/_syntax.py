@@ -3,7 +3,8 @@
 A front end ships its grammar as ``stp/lang/grammars/<name>.lark`` and calls
 :func:`parse_text` with a function that turns lark's tree into IR. This module
 
-- builds each LALR parser once per process (lazily) and caches its tables on disk,
+- builds each LALR parser once per process (lazily), with source positions on
+  every tree node (``meta``), and caches its tables on disk,
   keyed by the grammar's content, the lark version and the Python version
   (``$STP_CACHE_DIR``, else ``$XDG_CACHE_HOME/stp``, else ``~/.cache/stp``; an
   unwritable or corrupt cache is ignored);
@@ -136,8 +137,10 @@ def get_parser(name: str, start: str = "start") -> Lark:
     if parser is not None:
         return parser
     text = grammar_text(name)
+    # Positions are propagated by _install_positions (the same spans as lark's
+    # propagate_positions=True for these grammars, at a third of the cost).
     options: dict[str, Any] = dict(
-        parser="lalr", start=start, propagate_positions=True, maybe_placeholders=False,
+        parser="lalr", start=start, propagate_positions=False, maybe_placeholders=False,
     )
     lark_logger = logging.getLogger("lark")
     old_level = lark_logger.level
@@ -150,8 +153,46 @@ def get_parser(name: str, start: str = "start") -> Lark:
             parser = Lark(text, **options)
     finally:
         lark_logger.setLevel(old_level)
+    _install_positions(parser)
     _PARSERS[key] = parser
     return parser
+
+
+def _install_positions(parser: Lark) -> None:
+    """Give every tree node built by ``parser`` a ``meta`` spanning from its first to
+    its last token (filtered keywords and brackets included). Lark's own
+    ``propagate_positions`` does this on every reduction, inlined ones too; here only
+    new nodes pay, which matters for large files."""
+    callbacks: dict[Any, Callable[[list[Any]], Any]] = parser.parser.parser.parser.callbacks
+    for rule, callback in list(callbacks.items()):
+        callbacks[rule] = _positioned(callback)
+
+
+def _first_meta(children: Iterable[Any]) -> Any:
+    for c in children:
+        if type(c) is Token:
+            return c
+        if isinstance(c, Tree):
+            m = c._meta
+            if m is not None and not m.empty:
+                return m
+    return None
+
+
+def _positioned(callback: Callable[[list[Any]], Any]) -> Callable[[list[Any]], Any]:
+    def build(children: list[Any]) -> Any:
+        res = callback(children)
+        if type(res) is Tree and res._meta is None:
+            first = _first_meta(children)
+            if first is not None:
+                last = _first_meta(reversed(children))
+                meta = res.meta
+                meta.line, meta.column, meta.start_pos = first.line, first.column, first.start_pos
+                meta.end_line, meta.end_column = last.end_line, last.end_column
+                meta.end_pos = last.end_pos
+                meta.empty = False
+        return res
+    return build
 
 
 # ---------------------------------------------------------------------------

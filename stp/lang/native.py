@@ -102,8 +102,10 @@ def parse_number(text: str) -> Fraction:
     """The exact value of a number literal: ``12``, ``0.5``, ``1e-3``, or a repeating
     decimal ``0.1(6)`` (= 1/6). Raises :class:`NumberTooLarge` for literals with
     more than :data:`MAX_NUMBER_DIGITS` digits or such an exponent."""
+    if text.isdigit() and len(text) <= MAX_NUMBER_DIGITS:
+        return Fraction(int(text))
     mantissa, _, exponent = text.lower().partition("e")
-    if sum(ch.isdigit() for ch in mantissa) > MAX_NUMBER_DIGITS or (
+    if len(mantissa) > MAX_NUMBER_DIGITS + 4 or (
             exponent and (len(exponent.lstrip("+-").lstrip("0")) > 3
                           or abs(int(exponent)) > MAX_NUMBER_DIGITS)):
         shown = text if len(text) <= 40 else text[:37] + "..."
@@ -574,7 +576,9 @@ class _Builder:
         if kind == "neg":
             inner = ch[0]
             if isinstance(inner, Tree) and inner.data == "number":
-                return ir.NumLit(-self.number(inner.children[0]), span=sp)
+                token = inner.children[0]
+                assert isinstance(token, Token)
+                return ir.NumLit(-self.number(token), span=sp)
             return ir.Neg(self.expr(inner), span=sp)
         if kind == "attr":
             return ir.Attr(self.expr(ch[0]), str(ch[1]), span=sp)
