@@ -390,3 +390,16 @@ def test_mutated_playbooks_never_raise(data: st.DataObject) -> None:
     m, diags = parse(mutated, "fuzz.stp")
     assert isinstance(m, ir.Module)
     assert all(d.severity is Severity.ERROR and d.span is not None for d in diags)
+
+
+def test_every_example_in_the_language_reference_parses() -> None:
+    import re
+    from pathlib import Path
+
+    doc = Path(__file__).resolve().parents[2] / "docs" / "language.md"
+    blocks = re.findall(r"```stp\n(.*?)```", doc.read_text(encoding="utf-8"), re.S)
+    assert len(blocks) >= 10
+    for block in blocks:
+        m, diags = parse(block, "language.md")
+        assert diags == [], (block, diags)
+        assert m.items
