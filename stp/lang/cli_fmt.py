@@ -35,7 +35,7 @@ def format_text(text: str, path: str) -> tuple[str | None, list[Diagnostic]]:
     diagnostics when it does not parse."""
     from stp.lang import ir
     from stp.lang.native import file_comments, parse
-    from stp.lang.printer import print_module
+    from stp.lang.printer import PrintError, print_module
 
     module, diags = parse(text, path)
     if any(d.severity >= Severity.ERROR for d in diags):
@@ -45,9 +45,14 @@ def format_text(text: str, path: str) -> tuple[str | None, list[Diagnostic]]:
     if header and items:
         first = items[0]
         items[0] = dataclasses.replace(first, comments=first.comments[len(header):])
-    out = print_module(ir.Module(tuple(items)), trailing_comments=trailing, header_comments=header)
-    again, diags2 = parse(out, path)
-    if diags2 or again != module:
+    try:
+        out = print_module(ir.Module(tuple(items)), trailing_comments=trailing,
+                           header_comments=header)
+        again, diags2 = parse(out, path)
+        same = not diags2 and again == module
+    except (PrintError, RecursionError):
+        same = False
+    if not same:
         return None, [Diagnostic("E015", Severity.ERROR, Span.point(path, 1, 1),
                                  "internal error: the canonical layout of this file does not "
                                  "parse back to the same program; the file was left unchanged",

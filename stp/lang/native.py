@@ -609,7 +609,12 @@ def _comment_text(line: str) -> str | None:
     stripped = line.strip()
     if not stripped.startswith("#"):
         return None
-    text = stripped[1:]
+    return _clean_comment(stripped[1:])
+
+
+def _clean_comment(text: str) -> str:
+    # A lone carriage return does not end a line for the lexer: keep it as a blank.
+    text = text.replace("\r", " ").rstrip()
     return text[1:] if text.startswith(" ") else text
 
 
@@ -620,8 +625,7 @@ def _inline_comment(line: str) -> str | None:
     m = _INLINE_COMMENT.match(line)
     if m is None or m.group(4) is None:
         return None
-    text = m.group(4)[1:]
-    return text[1:] if text.startswith(" ") else text
+    return _clean_comment(m.group(4)[1:])
 
 
 def leading_comments(text: str, spans: list[Span | None]

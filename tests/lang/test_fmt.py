@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from stp.cli import main
 from stp.lang.cli_fmt import format_text
@@ -105,3 +107,19 @@ def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
         main(["fmt", "--frobnicate", "x.stp"])
     assert exc.value.code == 2
     capsys.readouterr()
+
+
+def test_crlf_and_lone_carriage_returns() -> None:
+    out, diags = format_text("# head\r\n\r\nconst A = 1  # one\r\n", "c.stp")
+    assert diags == [] and out == "# head\n\n# one\nconst A = 1\n"
+    out, diags = format_text("# a\rconst X = 1\nconst Y = 2 # b\r\n", "c.stp")
+    assert diags == [] and out == "# a const X = 1\n# b\nconst Y = 2\n"
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=list(HealthCheck))
+@given(st.text(alphabet=st.sampled_from(list("const A=1#\r\n\t play P{pre x}'\"\\.(),;-!&|ab\x0c")),
+               max_size=80))
+def test_format_text_never_raises(text: str) -> None:
+    out, diags = format_text(text, "fuzz.stp")
+    if out is not None:
+        assert format_text(out, "fuzz.stp") == (out, [])
