@@ -4,6 +4,8 @@ into diagnostics and exit codes, never tracebacks."""
 
 from __future__ import annotations
 
+from typing import Any
+
 __all__ = ["STPError", "CompileError", "ConfigError", "RecordingError", "RobotInterfaceError"]
 
 
@@ -14,7 +16,7 @@ class STPError(Exception):
 class CompileError(STPError):
     """A playbook did not compile; ``diagnostics`` says why."""
 
-    def __init__(self, diagnostics: list) -> None:  # type: ignore[type-arg]
+    def __init__(self, diagnostics: list[Any]) -> None:
         self.diagnostics = diagnostics
         first = diagnostics[0].message if diagnostics else "compilation failed"
         super().__init__(first)

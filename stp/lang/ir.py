@@ -23,6 +23,7 @@ from __future__ import annotations
 import enum
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import TypeVar
 
 from stp.diagnostics import Span
 
@@ -51,16 +52,18 @@ __all__ = [
     "Module", "Item",
 ]
 
+_T = TypeVar("_T")
+
 IR_VERSION = 1
 """Bumped on any incompatible change of the IR or its JSON form."""
 
 
 def _span() -> Span | None:
-    return field(default=None, compare=False, kw_only=True, repr=False)  # type: ignore[no-any-return]
+    return field(default=None, compare=False, kw_only=True, repr=False)
 
 
 def _comments() -> tuple[str, ...]:
-    return field(default=(), compare=False, kw_only=True, repr=False)  # type: ignore[no-any-return]
+    return field(default=(), compare=False, kw_only=True, repr=False)
 
 
 # ---------------------------------------------------------------------------
@@ -786,6 +789,6 @@ class Module:
     dialect: str = field(default="stp", compare=False)
     path: str = field(default="", compare=False)
 
-    def of_type(self, kind: type) -> tuple:  # type: ignore[type-arg]
+    def of_type(self, kind: type[_T]) -> tuple[_T, ...]:
         """The items that are instances of ``kind``, in order."""
         return tuple(i for i in self.items if isinstance(i, kind))
