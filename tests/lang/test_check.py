@@ -19,7 +19,10 @@ from stp.lang.check import check_modules, lower_module
 from stp.lang.loader import compile_file, compile_text
 
 FIXTURES = Path(__file__).parent / "fixtures" / "errors"
-CASES = sorted(p for p in FIXTURES.glob("*.stp") if not p.name.startswith("_"))
+# Fixtures with huge numbers are .txt (native by content), so that tools globbing *.stp
+# (the round-trip tests) do not spend minutes expanding them.
+CASES = sorted(p for p in [*FIXTURES.glob("*.stp"), *FIXTURES.glob("E*.txt")]
+               if not p.name.startswith("_"))
 _EXPECT = re.compile(rb"# expect: (?P<code>[EW]\d{3}) (?P<line>\d+):(?P<col>\d+)"
                      rb"(?: in (?P<file>\S+))?(?: (?P<text>.*))?")
 
