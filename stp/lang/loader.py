@@ -96,6 +96,14 @@ class CompileResult:
         return tuple(self.program.plays.values())
 
     @property
+    def own_plays(self) -> tuple[ir.Play, ...]:
+        """The plays the compiled file itself declares (a ``.plb``: the plays it names),
+        lowered; imported plays are left out."""
+        if self.root is None or not self.modules:
+            return ()
+        return tuple(self.modules[-1].of_type(ir.Play))
+
+    @property
     def tactics(self) -> tuple[ir.Tactic, ...]:
         """Every tactic of the program."""
         return tuple(self.program.tactics.values())

@@ -160,3 +160,14 @@ def test_program_resolves_role_defaults() -> None:
     weighted = cmd02.program.plays_of(book)
     assert [p.name for p, _ in weighted] == [p.name for p in cmd02.plays]
     assert all(w == ref.weight for (_, w), ref in zip(weighted, book.plays, strict=True))
+
+
+def test_own_plays_leave_imported_ones_out() -> None:
+    demo = ROOT / "playbooks" / "native_demo.stp"
+    _need(demo)
+    r = compile_file(demo)
+    assert r.ok
+    own = {p.name for p in r.own_plays}
+    assert own and own <= {p.name for p in r.plays}
+    assert all(p.span is None or p.span.file == str(demo) for p in r.own_plays)
+    assert compile_file(ROOT / "nowhere.stp").own_plays == ()
