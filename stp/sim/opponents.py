@@ -31,6 +31,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from stp.robot import Command
+from stp.sim.recording import Scalar
 from stp.sim.skills._common import (
     SkillConfig,
     angle_to,
@@ -41,7 +42,7 @@ from stp.sim.skills._common import (
 )
 from stp.sim.skills.ball import approach_ball, intercept_point
 from stp.sim.skills.defence import block_point, keeper_point
-from stp.world import GameState, Possession, RobotState, WorldState
+from stp.world import GameState, Possession, RobotState, Vec, WorldState
 
 __all__ = ["OpponentConfig", "ScriptedOpponents", "mirror_world", "mirror_command",
            "opponent_commands_in_world_frame", "DefendersPolicy", "make_policy"]
@@ -123,6 +124,11 @@ class ScriptedOpponents:
         self.cfg = cfg if cfg is not None else OpponentConfig()
         self.keeper_id = keeper_id
         self._presser: int | None = None
+        self.last_plan: tuple[WorldState, dict[int, tuple[str, int]],
+                              Mapping[int, WorldState]] | None = None
+        """The last tick's shared view, plan and per-robot views (for annotations)."""
+        self._ann_cache: dict[int, tuple[WorldState, tuple[str, int], dict[str, Scalar]]] = {}
+        self._field_ids = [i for i in self.robot_ids if i != keeper_id]
 
     def assign(self, view: WorldState) -> dict[int, tuple[str, int]]:
         """The team's plan on ``view``: robot id -> (task, argument). Tasks: ``keep``,
@@ -168,15 +174,27 @@ class ScriptedOpponents:
             target = keeper_point(view, sc)
             return Command(vel=drive_velocity(view, r, target, sc.motion, avoid=False),
                            omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
-        b = view.ball.pos
-        threat = next((o for o in view.opponents if o.id == arg and o.active), None)
-        if threat is None:
-            target = block_point(b, sc)
-        else:
-            f = self.cfg.lane_fraction
-            target = (b[0] + (threat.pos[0] - b[0]) * f, b[1] + (threat.pos[1] - b[1]) * f)
+        target = self._cover_target(view, arg)
         return Command(vel=drive_velocity(view, r, target, sc.motion),
-                       omega=face_omega(r, angle_to(r.pos, b), sc.motion))
+                       omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+
+    def target(self, view: WorldState, robot_id: int, task: tuple[str, int]) -> Vec | None:
+        """Where ``task`` takes the robot on its own ``view`` (its team's frame): the
+        clearing aim, the interception point, the presser's goal-side spot (the ball's
+        path once it tackles), the keeper's spot or the lane-blocking spot."""
+        sc = self.cfg.skills
+        r = view.robot(robot_id)
+        if r is None:
+            return None
+        kind, arg = task
+        if kind == "clear":
+            return self._clear_target(r)
+        if kind == "keep":
+            return keeper_point(view, sc)
+        if kind == "cover":
+            return self._cover_target(view, arg)
+        spot = self._press_target(view, r) if kind == "press" else None
+        return spot if spot is not None else intercept_point(view, r, sc)
 
     def commands(self, view: WorldState, views: Mapping[int, WorldState] | None = None,
                  ) -> dict[int, Command]:
@@ -185,12 +203,46 @@ class ScriptedOpponents:
         (``view`` where none is given)."""
         plan = self.assign(view)
         own = views if views is not None else {}
+        self.last_plan = (view, plan, own)
         return {rid: self.command(own.get(rid, view), rid, task) for rid, task in plan.items()}
+
+    def annotations(self, mirror: bool = False) -> dict[int, dict[str, Scalar]]:
+        """Per defender, as of the last :meth:`commands`: ``label`` (``D1``, ``D2``,
+        ... in id order; ``K`` for the keeper), ``role`` (``Defender`` or
+        ``Goalkeeper``), ``task`` (``press``, ``cover``, ``chase``, ``clear``,
+        ``keep``) and ``target_x``/``target_y`` (:meth:`target`, in the team's frame,
+        or the other team's frame with ``mirror``). Computed once per control tick
+        and cached; the mappings returned must not be modified. Empty before the
+        first tick."""
+        if self.last_plan is None:
+            return {}
+        view, plan, views = self.last_plan
+        out: dict[int, dict[str, Scalar]] = {}
+        for rid, task in plan.items():
+            own = views.get(rid, view)
+            hit = self._ann_cache.get(rid)
+            if hit is not None and hit[0] is own and hit[1] == task:
+                out[rid] = hit[2]
+                continue
+            keeper = rid == self.keeper_id
+            label = "K" if keeper else f"D{self._field_ids.index(rid) + 1}"
+            ann: dict[str, Scalar] = {"label": label, "role": "Goalkeeper" if keeper else "Defender",
+                                      "task": task[0]}
+            t = self.target(own, rid, task)
+            if t is not None and math.isfinite(t[0]) and math.isfinite(t[1]):
+                x, y = (-t[0], -t[1]) if mirror else t
+                ann["target_x"], ann["target_y"] = round(x, 3), round(y, 3)
+            self._ann_cache[rid] = (own, task, ann)
+            out[rid] = ann
+        return out
 
     # ------------------------------------------------------------------ pieces
 
+    def _clear_target(self, r: RobotState) -> Vec:
+        return (r.pos[0] * 0.5, self.cfg.skills.pitch.half_length_m)
+
     def _clear(self, r: RobotState) -> Command:
-        target = (r.pos[0] * 0.5, self.cfg.skills.pitch.half_length_m)
+        target = self._clear_target(r)
         heading = angle_to(r.pos, target)
         lim = self.cfg.skills.handling.dribble_omega_radps
         omega = max(-lim, min(lim, face_omega(r, heading, self.cfg.skills.motion)))
@@ -231,17 +283,33 @@ class ScriptedOpponents:
         self._presser = nearest.id
         return nearest
 
-    def _press(self, view: WorldState, r: RobotState) -> Command:
-        sc = self.cfg.skills
+    def _press_target(self, view: WorldState, r: RobotState) -> Vec | None:
+        """The presser's goal-side stand-off spot; None once it is close enough to tackle."""
         b = view.ball.pos
         if math.hypot(r.pos[0] - b[0], r.pos[1] - b[1]) <= self.cfg.tackle_radius_m:
-            return approach_ball(view, r, sc)
-        gx, gy = sc.pitch.our_goal
+            return None
+        gx, gy = self.cfg.skills.pitch.our_goal
         dx, dy = gx - b[0], gy - b[1]
         n = math.hypot(dx, dy) or 1.0
-        target = (b[0] + dx / n * self.cfg.cover_distance_m, b[1] + dy / n * self.cfg.cover_distance_m)
+        return (b[0] + dx / n * self.cfg.cover_distance_m, b[1] + dy / n * self.cfg.cover_distance_m)
+
+    def _press(self, view: WorldState, r: RobotState) -> Command:
+        sc = self.cfg.skills
+        target = self._press_target(view, r)
+        if target is None:
+            return approach_ball(view, r, sc)
         return Command(vel=drive_velocity(view, r, target, sc.motion),
-                       omega=face_omega(r, angle_to(r.pos, b), sc.motion))
+                       omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+
+    def _cover_target(self, view: WorldState, arg: int) -> Vec:
+        """A lane blocker's spot: part-way from the ball to the attacker ``arg``, or on
+        the ball-goal line (``arg`` -1 or an attacker no longer active)."""
+        b = view.ball.pos
+        threat = next((o for o in view.opponents if o.id == arg and o.active), None)
+        if threat is None:
+            return block_point(b, self.cfg.skills)
+        f = self.cfg.lane_fraction
+        return (b[0] + (threat.pos[0] - b[0]) * f, b[1] + (threat.pos[1] - b[1]) * f)
 
     def _threats(self, view: WorldState) -> list[int]:
         """Attackers away from the ball, most dangerous (nearest our goal) first."""
@@ -288,6 +356,14 @@ class DefendersPolicy:
             return {}
         views = {rid: env.observe(rid, team) for rid in self.team.robot_ids}
         return self.team.commands(views[self.team.robot_ids[0]], views)
+
+
+    def annotations(self, env: Any, team: Any) -> dict[int, dict[str, Scalar]]:
+        """Per defender, as of the last control tick (see
+        :meth:`ScriptedOpponents.annotations`), targets in the field frame."""
+        if self.team is None:
+            return {}
+        return self.team.annotations(mirror=str(getattr(team, "value", team)) == "theirs")
 
 
 def make_policy(**options: Any) -> DefendersPolicy:

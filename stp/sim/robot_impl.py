@@ -171,6 +171,11 @@ class SimRobot:
         """The skill of the current activation, if any."""
         return self._skill
 
+    @property
+    def controller(self) -> SkillController | None:
+        """The controller of the current activation, if any (read it, do not tick it)."""
+        return self._ctrl
+
     def observe(self, world: WorldState) -> None:
         """Set this robot's current world model (its belief)."""
         self._world = world

@@ -80,12 +80,20 @@ def recorded_event(ev: Any) -> RecordedEvent:
 
 
 def _scenario_zones(env: SimEnv) -> dict[str, Zone]:
-    """Zones worth shading for this scenario: the paper's ball zones for an attack."""
+    """Zones worth shading for this scenario: the paper's ball zones for an attack,
+    plus those of a team policy with a ``zones(env, team) -> Mapping[str, Zone]``
+    hook (field frame; the names its ``zone`` annotations use)."""
     from stp.sim.scenarios import ZONE_1, ZONE_2, Attack
 
+    out: dict[str, Zone] = {}
     if isinstance(env.scenario, Attack):
-        return {"ballZone1": ZONE_1, "ballZone2": ZONE_2}
-    return {}
+        out = {"ballZone1": ZONE_1, "ballZone2": ZONE_2}
+    pols = getattr(env, "policies", None) or getattr(env, "_policies", {})
+    for team, pol in pols.items():
+        hook = getattr(pol, "zones", None)
+        if callable(hook):
+            out.update({str(k): z for k, z in dict(hook(env, team)).items()})
+    return out
 
 
 def header_for(env: SimEnv, *, seed: int, sample_every: int,

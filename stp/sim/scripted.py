@@ -14,24 +14,40 @@ and decision functions of :class:`~stp.sim.robot_impl.SimRobot`):
   anyway when the 3 m carrying limit stops it);
 * the other field players position in support zones (left-front, right-front,
   then a defensive zone), by fixed id order so that zones do not swap.
+
+For recordings and pictures, :meth:`ScriptedPolicy.annotations` reports each
+robot's role in these terms (``Goalkeeper``; ``AttackerMain`` for the robot at or
+receiving the ball; ``AttackerAssist`` / ``DefenderMain`` for a supporter in a zone
+on the opponents' / our half), its skill, its target and its support zone, and
+:meth:`ScriptedPolicy.zones` the named support zones.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from stp.geometry import Zone, rect
+from stp.geometry import Disc, Polygon, Zone, rect
 from stp.robot import Command, SkillStatus, Value
+from stp.sim.recording import Scalar
 from stp.sim.robot_impl import SimRobot, skill_config_for
 from stp.sim.skills import SkillConfig
+from stp.sim.skills.ball import intercept_point
 from stp.sim.skills.decisions import lane_clearance
+from stp.sim.skills.defence import keeper_point
+from stp.sim.skills.kicking import lead_point
 from stp.world import RobotState, Vec, WorldState
 
 __all__ = ["ScriptedConfig", "ScriptedTeam", "ScriptedPolicy", "make_policy",
-           "DEFAULT_SUPPORT_ZONES"]
+           "DEFAULT_SUPPORT_ZONES", "DEFAULT_SUPPORT_ZONE_NAMES", "GOALKEEPER", "ATTACKER_MAIN",
+           "ATTACKER_ASSIST", "DEFENDER_MAIN"]
+
+GOALKEEPER = "Goalkeeper"
+ATTACKER_MAIN = "AttackerMain"
+ATTACKER_ASSIST = "AttackerAssist"
+DEFENDER_MAIN = "DefenderMain"
 
 DEFAULT_SUPPORT_ZONES: tuple[Zone, ...] = (
     rect(-6.0, 2.0, -1.0, 8.0),
@@ -40,6 +56,9 @@ DEFAULT_SUPPORT_ZONES: tuple[Zone, ...] = (
 )
 """Support zones for field players who are not at the ball, in id order (the
 fourth and later players reuse them cyclically)."""
+
+DEFAULT_SUPPORT_ZONE_NAMES: tuple[str, ...] = ("supportLeft", "supportRight", "supportBack")
+"""The names of :data:`DEFAULT_SUPPORT_ZONES` in annotations and recording headers."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,15 +90,28 @@ class ScriptedTeam:
 
     def __init__(self, robots: Sequence[SimRobot], keeper_id: int | None = None,
                  cfg: ScriptedConfig | None = None,
-                 support_zones: Sequence[Zone] = DEFAULT_SUPPORT_ZONES) -> None:
+                 support_zones: Sequence[Zone] = DEFAULT_SUPPORT_ZONES,
+                 support_zone_names: Sequence[str] | None = None) -> None:
         self.robots = tuple(sorted(robots, key=lambda r: r.robot_id))
         self.keeper_id = keeper_id
         self.cfg = cfg if cfg is not None else ScriptedConfig()
         self.support_zones = tuple(support_zones)
         self._support_args: tuple[dict[str, Value], ...] = tuple(
             {"zone": z, "target": z.centroid()} for z in self.support_zones)
+        names = (support_zone_names if support_zone_names is not None
+                 else DEFAULT_SUPPORT_ZONE_NAMES if self.support_zones == DEFAULT_SUPPORT_ZONES
+                 else tuple(f"support{k + 1}" for k in range(len(self.support_zones))))
+        if len(names) != len(self.support_zones):
+            raise ValueError(f"{len(self.support_zones)} support zones but {len(names)} names")
+        self.support_zone_names = tuple(names)
+        self._support_roles = tuple(ATTACKER_ASSIST if z.centroid()[1] > 0 else DEFENDER_MAIN
+                                    for z in self.support_zones)
         self._shot_goal: dict[int, Vec] = {}
         self._pass_target: dict[int, int] = {}
+        # what each robot did at its last control tick: (role, skill, args, zone index)
+        self._doing: dict[int, tuple[str | None, str, Mapping[str, Value], int]] = {}
+        self._ann_cache: dict[int, tuple[WorldState, tuple[str | None, str, Mapping[str, Value], int],
+                                         dict[str, Scalar]]] = {}
 
     def commands(self) -> dict[int, Command]:
         """Run one control tick for every robot and return their commands."""
@@ -94,23 +126,74 @@ class ScriptedTeam:
         world = robot.world()
         me = world.robot(robot.robot_id)
         if me is None or not me.active:
-            return robot.run_skill("stop", {})
+            return self._run(robot, None, "stop", {})
         if me.id == self.keeper_id:
             if me.has_ball:
                 rid = robot.decide("choose_pass_receiver", {})
                 assert isinstance(rid, int)
                 if rid != me.id:
-                    return robot.run_skill("pass_to", {"receiver": rid})
-                return robot.run_skill("shoot_at_target", {"target": (0.0, 11.0)})
-            return robot.run_skill("keep_goal", {})
+                    return self._run(robot, GOALKEEPER, "pass_to", {"receiver": rid})
+                return self._run(robot, GOALKEEPER, "shoot_at_target", {"target": (0.0, 11.0)})
+            return self._run(robot, GOALKEEPER, "keep_goal", {})
         receiver = self._pass_receiver(world)
         if receiver is not None:
             if receiver == me.id:
-                return robot.run_skill("receive_pass", {})
+                return self._run(robot, ATTACKER_MAIN, "receive_pass", {})
             return self._support(robot, world, me)
         if self._attacker(world) == me.id:
             return self._attack(robot, world, me)
         return self._support(robot, world, me)
+
+    def _run(self, robot: SimRobot, role: str | None, skill: str, args: Mapping[str, Value],
+             zone: int = -1) -> SkillStatus:
+        """Run ``skill`` and remember what the robot is doing (for :meth:`annotations`)."""
+        self._doing[robot.robot_id] = (role, skill, args, zone)
+        return robot.run_skill(skill, args)
+
+    # ------------------------------------------------------------ annotations
+
+    def annotations(self, mirror: bool = False) -> dict[int, dict[str, Scalar]]:
+        """What each robot did at its last control tick, for the recordings and
+        pictures: ``role`` (the scripted role it plays: ``Goalkeeper``,
+        ``AttackerMain`` for the robot at or receiving the ball, ``AttackerAssist`` in
+        a support zone on the opponents' half, ``DefenderMain`` in one on ours),
+        ``skill``, ``target_x``/``target_y`` (where the skill is taking it, in the
+        team's frame, or the field frame with ``mirror``: the other team's view,
+        rotated by a half-turn) and ``zone`` (the support zone's name, see
+        :attr:`support_zone_names`). Computed from the robot's own world model once
+        per control tick and cached; the mappings returned must not be modified."""
+        out: dict[int, dict[str, Scalar]] = {}
+        for robot in self.robots:
+            rid = robot.robot_id
+            doing = self._doing.get(rid)
+            if doing is None or doing[0] is None:
+                continue
+            world = robot.world()
+            hit = self._ann_cache.get(rid)
+            if hit is not None and hit[0] is world and hit[1] is doing:
+                out[rid] = hit[2]
+                continue
+            role, skill, args, k = doing
+            ann: dict[str, Scalar] = {"role": role, "skill": skill}
+            me = world.robot(rid)
+            target = None if me is None else _skill_target(robot, world, me, skill, args)
+            if target is not None and math.isfinite(target[0]) and math.isfinite(target[1]):
+                x, y = (-target[0], -target[1]) if mirror else target
+                ann["target_x"], ann["target_y"] = round(x, 3), round(y, 3)
+            if k >= 0:
+                name = self.support_zone_names[k]
+                ann["zone"] = _their_name(name) if mirror else name
+            self._ann_cache[rid] = (world, doing, ann)
+            out[rid] = ann
+        return out
+
+    def zones(self, mirror: bool = False) -> dict[str, Zone]:
+        """The support zones by name (in the field frame with ``mirror``, their names
+        then prefixed with ``their``, as in :meth:`annotations`)."""
+        if not mirror:
+            return dict(zip(self.support_zone_names, self.support_zones, strict=True))
+        return {_their_name(n): _mirror_zone(z)
+                for n, z in zip(self.support_zone_names, self.support_zones, strict=True)}
 
     # ------------------------------------------------------------------ roles
 
@@ -148,7 +231,7 @@ class ScriptedTeam:
     def _attack(self, robot: SimRobot, world: WorldState, me: RobotState) -> SkillStatus:
         if not me.has_ball:
             self._shot_goal.pop(me.id, None)
-            return robot.run_skill("intercept_ball", {})
+            return self._run(robot, ATTACKER_MAIN, "intercept_ball", {})
         pitch = robot.cfg.pitch
         gy = pitch.half_length_m
         ball = world.ball.pos
@@ -163,14 +246,14 @@ class ScriptedTeam:
                 aim = best[2]
                 self._shot_goal[me.id] = aim
         if aim is not None:
-            return robot.run_skill("shoot_at_target", {"target": aim})
+            return self._run(robot, ATTACKER_MAIN, "shoot_at_target", {"target": aim})
         # Keep an aimed pass going unless its lane closes; otherwise pass when a lane
         # is open (less open will do under pressure), else dribble.
         cur = self._pass_target.get(me.id) if robot.skill == "pass_to" else None
         if cur is not None:
             mate = world.robot(cur)
             if mate is not None and lane_clearance(ball, mate.pos, world.opponents, 2.0) >= 0.3:
-                return robot.run_skill("pass_to", {"receiver": cur})
+                return self._run(robot, ATTACKER_MAIN, "pass_to", {"receiver": cur})
         rid = robot.decide("choose_pass_receiver", {})
         assert isinstance(rid, int)
         mate = world.robot(rid)
@@ -180,16 +263,16 @@ class ScriptedTeam:
         if mate is not None and rid != me.id and lane_clearance(
                 ball, mate.pos, world.opponents, 2.0) >= need:
             self._pass_target[me.id] = rid
-            return robot.run_skill("pass_to", {"receiver": rid})
+            return self._run(robot, ATTACKER_MAIN, "pass_to", {"receiver": rid})
         dx, dy = 0.0 - me.pos[0], gy - me.pos[1]
         n = math.hypot(dx, dy) or 1.0
         step = min(self.cfg.dribble_step_m, n)
         lim_x = pitch.half_width_m - 0.6
         target = (max(-lim_x, min(lim_x, me.pos[0] + dx / n * step)), me.pos[1] + dy / n * step)
-        status = robot.run_skill("dribble_to", {"target": target})
+        status = self._run(robot, ATTACKER_MAIN, "dribble_to", {"target": target})
         if status is SkillStatus.FAILED and rid != me.id:
             # Carrying limit reached: release the ball to the best teammate anyway.
-            return robot.run_skill("pass_to", {"receiver": rid})
+            return self._run(robot, ATTACKER_MAIN, "pass_to", {"receiver": rid})
         if status is SkillStatus.SUCCEEDED:
             robot.reset_skill()
         return status
@@ -197,7 +280,49 @@ class ScriptedTeam:
     def _support(self, robot: SimRobot, world: WorldState, me: RobotState) -> SkillStatus:
         players = sorted(r.id for r in self._field_players(world))
         k = players.index(me.id) if me.id in players else 0
-        return robot.run_skill("position_in_zone", self._support_args[k % len(self._support_args)])
+        k %= len(self._support_args)
+        return self._run(robot, self._support_roles[k], "position_in_zone", self._support_args[k], k)
+
+
+def _their_name(name: str) -> str:
+    return "their" + name[:1].upper() + name[1:]
+
+
+def _mirror_zone(z: Zone) -> Zone:
+    if isinstance(z, Disc):
+        return Disc((-z.center[0], -z.center[1]), z.radius)
+    return Polygon(tuple((-x, -y) for x, y in z.vertices))
+
+
+def _skill_target(robot: SimRobot, world: WorldState, me: RobotState, skill: str,
+                  args: Mapping[str, Value]) -> Vec | None:
+    """Where ``skill`` with ``args`` is taking ``me`` on ``world`` (its team's frame):
+    the point it drives, dribbles or kicks to; None for ``stop``."""
+    cfg = robot.cfg
+    if skill == "position_in_zone":
+        # the open spot the controller chose (searched every refresh), else the requested one
+        spot = getattr(robot.controller, "spot", None)
+        t = spot if isinstance(spot, tuple) else args.get("target")
+    elif skill == "intercept_ball":
+        return intercept_point(world, me, cfg)
+    elif skill == "receive_pass":
+        (bx, by), (vx, vy) = world.ball.pos, world.ball.vel
+        s = math.hypot(vx, vy)
+        along = 0.0 if s < 1e-9 else ((me.pos[0] - bx) * vx + (me.pos[1] - by) * vy) / s
+        if along <= 0.0:
+            return intercept_point(world, me, cfg)
+        return (bx + vx / s * along, by + vy / s * along)  # on the ball's line
+    elif skill == "pass_to":
+        rid = args.get("receiver")
+        mate = world.robot(rid) if isinstance(rid, int) else None
+        return None if mate is None else lead_point(me, mate, cfg)[0]
+    elif skill == "keep_goal":
+        return keeper_point(world, cfg)
+    else:  # dribble_to, shoot_at_target, go_to_target, pass_to_point
+        t = args.get("target")
+    if isinstance(t, tuple) and len(t) == 2:
+        return (float(t[0]), float(t[1]))
+    return None
 
 
 class ScriptedPolicy:
@@ -228,6 +353,26 @@ class ScriptedPolicy:
         for r in self.team.robots:
             r.observe(env.observe(r.robot_id, team))
         return self.team.commands()
+
+
+    def annotations(self, env: Any, team: Any) -> dict[int, dict[str, Scalar]]:
+        """Per robot: its scripted role, skill, target (field frame) and support zone
+        (see :meth:`ScriptedTeam.annotations`); empty before the first control tick."""
+        if self.team is None:
+            return {}
+        return self.team.annotations(mirror=_mirrored(team))
+
+    def zones(self, env: Any, team: Any) -> dict[str, Zone]:
+        """The support zones, by the names the ``zone`` annotations use, in the field
+        frame (recordings store them in their header, and the pictures shade them)."""
+        if self.team is None:
+            return {}
+        return self.team.zones(mirror=_mirrored(team))
+
+
+def _mirrored(team: Any) -> bool:
+    """True for the team whose world models are in the mirrored frame (theirs)."""
+    return str(getattr(team, "value", team)) == "theirs"
 
 
 def make_policy(**options: Any) -> ScriptedPolicy:

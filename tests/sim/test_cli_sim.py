@@ -41,7 +41,7 @@ def test_issue_commands(in_tmp: Path, capsys: pytest.CaptureFixture[str]) -> Non
     assert rec.header.own_ids == (1, 2, 3, 4) and len(rec.header.opponent_ids) == 2
     assert rec.frames[0].t_s == 0.0 and rec.frames[-1].t_s == pytest.approx(30.0)
     assert len(rec.frames) == 1501  # every 2nd step of 3000, plus the start
-    assert set(rec.header.zones) == {"ballZone1", "ballZone2"}
+    assert {"ballZone1", "ballZone2"} <= set(rec.header.zones)  # + the scripted support zones
     assert rec.header.zones["ballZone1"].contains(rec.frames[0].state.ball.pos)
     png = (in_tmp / "x.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", png[16:24]) == (1200, 800)

@@ -61,6 +61,12 @@ class PositionInZone(SkillController):
         self._spot_t = -math.inf
         self._key: tuple[object, object] | None = None
 
+    @property
+    def spot(self) -> Vec | None:
+        """The open point of the zone the robot is currently driving to (None before
+        the first tick)."""
+        return self._spot
+
     def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
         zone = args["zone"]
