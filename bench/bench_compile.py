@@ -136,10 +136,12 @@ def bench_big() -> bool:
         path = Path(d) / "generated.stp"
         text = generate_playbook(1000)
         path.write_text(text, encoding="utf-8")
-        times, json_times = [], []
+        times, json_times, cpu_times = [], [], []
         for _ in range(3):
             t0 = time.perf_counter()
+            c0 = time.process_time()
             result = compile_file(path)
+            cpu_times.append(time.process_time() - c0)
             t1 = time.perf_counter()
             dumps(result)
             t2 = time.perf_counter()
@@ -150,7 +152,8 @@ def bench_big() -> bool:
             json_times.append(t2 - t1)
     med = statistics.median(times)
     print(f"1,000-play native playbook ({len(text) / 1024:.0f} KiB, {len(result.plays)} plays): "
-          f"compile median {med * 1000:.0f} ms, JSON output {statistics.median(json_times) * 1000:.0f} ms")
+          f"compile median {med * 1000:.0f} ms wall, {statistics.median(cpu_times) * 1000:.0f} ms CPU; "
+          f"JSON output {statistics.median(json_times) * 1000:.0f} ms")
     ok = med < BIG_TARGET_S
     verdict = "met" if ok else f"MISSED by {(med - BIG_TARGET_S) * 1000:.0f} ms"
     print(f"target compile < {BIG_TARGET_S:.0f} s: {verdict}")
