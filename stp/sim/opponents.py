@@ -127,8 +127,10 @@ class ScriptedOpponents:
         self.last_plan: tuple[WorldState, dict[int, tuple[str, int]],
                               Mapping[int, WorldState]] | None = None
         """The last tick's shared view, plan and per-robot views (for annotations)."""
-        self._ann_cache: dict[int, tuple[WorldState, tuple[str, int], dict[str, Scalar]]] = {}
-        self._field_ids = [i for i in self.robot_ids if i != keeper_id]
+        self._ann: tuple[object, bool, dict[int, dict[str, Scalar]]] | None = None
+        field_ids = [i for i in self.robot_ids if i != keeper_id]
+        self._labels = {i: ("K", "Goalkeeper") if i == keeper_id
+                        else (f"D{field_ids.index(i) + 1}", "Defender") for i in self.robot_ids}
 
     def assign(self, view: WorldState) -> dict[int, tuple[str, int]]:
         """The team's plan on ``view``: robot id -> (task, argument). Tasks: ``keep``,
@@ -214,26 +216,23 @@ class ScriptedOpponents:
         or the other team's frame with ``mirror``). Computed once per control tick
         and cached; the mappings returned must not be modified. Empty before the
         first tick."""
-        if self.last_plan is None:
+        last = self.last_plan
+        if last is None:
             return {}
-        view, plan, views = self.last_plan
+        cached = self._ann
+        if cached is not None and cached[0] is last and cached[1] == mirror:
+            return cached[2]
+        view, plan, views = last
         out: dict[int, dict[str, Scalar]] = {}
         for rid, task in plan.items():
-            own = views.get(rid, view)
-            hit = self._ann_cache.get(rid)
-            if hit is not None and hit[0] is own and hit[1] == task:
-                out[rid] = hit[2]
-                continue
-            keeper = rid == self.keeper_id
-            label = "K" if keeper else f"D{self._field_ids.index(rid) + 1}"
-            ann: dict[str, Scalar] = {"label": label, "role": "Goalkeeper" if keeper else "Defender",
-                                      "task": task[0]}
-            t = self.target(own, rid, task)
+            label, role = self._labels[rid]
+            ann: dict[str, Scalar] = {"label": label, "role": role, "task": task[0]}
+            t = self.target(views.get(rid, view), rid, task)
             if t is not None and math.isfinite(t[0]) and math.isfinite(t[1]):
                 x, y = (-t[0], -t[1]) if mirror else t
                 ann["target_x"], ann["target_y"] = round(x, 3), round(y, 3)
-            self._ann_cache[rid] = (own, task, ann)
             out[rid] = ann
+        self._ann = (last, mirror, out)
         return out
 
     # ------------------------------------------------------------------ pieces

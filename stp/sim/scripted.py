@@ -110,8 +110,8 @@ class ScriptedTeam:
         self._pass_target: dict[int, int] = {}
         # what each robot did at its last control tick: (role, skill, args, zone index)
         self._doing: dict[int, tuple[str | None, str, Mapping[str, Value], int]] = {}
-        self._ann_cache: dict[int, tuple[WorldState, tuple[str | None, str, Mapping[str, Value], int],
-                                         dict[str, Scalar]]] = {}
+        self._ann: tuple[bool, dict[int, dict[str, Scalar]]] | None = None
+        """The annotations of the last control tick (and their ``mirror``), once asked for."""
 
     def commands(self) -> dict[int, Command]:
         """Run one control tick for every robot and return their commands."""
@@ -148,6 +148,7 @@ class ScriptedTeam:
              zone: int = -1) -> SkillStatus:
         """Run ``skill`` and remember what the robot is doing (for :meth:`annotations`)."""
         self._doing[robot.robot_id] = (role, skill, args, zone)
+        self._ann = None
         return robot.run_skill(skill, args)
 
     # ------------------------------------------------------------ annotations
@@ -162,6 +163,9 @@ class ScriptedTeam:
         rotated by a half-turn) and ``zone`` (the support zone's name, see
         :attr:`support_zone_names`). Computed from the robot's own world model once
         per control tick and cached; the mappings returned must not be modified."""
+        cached = self._ann
+        if cached is not None and cached[0] == mirror:
+            return cached[1]
         out: dict[int, dict[str, Scalar]] = {}
         for robot in self.robots:
             rid = robot.robot_id
@@ -169,10 +173,6 @@ class ScriptedTeam:
             if doing is None or doing[0] is None:
                 continue
             world = robot.world()
-            hit = self._ann_cache.get(rid)
-            if hit is not None and hit[0] is world and hit[1] is doing:
-                out[rid] = hit[2]
-                continue
             role, skill, args, k = doing
             ann: dict[str, Scalar] = {"role": role, "skill": skill}
             me = world.robot(rid)
@@ -183,8 +183,8 @@ class ScriptedTeam:
             if k >= 0:
                 name = self.support_zone_names[k]
                 ann["zone"] = _their_name(name) if mirror else name
-            self._ann_cache[rid] = (world, doing, ann)
             out[rid] = ann
+        self._ann = (mirror, out)
         return out
 
     def zones(self, mirror: bool = False) -> dict[str, Zone]:
