@@ -403,3 +403,15 @@ def test_every_example_in_the_language_reference_parses() -> None:
         m, diags = parse(block, "language.md")
         assert diags == [], (block, diags)
         assert m.items
+
+
+@pytest.mark.parametrize(("text", "start"), [
+    ("play P { foo }", "expected a play clause (`pre`, `inv`, `robots`, `role`...) or `}`"),
+    ("tactic T { state s { foo } }", "expected a state clause (`do`, `on`, `after`, `when`"),
+    ("playbook B { foo }", "expected a playbook clause"),
+    ("play P { role 0 x: Y { target a b } }", "expected a role clause"),
+])
+def test_errors_name_the_clause_expected(text: str, start: str) -> None:
+    code, msg, _, _ = error(text)
+    assert code == "E010" and msg.startswith(start) and msg.endswith("found `foo`" if "foo" in text
+                                                                      else "found `b`")
