@@ -77,9 +77,9 @@ class OpponentConfig:
 
 _FLIP_GAME = {g: g for g in GameState}
 for _g in GameState:
-    if _g.name.startswith("OUR_"):
-        _FLIP_GAME[_g] = GameState["THEIR_" + _g.name[4:]]
-        _FLIP_GAME[GameState["THEIR_" + _g.name[4:]]] = _g
+    if _g.name.endswith("_OURS"):
+        _FLIP_GAME[_g] = GameState[_g.name[:-5] + "_THEIRS"]
+        _FLIP_GAME[GameState[_g.name[:-5] + "_THEIRS"]] = _g
 _FLIP_POSS = {Possession.OURS: Possession.THEIRS, Possession.THEIRS: Possession.OURS,
               Possession.NONE: Possession.NONE}
 
