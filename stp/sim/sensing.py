@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from stp.sim._fast import ball_state, robot_state, world_state
 from stp.sim.teams import Team
 from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
@@ -221,31 +222,38 @@ class Sensing:
         sp, sh, sv, sbp, sbv = self._scales
         r = self._row - 1
         ids, has, robots = self._ids, self._has, snap.robots
-        m, hoff = (-1.0, _PI) if team is Team.THEIRS else (1.0, 0.0)
-        off, end = (0, k) if team is Team.OURS else (k, n)
-        oa, ob = (k, n) if team is Team.OURS else (0, k)
-        noises = [self._block[i, r].tolist() for i in range(off, end)]
-        rs = RobotState
+        mirror = team is Team.THEIRS
+        m, hoff = (-1.0, _PI) if mirror else (1.0, 0.0)
+        off, end = (k, n) if mirror else (0, k)
+        oa, ob = (0, k) if mirror else (k, n)
+        block = self._block
+        noises = [block[i, r].tolist() for i in range(off, end)]
+        rs = robot_state
+        two_pi, pi = _TWO_PI, _PI
         # the truth in this team's frame, heading shifted by +pi for the wrap below
-        pre = [(ids[j], m * x, m * y, h + hoff + _PI, m * vx, m * vy, w, has[j], 5 * j)
-               for j, (x, y, h, vx, vy, w) in enumerate(robots)]
+        others = [(ids[j], m * x, m * y, h + hoff + pi, m * vx, m * vy, w, has[j], 5 * j)
+                  for j, (x, y, h, vx, vy, w) in enumerate(robots[oa:ob], oa)]
         # each robot's self-estimate comes from its own stream; teammates share it
-        own = tuple([rs(rid, (tx + sp * z[q], ty + sp * z[q + 1]), (th + sh * z[q + 2]) % _TWO_PI - _PI,
-                        (tvx + sv * z[q + 3], tvy + sv * z[q + 4]), w, True, hb)
-                     for (rid, tx, ty, th, tvx, tvy, w, hb, q), z in zip(pre[off:end], noises,
-                                                                           strict=True)])
-        others = pre[oa:ob]
+        own = []
+        for j, z in enumerate(noises, off):
+            x, y, h, vx, vy, w = robots[j]
+            q = 5 * j
+            own.append(rs(ids[j], (m * x + sp * z[q], m * y + sp * z[q + 1]),
+                          (h + hoff + pi + sh * z[q + 2]) % two_pi - pi,
+                          (m * vx + sv * z[q + 3], m * vy + sv * z[q + 4]), w, True, has[j]))
+        own_t = tuple(own)
         pos = Possession.NONE if snap.possession is None else snap.possession.possession(team)
         bx, by, bvx, bvy = snap.ball
         bx, by, bvx, bvy = m * bx, m * by, m * bvx, m * bvy
         qb = 5 * n
         views = self._views
-        for i in range(off, end):
-            z = noises[i - off]
+        t_s, game = snap.t_s, snap.game
+        bs, ws = ball_state, world_state
+        for i, z in enumerate(noises, off):
             opp = tuple([rs(rid, (tx + sp * z[q], ty + sp * z[q + 1]),
-                            (th + sh * z[q + 2]) % _TWO_PI - _PI,
+                            (th + sh * z[q + 2]) % two_pi - pi,
                             (tvx + sv * z[q + 3], tvy + sv * z[q + 4]), w, True, hb)
                          for rid, tx, ty, th, tvx, tvy, w, hb, q in others])
-            ball = BallState((bx + sbp * z[qb], by + sbp * z[qb + 1]),
-                             (bvx + sbv * z[qb + 2], bvy + sbv * z[qb + 3]))
-            views[i] = WorldState(snap.t_s, ball, own, opp, pos, snap.game)
+            views[i] = ws(t_s, bs((bx + sbp * z[qb], by + sbp * z[qb + 1]),
+                                  (bvx + sbv * z[qb + 2], bvy + sbv * z[qb + 3])),
+                          own_t, opp, pos, game)

@@ -22,12 +22,37 @@ __all__ = ["InterceptBall", "ReceivePass", "DribbleTo",
            "intercept_point", "approach_ball"]
 
 
+_IP_CACHE: dict[int, tuple[WorldState, dict[tuple[int, int], tuple[RobotState, SkillConfig, Vec]]]] = {}
+"""intercept_point results by world identity (a world model is immutable, so the
+result for the same world, robot and configuration objects is the same): the
+skill, the opponents' planning and the annotations ask for it on the same world
+in the same control tick."""
 
 
 def intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec:
     """The first point of the predicted ball path that ``me`` can reach in time (the
     ball's rest point if none): a scan in steps of ``handling.predict_step_s``, then
-    a few bisection steps between the last miss and the first hit."""
+    a few bisection steps between the last miss and the first hit.
+
+    Results are memoised by the identity of ``world``, ``me`` and ``cfg`` (all
+    immutable)."""
+    entry = _IP_CACHE.get(id(world))
+    if entry is None or entry[0] is not world:
+        if len(_IP_CACHE) >= 64:
+            _IP_CACHE.clear()
+        entry = (world, {})
+        _IP_CACHE[id(world)] = entry
+    per = entry[1]
+    key = (id(me), id(cfg))
+    hit = per.get(key)
+    if hit is not None and hit[0] is me and hit[1] is cfg:
+        return hit[2]
+    q = _intercept_point(world, me, cfg)
+    per[key] = (me, cfg, q)
+    return q
+
+
+def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec:
     bh = cfg.handling
     (bx, by), (vx, vy) = world.ball.pos, world.ball.vel
     s = math.hypot(vx, vy)
@@ -41,30 +66,43 @@ def intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec:
     mo = cfg.motion.mouth_offset_m
     react = bh.reaction_s
     px, py = me.pos
-
-    def slack(t: float) -> tuple[float, float, float]:
-        d = s * t - 0.5 * a * t * t if t < t_stop else 0.5 * s * t_stop
-        qx, qy = bx + ux * d, by + uy * d
-        return (max(0.0, math.hypot(qx - px, qy - py) - mo) * inv_v + react - t, qx, qy)
-
+    ha = 0.5 * a
+    d_rest = 0.5 * s * t_stop
+    hypot = math.hypot
+    # The slack g(t) = max(0, |ball(t) - me| - mouth) / v_max + reaction - t falls at
+    # most at ``rate`` (the ball moves at most at speed s): after a miss by g, every
+    # scan point less than g / rate later is a miss too and need not be evaluated
+    # (a tiny margin covers rounding). The scan points, and so the result, are
+    # exactly those of the plain scan.
+    rate = s * inv_v + 1.0
     step = bh.predict_step_s
     lo, t = 0.0, 0.0
+    skip = -1.0
     while t < horizon:
         t = min(t + step, horizon)
-        gap, qx, qy = slack(t)
+        if t < skip:
+            lo = t
+            continue
+        d = s * t - ha * t * t if t < t_stop else d_rest
+        qx, qy = bx + ux * d, by + uy * d
+        r = hypot(qx - px, qy - py) - mo
+        gap = (r if r > 0.0 else 0.0) * inv_v + react - t
         if gap <= 0.0:
             hi = t
             for _ in range(4):
                 mid = 0.5 * (lo + hi)
-                g, mx, my = slack(mid)
-                if g <= 0.0:
+                d = s * mid - ha * mid * mid if mid < t_stop else d_rest
+                mx, my = bx + ux * d, by + uy * d
+                r = hypot(mx - px, my - py) - mo
+                if (r if r > 0.0 else 0.0) * inv_v + react - mid <= 0.0:
                     hi, qx, qy = mid, mx, my
                 else:
                     lo = mid
             return (qx, qy)
         lo = t
-    _, qx, qy = slack(horizon)
-    return (qx, qy)
+        skip = t + gap / rate * 0.999999 - 1e-9
+    d = s * horizon - ha * horizon * horizon if horizon < t_stop else d_rest
+    return (bx + ux * d, by + uy * d)
 
 
 def approach_ball(world: WorldState, me: RobotState, cfg: SkillConfig) -> Command:
