@@ -3,6 +3,8 @@
 A front end ships its grammar as ``stp/lang/grammars/<name>.lark`` and calls
 :func:`parse_text` with a function that turns lark's tree into IR. This module
 
+- parses with :class:`~stp.lang._fastlalr.FastLALR` (lark's tables, a faster loop;
+  the same trees), and with lark itself when that gives up (lark words the errors);
 - builds each LALR parser once per process (lazily), with source positions on
   every tree node (``meta``), and caches its tables on disk,
   keyed by the grammar's content, the lark version and the Python version
@@ -48,6 +50,7 @@ from lark.exceptions import (
 )
 
 from stp.diagnostics import Diagnostic, Severity, Span
+from stp.lang._fastlalr import Bail, FastLALR
 
 __all__ = [
     "SyntaxProblem",
@@ -156,6 +159,20 @@ def get_parser(name: str, start: str = "start") -> Lark:
     _install_positions(parser)
     _PARSERS[key] = parser
     return parser
+
+
+_FAST: dict[tuple[str, str], FastLALR | None] = {}
+
+
+def _fast_parser(name: str, start: str, parser: Lark) -> FastLALR | None:
+    """The fast driver of ``parser`` (None if it does not support the grammar)."""
+    key = (name, start)
+    if key not in _FAST:
+        try:
+            _FAST[key] = FastLALR(parser)
+        except Bail:
+            _FAST[key] = None
+    return _FAST[key]
 
 
 def _install_positions(parser: Lark) -> None:
@@ -405,7 +422,15 @@ def parse_text(grammar: str, text: str, file: str, build: Callable[[Tree], T], *
     ``Transformer``, which wraps it in ``VisitError``)."""
     parser = get_parser(grammar, start)
     try:
-        tree = parser.parse(text)
+        fast = _fast_parser(grammar, start, parser)
+        tree = fast.parse(text) if fast is not None else parser.parse(text)
+    except Bail:  # not parsed by the fast path: lark parses it (and words its errors)
+        tree = None
+    except RecursionError:
+        return None, [_too_deep(file)]
+    try:
+        if tree is None:
+            tree = parser.parse(text)
     except UnexpectedInput as exc:
         return None, [lark_error_to_diagnostic(exc, file, text, parser, words, groups)]
     except RecursionError:
