@@ -362,6 +362,7 @@ def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = Fals
     frames: list[Frame] = []
     events: list[RecordedEvent] = []
     end: dict[str, Any] | None = None
+    end_v = _V(str(p))
     last_t = -math.inf
     lines = _open_lines(p)
     try:
@@ -375,6 +376,8 @@ def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = Fals
                 if header is None:
                     raise v.fail(f"not a recording: the first line is not JSON ({exc})") from None
                 raise v.fail(f"corrupt line, not valid JSON ({exc})") from None
+            except RecursionError:
+                raise v.fail("JSON nested too deeply (not a recording, or a corrupt one)") from None
             d = v.obj(obj, "a line" if header is not None else "not a recording: the first line")
             if header is None:
                 header = _parse_header(v, d)
@@ -389,7 +392,7 @@ def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = Fals
             elif kind == "event":
                 events.append(_parse_event(v, d))
             elif kind == "end":
-                end = d
+                end, end_v = d, v
                 for what, n in (("frames", len(frames)), ("events", len(events))):
                     want = v.int_(v.key(d, what, "end line"), f"end {what}")
                     if want != n:
@@ -401,7 +404,8 @@ def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = Fals
     except RecordingError:
         if not allow_truncated or header is None:
             raise
-        return Recording(header, tuple(frames), tuple(events), complete=False, source=str(p))
+        return Recording(header, tuple(frames), tuple(events), complete=False, source=str(p),
+                         outcome_known=False)
     if header is None:
         raise RecordingError(f"{p}: not a recording: no header line")
     if end is None:
@@ -409,6 +413,27 @@ def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = Fals
             raise RecordingError(
                 f"{p}: truncated: the file ends after {len(frames)} frames without its end line"
             )
-        return Recording(header, tuple(frames), tuple(events), complete=False, source=str(p))
+        return Recording(header, tuple(frames), tuple(events), complete=False, source=str(p),
+                         outcome_known=False)
     aborted = end.get("aborted")
-    return Recording(header, tuple(frames), tuple(events), complete=aborted is None, source=str(p))
+    outcome, outcome_t, known = _parse_outcome(end_v, end, header.version)
+    return Recording(header, tuple(frames), tuple(events), complete=aborted is None, source=str(p),
+                     outcome=outcome, outcome_time_s=outcome_t, outcome_known=known)
+
+
+def _parse_outcome(v: _V, end: dict[str, Any], version: int) -> tuple[str | None, float | None, bool]:
+    """The end line's ``outcome`` and ``outcome_t`` (version 2; optional in version 1)."""
+    if "outcome" not in end and "outcome_t" not in end:
+        if version >= 2:
+            raise v.fail("the end line lacks the run's outcome ('outcome' and 'outcome_t')")
+        return None, None, False
+    outcome = v.key(end, "outcome", "end line")
+    t = v.key(end, "outcome_t", "end line")
+    if outcome is None and t is None:
+        return None, None, True
+    if outcome is None or t is None:
+        raise v.fail("end line: 'outcome' and 'outcome_t' must both be null or both be given")
+    name = v.str_(outcome, "end outcome")
+    if not name:
+        raise v.fail("end line: the outcome must not be an empty string")
+    return name, v.num(t, "end outcome_t"), True

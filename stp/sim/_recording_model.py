@@ -25,7 +25,9 @@ __all__ = [
 ]
 
 FORMAT_NAME = "stp-recording"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+"""Version 2 added the run's outcome to the end line; version-1 files still load
+(with no outcome)."""
 
 Scalar = str | int | float | bool | None
 """A JSON scalar: the values an annotation or an event datum may take."""
@@ -123,13 +125,20 @@ class Frame:
 class Recording:
     """A loaded recording. ``complete`` is False when the run was aborted (the
     writer closed on an exception) or, with ``allow_truncated``, the file ended
-    early."""
+    early. ``outcome`` is the scenario's outcome (``goal``, ``lost``, ... or
+    ``None``: none reached, or unknown, see ``outcome_known``) and ``outcome_time_s``
+    when it was reached."""
 
     header: RecordingHeader
     frames: tuple[Frame, ...]
     events: tuple[RecordedEvent, ...]
     complete: bool = True
     source: str = "<memory>"
+    outcome: str | None = None
+    outcome_time_s: float | None = None
+    outcome_known: bool = True
+    """Whether the outcome fields are known: False for a version-1 file (which did
+    not record the outcome) and for a file without its end line."""
 
     @property
     def duration_s(self) -> float:

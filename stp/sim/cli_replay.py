@@ -12,8 +12,12 @@ import argparse
 import math
 import sys
 from collections import Counter
+from typing import TYPE_CHECKING
 
 from stp.errors import STPError
+
+if TYPE_CHECKING:
+    from stp.sim.recording import Recording
 
 __all__ = ["add_arguments", "run"]
 
@@ -33,6 +37,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--info", action="store_true", help="print what the recording holds")
 
 
+def _outcome_text(rec: Recording) -> str:
+    if not rec.outcome_known:
+        why = ("a version-1 file does not record it" if rec.header.version < 2
+               else "the file ends without its end line")
+        return f"unknown ({why})"
+    if rec.outcome is None:
+        return "none reached"
+    return f"{rec.outcome} at t = {rec.outcome_time_s:.2f} s"
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``stp replay``; returns the exit code."""
     if args.html is None and args.png is None and not args.info:
@@ -41,6 +55,10 @@ def run(args: argparse.Namespace) -> int:
         return 2
     if args.time is not None and (args.png is None or not math.isfinite(args.time)):
         print(f"{_PROG}: error: --time needs --png OUT and a finite number of seconds",
+              file=sys.stderr)
+        return 2
+    if args.time is not None and args.time < 0:
+        print(f"{_PROG}: error: --time must be a non-negative number of seconds, got {args.time}",
               file=sys.stderr)
         return 2
     from stp.sim.recording import load_recording
@@ -63,6 +81,7 @@ def run(args: argparse.Namespace) -> int:
                   f"theirs {list(h.opponent_ids)}")
             print(f"  {len(rec.events)} events: "
                   + (", ".join(f"{k} {n}" for k, n in sorted(kinds.items())) or "none"))
+            print(f"  outcome: {_outcome_text(rec)}")
             if h.meta:
                 print("  meta: " + ", ".join(f"{k}={v}" for k, v in h.meta.items()))
         if args.html is not None:
@@ -73,8 +92,13 @@ def run(args: argparse.Namespace) -> int:
         if args.png is not None:
             from stp.sim.render import render_recording_png
 
+            end = rec.frames[-1].t_s
+            if args.time is not None and args.time > end:
+                print(f"{_PROG}: note: --time {args.time:g} is past the end of the recording "
+                      f"(t = {end:.2f} s); drawing its last frame, t = {end:.2f} s",
+                      file=sys.stderr)
             render_recording_png(rec, args.png, time_s=args.time)
-            t = rec.frames[-1].t_s if args.time is None else rec.frame_at(args.time).t_s
+            t = end if args.time is None else rec.frame_at(args.time).t_s
             print(f"wrote {args.png} (t = {t:.2f} s)")
     except STPError as exc:
         print(f"{_PROG}: error: {exc}", file=sys.stderr)

@@ -2,7 +2,8 @@
 [--seed N] [--duration SECONDS] [--record FILE] [--png FILE] [--html FILE]``.
 
 Runs a scenario headless and prints a short summary (outcome, events, steps,
-real-time factor); a progress line is shown for long runs when stderr is a
+real-time factor both by the wall clock and by CPU time, the latter being what
+``make bench`` reports); a progress line is shown for long runs when stderr is a
 terminal. With ``--duration`` the run lasts that long even after an outcome;
 without it an attack ends at its outcome (other scenarios at their time limit),
 and every run is capped at ``--max-time`` simulated seconds.
@@ -193,12 +194,17 @@ def run(args: argparse.Namespace) -> int:
 
                 snap = result.snapshot
                 assert snap is not None
+                if args.png_time is not None and args.png_time > result.sim_time_s and not args.quiet:
+                    print(f"{_PROG}: note: --png-time {args.png_time:g} is past the end of the run "
+                          f"(t = {result.sim_time_s:.2f} s); drawing its last moment, "
+                          f"t = {snap.t_s:.2f} s", file=sys.stderr)
                 render_recording_png(Recording(header, (snap,), ()), args.png)
                 written.append(f"snapshot {args.png} (t = {snap.t_s:.2f} s)")
             if args.html is not None:
                 from stp.sim.replay_html import write_replay_html
 
-                rec = Recording(header, tuple(result.frames), tuple(result.events))
+                rec = Recording(header, tuple(result.frames), tuple(result.events),
+                                outcome=result.outcome, outcome_time_s=result.outcome_time_s)
                 write_replay_html(rec, args.html)
                 written.append(f"replay {args.html}")
     except STPError as exc:
@@ -223,6 +229,7 @@ def _summary(args: argparse.Namespace, result: object, written: list[str]) -> No
     counts = Counter(e.kind for e in result.events)
     ev = ", ".join(f"{k} {n}" for k, n in sorted(counts.items())) or "none"
     rtf = result.real_time_factor
+    cpu_rtf = result.cpu_real_time_factor
     print(f"scenario  {name}, seed {result.seed}, behaviour scripted")
     print(f"outcome   {outcome}  (stopped: {result.stop_reason})")
     print(f"events    {len(result.events)}: {ev}")
@@ -230,6 +237,8 @@ def _summary(args: argparse.Namespace, result: object, written: list[str]) -> No
     if goals:
         print(f"goals     ours {goals.get('ours', 0)}, theirs {goals.get('theirs', 0)}")
     print(f"steps     {result.steps} ({result.sim_time_s:.2f} s simulated) in "
-          f"{result.wall_time_s:.2f} s: {rtf:.0f}x real time")
+          f"{result.wall_time_s:.2f} s wall clock, {result.cpu_time_s:.2f} s CPU")
+    print(f"speed     {rtf:.0f}x real time by the wall clock, {cpu_rtf:.0f}x by CPU time "
+          f"(`make bench` reports CPU time)")
     for w in written:
         print(f"wrote     {w}")

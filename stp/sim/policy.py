@@ -28,7 +28,7 @@ from stp.sim.teams import Team
 if TYPE_CHECKING:
     from stp.sim.env import SimEnv
 
-__all__ = ["TeamPolicy", "Idle", "POLICY_MODULES", "register_policy", "make_policy"]
+__all__ = ["TeamPolicy", "Idle", "POLICY_MODULES", "register_policy", "make_policy", "known_policies"]
 
 
 class TeamPolicy(Protocol):
@@ -70,13 +70,18 @@ def register_policy(name: str, factory: Callable[..., TeamPolicy]) -> None:
     _FACTORIES[name] = factory
 
 
+def known_policies() -> tuple[str, ...]:
+    """The names :func:`make_policy` accepts, sorted."""
+    return tuple(sorted(set(_FACTORIES) | set(POLICY_MODULES)))
+
+
 def make_policy(name: str, **options: Any) -> TeamPolicy:
     """The policy called ``name`` (see the module docstring)."""
     factory = _FACTORIES.get(name)
     if factory is None:
         modname = POLICY_MODULES.get(name)
         if modname is None:
-            known = ", ".join(sorted(set(_FACTORIES) | set(POLICY_MODULES)))
+            known = ", ".join(known_policies())
             raise ConfigError(f"unknown team policy {name!r} (known: {known})")
         try:
             mod = importlib.import_module(modname)

@@ -1,7 +1,7 @@
 """Recordings: the true state of a simulated run, frame by frame, with per-robot
 annotations and the referee's event log.
 
-The file format (``stp-recording`` version 1, documented in
+The file format (``stp-recording`` version 2, documented in
 ``docs/recording-format.md``) is gzip-compressed JSON Lines: one JSON object per
 line, each with a ``"type"``:
 
@@ -11,7 +11,8 @@ line, each with a ``"type"``:
   holding, team possession, game state, and per-robot annotations;
 - ``event``: one referee event (time, kind, team, robot ids, scalar data);
 - ``end`` (last line): the number of frames and events written, so that a
-  truncated file is recognised.
+  truncated file is recognised, and the run's outcome and its time (version 2;
+  version-1 files load with the outcome unknown).
 
 Files are only ever parsed as JSON and validated field by field; nothing in a
 recording is executed. Every problem raises :class:`stp.errors.RecordingError`
@@ -192,7 +193,8 @@ class RecordingWriter:
     Use as a context manager; call :meth:`offer` every physics step (it keeps
     every ``header.sample_every``-th step) or :meth:`write_frame` to write a frame
     unconditionally, and :meth:`write_event` for each referee event. Closing writes
-    the ``end`` line; if the ``with`` block raised, the end line says ``aborted``.
+    the ``end`` line, with the outcome given to :meth:`set_outcome` (if any); if the
+    ``with`` block raised, the end line says ``aborted``.
     """
 
     def __init__(self, path: str | os.PathLike[str], header: RecordingHeader) -> None:
@@ -202,6 +204,8 @@ class RecordingWriter:
         self.header = header
         self.frames_written = 0
         self.events_written = 0
+        self.outcome: str | None = None
+        self.outcome_time_s: float | None = None
         self._own = tuple(header.own_ids)
         self._theirs = tuple(header.opponent_ids)
         line = _dumps(header_to_json(header), "header")
@@ -254,11 +258,22 @@ class RecordingWriter:
         self._write(_dumps(event_to_json(event), f"{self.path}: event {event.kind!r}"))
         self.events_written += 1
 
+    def set_outcome(self, outcome: str | None, time_s: float | None) -> None:
+        """Record the run's outcome (``None``: none) and when it was reached; it is
+        written in the end line."""
+        if (outcome is None) != (time_s is None):
+            raise RecordingError(f"{self.path}: an outcome needs its time and vice versa")
+        if outcome is not None and (not isinstance(outcome, str) or not outcome):
+            raise RecordingError(f"{self.path}: the outcome must be a non-empty string")
+        self.outcome = outcome
+        self.outcome_time_s = None if time_s is None else float(time_s)
+
     def close(self, *, aborted: str | None = None) -> None:
         """Write the end line and close the file (idempotent)."""
         if self._fh is None:
             return
-        end: dict[str, Any] = {"type": "end", "frames": self.frames_written, "events": self.events_written}
+        end: dict[str, Any] = {"type": "end", "frames": self.frames_written, "events": self.events_written,
+                               "outcome": self.outcome, "outcome_t": self.outcome_time_s}
         if aborted is not None:
             end["aborted"] = aborted
         self._write(_dumps(end, "end"))
@@ -280,9 +295,13 @@ def save_recording(
     header: RecordingHeader,
     frames: Iterable[Frame],
     events: Iterable[RecordedEvent] = (),
+    *,
+    outcome: str | None = None,
+    outcome_time_s: float | None = None,
 ) -> None:
-    """Write a whole recording at once."""
+    """Write a whole recording at once (with its outcome, if any)."""
     with RecordingWriter(path, header) as w:
+        w.set_outcome(outcome, outcome_time_s)
         for f in frames:
             w.write_frame(f)
         for e in events:

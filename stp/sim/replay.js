@@ -241,12 +241,19 @@
     ctx.fillStyle = "#fff"; ctx.font = "12px sans-serif"; ctx.textAlign = "left";
     ctx.fillText("t = " + fr[0].toFixed(2) + " s   possession: " + POSS[fr[3]] + "   " + GAME[fr[4]],
                  8, canvas.height - 8);
-    var e = recentEvent(fr[0]);
-    if (e) {
+    // banner: the run's OUTCOME once reached (stays up), else the LAST EVENT (for 1.5 s)
+    var e = recentEvent(fr[0]), oc = D.outcome, text = null, bg = "rgba(0,0,0,0.55)";
+    if (oc && fr[0] >= oc.t) {
+      text = "OUTCOME: " + oc.name.toUpperCase() + " at " + oc.t.toFixed(2) + " s";
+      bg = "rgba(120,0,90,0.75)";
+    } else if (e) {
+      text = "last event: " + e.kind + (e.team ? " (" + e.team + ")" : "");
+    }
+    el("banner").textContent = text || "";
+    if (text) {
       ctx.font = "bold 20px sans-serif"; ctx.textAlign = "center";
-      ctx.fillStyle = "rgba(0,0,0,0.55)"; ctx.fillRect(canvas.width / 2 - 170, 8, 340, 30);
-      ctx.fillStyle = "#fff"; ctx.fillText(e.kind.toUpperCase() + (e.team ? " (" + e.team + ")" : ""),
-                                            canvas.width / 2, 30);
+      ctx.fillStyle = bg; ctx.fillRect(canvas.width / 2 - 200, 8, 400, 30);
+      ctx.fillStyle = "#fff"; ctx.fillText(text, canvas.width / 2, 30);
     }
     drawTimeline(fr[0]);
     draws++;
@@ -399,7 +406,10 @@
   var title = document.createElement("span");
   title.textContent = "stp replay · " + H.scenario + (H.seed === null ? "" : " · seed " + H.seed) +
     " · " + N + " frames · " + (frames[N - 1][0] - frames[0][0]).toFixed(2) + " s · " +
-    D.events.length + " events" + (D.complete ? "" : " · INCOMPLETE RUN");
+    D.events.length + " events · outcome: " +
+    (D.outcome ? D.outcome.name + " at " + D.outcome.t.toFixed(2) + " s"
+               : (D.outcome_known === false ? "unknown" : "none")) +
+    (D.complete ? "" : " · INCOMPLETE RUN");
   el("title").appendChild(title);
   el("frames").textContent = String(N);
   el("slider").max = String(N - 1);

@@ -104,6 +104,9 @@ def replay_data(recording: Recording) -> dict[str, Any]:
             for e in recording.events
         ],
         "complete": recording.complete,
+        "outcome": (None if not recording.outcome_known or recording.outcome is None else
+                    {"name": recording.outcome, "t": _r(recording.outcome_time_s or 0.0, 4)}),
+        "outcome_known": recording.outcome_known,
     }
 
 

@@ -58,11 +58,18 @@ class RunResult:
     frames: list[Frame] = field(default_factory=list)
     snapshot: Frame | None = None
     stop_reason: str = "duration"
+    cpu_time_s: float = 0.0
+    """Process CPU time of the run (``time.process_time``), as ``make bench`` measures."""
 
     @property
     def real_time_factor(self) -> float:
         """Simulated seconds per wall-clock second."""
         return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else math.inf
+
+    @property
+    def cpu_real_time_factor(self) -> float:
+        """Simulated seconds per CPU second (the figure ``make bench`` prints)."""
+        return self.sim_time_s / self.cpu_time_s if self.cpu_time_s > 0 else math.inf
 
 
 def recorded_event(ev: Any) -> RecordedEvent:
@@ -189,6 +196,7 @@ def run_simulation(
         return Frame(env.true_state(), ours, theirs)
 
     t0 = time.perf_counter()
+    c0 = time.process_time()
     next_progress = t0 + 0.5
     try:
         first = take()
@@ -212,6 +220,8 @@ def run_simulation(
             decided = r.outcome is not None and result.outcome is None
             if decided:
                 result.outcome, result.outcome_time_s = r.outcome, r.t_s
+                if writer is not None:
+                    writer.set_outcome(r.outcome, r.t_s)
             done = duration_s is None and (r.terminated or r.truncated)
             last = done or step >= max_steps
             sampled = step % sample_every == 0 or last
@@ -247,6 +257,7 @@ def run_simulation(
             sys.stderr.write("\r" + " " * 60 + "\r")
             sys.stderr.flush()
     result.wall_time_s = time.perf_counter() - t0
+    result.cpu_time_s = time.process_time() - c0
     result.steps = step
     result.sim_time_s = step * dt
     if writer is not None:

@@ -69,7 +69,7 @@ def test_header_line_has_documented_shape(rec_path: Path) -> None:
     assert head["teams"]["theirs"] == {"size": 2, "ids": [7, 8]}
     assert head["seed"] == 42 and head["field"]["length_m"] == 22.0
     end = json.loads(_lines(rec_path)[-1])
-    assert end == {"type": "end", "frames": 120, "events": 4}
+    assert end == {"type": "end", "frames": 120, "events": 4, "outcome": None, "outcome_t": None}
 
 
 def test_uncompressed_json_lines_load_too(rec_path: Path, tmp_path: Path) -> None:
