@@ -30,6 +30,7 @@ Diagnostic codes made here (``check="syntax"``):
 
 from __future__ import annotations
 
+import gc
 import hashlib
 import logging
 import os
@@ -420,6 +421,17 @@ def parse_text(grammar: str, text: str, file: str, build: Callable[[Tree], T], *
     ``build``. Never raises on bad input: returns ``(None, [diagnostic])`` instead.
     ``build`` may raise :class:`SyntaxProblem` (directly or inside a lark
     ``Transformer``, which wraps it in ``VisitError``)."""
+    enabled = gc.isenabled()
+    gc.disable()  # many objects, no cycles: the collector's passes cost more than parsing
+    try:
+        return _parse_text(grammar, text, file, build, start, words, groups)
+    finally:
+        if enabled:
+            gc.enable()
+
+
+def _parse_text(grammar: str, text: str, file: str, build: Callable[[Tree], T], start: str,
+                words: Mapping[str, str] | None, groups: Groups) -> tuple[T | None, list[Diagnostic]]:
     parser = get_parser(grammar, start)
     try:
         fast = _fast_parser(grammar, start, parser)

@@ -17,13 +17,15 @@ Nothing heavy is imported here: no numpy, z3, scipy or matplotlib.
 
 from __future__ import annotations
 
+import gc
 import hashlib
 import importlib
 import json
 import os
 import re
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -370,10 +372,29 @@ def parse_source(text: str, path: str = "<input>", dialect: str = "auto"
     return module, ld.diags
 
 
+@contextmanager
+def _no_gc() -> Iterator[None]:
+    """Without the cyclic garbage collector: compiling makes many objects and no
+    cycles, and the collector's passes over them took more than half the time of
+    a large file."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def compile_text(text: str, path: str = "<input>", dialect: str = "auto", *,
                  use_cache: bool = True) -> CompileResult:
     """Compile ``text`` as if read from ``path`` (used for spans, dialect detection
     and relative imports). Never raises on bad input; see ``diagnostics``."""
+    with _no_gc():
+        return _compile_text(text, path, dialect, use_cache)
+
+
+def _compile_text(text: str, path: str, dialect: str, use_cache: bool) -> CompileResult:
     _check_dialect(dialect)
     d = detect(path, text) if dialect == "auto" else dialect
     ld = _Loader(use_cache)
