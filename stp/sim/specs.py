@@ -2,17 +2,39 @@
 
 Every default is documented with where it comes from. Frozen dataclasses; pass
 modified copies (``dataclasses.replace``) to :class:`stp.sim.env.SimConfig`.
+
+Every spec checks its values when it is built (``__post_init__``, a few
+comparisons): a non-finite or out-of-range value raises
+:class:`stp.errors.ConfigError` naming the class, the field, the allowed range
+and the value. Ranges: the MSL rules' robot (square footprint up to 0.52 m,
+30-40 kg); everything else within generous physical bounds (stated per field in
+the error).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
+from stp.errors import ConfigError
 from stp.sim.teams import Team
 from stp.world import Vec
 
 __all__ = ["RobotLimits", "RobotSpec", "BallSpec", "HandlerSpec", "PhysicsConfig", "RobotSetup",
            "PhysicsEvent"]
+
+
+def _check(obj: object, name: str, lo: float, hi: float, unit: str = "", *,
+           lo_open: bool = True, why: str = "") -> None:
+    """Raise ConfigError unless ``obj.name`` is a finite number in (lo, hi] (or
+    [lo, hi] with ``lo_open=False``)."""
+    v = getattr(obj, name)
+    cls = type(obj).__name__
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise ConfigError(f"{cls}.{name} must be a finite number, got {v!r}")
+    if v < lo or (lo_open and v == lo) or v > hi:
+        rng = f"{'greater than' if lo_open else 'at least'} {lo:g} and at most {hi:g}{unit}"
+        raise ConfigError(f"{cls}.{name} must be {rng}{why}, got {v!r}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -31,6 +53,14 @@ class RobotLimits:
     max_kick_speed_mps: float = 10.0
     """Kicker limit: ball speed along the heading (MSL kickers reach about 10 m/s)."""
 
+    def __post_init__(self) -> None:
+        _check(self, "max_speed_mps", 0, 10, " m/s")
+        _check(self, "max_accel_mps2", 0, 50, " m/s^2")
+        _check(self, "max_turn_rate_radps", 0, 50, " rad/s")
+        _check(self, "max_turn_accel_radps2", 0, 500, " rad/s^2")
+        _check(self, "holding_speed_mps", 0, self.max_speed_mps, " m/s", why=" (max_speed_mps)")
+        _check(self, "max_kick_speed_mps", 0, 20, " m/s")
+
 
 @dataclass(frozen=True, slots=True)
 class RobotSpec:
@@ -41,6 +71,14 @@ class RobotSpec:
     limits: RobotLimits = field(default_factory=RobotLimits)
     elasticity: float = 0.3
     friction: float = 0.5
+
+    def __post_init__(self) -> None:
+        _check(self, "size_m", 0, 0.52, " m", why=" (the MSL rules' footprint)")
+        _check(self, "mass_kg", 30, 40, " kg", lo_open=False, why=" (the MSL rules' robot)")
+        _check(self, "elasticity", 0, 1, lo_open=False)
+        _check(self, "friction", 0, 10, lo_open=False)
+        if not isinstance(self.limits, RobotLimits):
+            raise ConfigError(f"RobotSpec.limits must be a RobotLimits, got {type(self.limits).__name__}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,6 +97,13 @@ class BallSpec:
     elasticity: float = 1.0
     """Multiplied by the other shape's elasticity (Chipmunk multiplies)."""
     friction: float = 0.3
+
+    def __post_init__(self) -> None:
+        _check(self, "radius_m", 0, 0.25, " m")
+        _check(self, "mass_kg", 0, 2, " kg")
+        _check(self, "rolling_decel_mps2", 0, 10, " m/s^2", lo_open=False)
+        _check(self, "elasticity", 0, 1, lo_open=False)
+        _check(self, "friction", 0, 10, lo_open=False)
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,6 +132,14 @@ class HandlerSpec:
     carry_limit_m: float = 3.0
     """The rules' limit on the distance a robot may carry the ball (reported)."""
 
+    def __post_init__(self) -> None:
+        for name, hi in (("mouth_half_width_m", 0.26), ("capture_speed_mps", 20), ("catch_speed_mps", 30),
+                         ("release_distance_m", 1), ("grip_force_n", 1000), ("tackle_time_s", 60),
+                         ("carry_limit_m", 100)):
+            _check(self, name, 0, hi)
+        _check(self, "hold_gap_m", 0, 0.1, " m", lo_open=False)
+        _check(self, "tackle_cooldown_s", 0, 60, " s", lo_open=False)
+
 
 @dataclass(frozen=True, slots=True)
 class PhysicsConfig:
@@ -108,6 +161,18 @@ class PhysicsConfig:
     net_elasticity: float = 0.1
     """The net absorbs most of the ball's energy."""
     wall_radius_m: float = 0.05
+
+    def __post_init__(self) -> None:
+        _check(self, "dt_s", 0, 0.1, " s")
+        _check(self, "max_ball_travel_m", 0, 1, " m")
+        if isinstance(self.iterations, bool) or not isinstance(self.iterations, int) or self.iterations < 1:
+            raise ConfigError(f"PhysicsConfig.iterations must be a positive integer, got {self.iterations!r}")
+        _check(self, "collision_slop_m", 0, 0.1, " m", lo_open=False)
+        for name in ("wall_elasticity", "post_elasticity", "net_elasticity"):
+            _check(self, name, 0, 1, lo_open=False)
+        _check(self, "wall_radius_m", 0, 0.5, " m")
+        if not isinstance(self.ball, BallSpec) or not isinstance(self.handler, HandlerSpec):
+            raise ConfigError("PhysicsConfig.ball and .handler must be a BallSpec and a HandlerSpec")
 
 
 @dataclass(frozen=True, slots=True)
