@@ -292,7 +292,8 @@ class _Obstacles:
             what = "the robot"
             body.angle = heading
             shape = pymunk.Poly.create_box(body, (RobotSpec().size_m,) * 2)
-        for hit in self.space.shape_query(shape):
-            if hit.shape in self.shapes and hit.contact_point_set.points:
-                raise c.fail(key, f"({p[0]}, {p[1]}): {what} would overlap "
-                                  f"{self.shapes[hit.shape]}")
+        hits = {self.shapes[h.shape] for h in self.space.shape_query(shape)
+                if h.shape in self.shapes and h.contact_point_set.points}
+        if hits:
+            names = [n for n in dict.fromkeys(self.shapes.values()) if n in hits]
+            raise c.fail(key, f"({p[0]}, {p[1]}): {what} would overlap {' and '.join(names)}")
