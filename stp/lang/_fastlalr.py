@@ -159,15 +159,15 @@ class FastLALR:
                 if end == pos:
                     raise Bail("empty token")
                 typ = m.lastgroup
-                value = m.group()
                 if typ in ignore:
                     if typ in newline_types:
-                        nl = value.count("\n")
+                        nl = text.count("\n", pos, end)
                         if nl:
                             line += nl
-                            line_start = pos + value.rindex("\n") + 1
+                            line_start = text.rindex("\n", pos, end) + 1
                     pos = end
                     continue
+                value = m.group()
                 if typ in unless:
                     typ = unless[typ].get(value, typ)
                 break

@@ -292,7 +292,7 @@ def _resolve(path: str, importer_real: str | None) -> tuple[str, bool] | None:
     return None
 
 
-_KEY_FILES = ("native.py", "_syntax.py", "grammars/stp.lark", "ir.py", "_ircodec.py")
+_KEY_FILES = ("native.py", "_syntax.py", "_fastlalr.py", "grammars/stp.lark", "ir.py", "_ircodec.py")
 
 
 def _cache_key(text: str, display: str, dialect: str) -> str:
