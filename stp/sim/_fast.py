@@ -1,20 +1,21 @@
-"""Fast constructors for the world-model value objects built at every control tick.
+"""Fast constructors for the value objects built at every control tick.
 
 :class:`~stp.world.RobotState`, :class:`~stp.world.BallState` and
 :class:`~stp.world.WorldState` are frozen slotted dataclasses; their generated
 ``__init__`` sets each field through ``object.__setattr__``, which costs about a
 microsecond per object, and the sensing builds a few dozen of them per control
-tick. The constructors here build the *same* objects twice as fast: a private
-"twin" class with the same slots assigns the fields directly, then the instance's
-class is switched to the real one (CPython allows this between classes with the
-same slot layout). The result is an ordinary instance of the real class (equal,
+tick (the skills one :class:`~stp.robot.Command` per robot, which is one too).
+The constructors here build the *same* objects twice as fast: a private "twin"
+class with the same slots assigns the fields directly, then the instance's class
+is switched to the real one (CPython allows this between classes with the same
+slot layout). The result is an ordinary instance of the real class (equal,
 same hash, same repr, still frozen).
 
 The trick relies on the classes' fields; at import the module checks that they
 are exactly the expected ones (no ``__post_init__``, no extra fields) and that a
 twin-built object equals a normally built one, and otherwise falls back to the
-classes' own constructors, so a change to :mod:`stp.world` can never make these
-build something different.
+classes' own constructors, so a change to :mod:`stp.world` or :mod:`stp.robot`
+can never make these build something different.
 """
 
 from __future__ import annotations
@@ -23,9 +24,10 @@ import dataclasses
 from collections.abc import Callable
 from typing import Any
 
+from stp.robot import Command
 from stp.world import BallState, GameState, Possession, RobotState, Vec, WorldState
 
-__all__ = ["robot_state", "ball_state", "world_state", "FAST"]
+__all__ = ["robot_state", "ball_state", "world_state", "command", "FAST"]
 
 
 class _RobotTwin:
@@ -67,6 +69,17 @@ class _WorldTwin:
         self.__class__ = WorldState  # type: ignore[assignment]
 
 
+class _CommandTwin:
+    __slots__ = ("vel", "omega", "kick_speed_mps", "dribble")
+
+    def __init__(self, vel: Vec, omega: float, kick_speed_mps: float, dribble: bool) -> None:
+        self.vel = vel
+        self.omega = omega
+        self.kick_speed_mps = kick_speed_mps
+        self.dribble = dribble
+        self.__class__ = Command  # type: ignore[assignment]
+
+
 def _usable(real: type, twin: type, sample: tuple[Any, ...]) -> bool:
     """True if ``twin`` builds exactly what ``real`` does."""
     try:
@@ -85,15 +98,20 @@ _bs_ok = _usable(BallState, _BallTwin, ((1.0, 2.0), (0.1, 0.2)))
 _ws_ok = _usable(WorldState, _WorldTwin, (
     1.0, BallState((1.0, 2.0)), (RobotState(1, (0.0, 0.0), 0.0),), (), Possession.OURS,
     GameState.RUNNING))
+_cm_ok = _usable(Command, _CommandTwin, ((1.0, 2.0), 0.5, 3.0, False))
 
-FAST: bool = _rs_ok and _bs_ok and _ws_ok
-"""True if the fast constructors are in use (they always are on CPython with the
-current :mod:`stp.world`)."""
+FAST: bool = _rs_ok and _bs_ok and _ws_ok and _cm_ok
+"""True if the fast constructors are in use (they are on CPython with the current
+:mod:`stp.world` and :mod:`stp.robot`)."""
 
 robot_state: Callable[[int, Vec, float, Vec, float, bool, bool], RobotState] = (
     _RobotTwin if _rs_ok else RobotState)  # type: ignore[assignment]
 """``robot_state(id, pos, heading, vel, omega, active, has_ball)``: a RobotState
 (all fields positional)."""
+command: Callable[[Vec, float, float, bool], Command] = (
+    _CommandTwin if _cm_ok else Command)  # type: ignore[assignment]
+"""``command(vel, omega, kick_speed_mps, dribble)``: a Command (all fields positional;
+``Command()``'s defaults are ``(0.0, 0.0), 0.0, 0.0, True``)."""
 ball_state: Callable[[Vec, Vec], BallState] = (
     _BallTwin if _bs_ok else BallState)  # type: ignore[assignment]
 """``ball_state(pos, vel)``: a BallState."""

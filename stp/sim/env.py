@@ -246,14 +246,16 @@ class SimEnv:
         return i
 
     def _apply(self, i: int, c: Command) -> None:
-        assert self.physics is not None
+        ph = self.physics
+        assert ph is not None
         vx, vy = c.vel
-        if not _isfinite(vx + vy + c.omega + c.kick_speed_mps):
+        omega, kick = c.omega, c.kick_speed_mps
+        if not _isfinite(vx + vy + omega + kick):
             team, rid = self.robots[i]
             raise ConfigError(f"command for {team.value} robot {rid} is not finite: {c}")
         if self._mirror[i]:
             vx, vy = -vx, -vy
-        self.physics.set_command(i, vx, vy, c.omega, c.kick_speed_mps, c.dribble)
+        ph.set_command(i, vx, vy, omega, kick, c.dribble)
 
     def _control_tick(self, n: int) -> None:
         ph, sensing = self.physics, self.sensing
@@ -266,9 +268,13 @@ class SimEnv:
             vx, vy = ph.ball.velocity
             self.referee.on_tick(t, math.hypot(vx, vy))
         sensing.tick(n)
+        index, apply = self.index, self._apply
         for team, pol in self._policies.items():
             for rid, c in pol.act(self, team).items():
-                self._apply(self._key(team, rid), c)
+                i = index.get((team, rid))
+                if i is None:
+                    raise ConfigError(f"no robot {rid} in team {team.value}")
+                apply(i, c)
         if ph.events:
             self._drain(t)
 

@@ -31,6 +31,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from stp.robot import Command
+from stp.sim._fast import command as _command
 from stp.sim.recording import Scalar
 from stp.sim.skills._common import (
     SkillConfig,
@@ -174,11 +175,11 @@ class ScriptedOpponents:
             return self._press(view, r)
         if kind == "keep":
             target = keeper_point(view, sc)
-            return Command(vel=drive_velocity(view, r, target, sc.motion, avoid=False),
-                           omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+            return _command(drive_velocity(view, r, target, sc.motion, avoid=False),
+                            face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, True)
         target = self._cover_target(view, arg)
-        return Command(vel=drive_velocity(view, r, target, sc.motion),
-                       omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+        return _command(drive_velocity(view, r, target, sc.motion),
+                        face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, True)
 
     def target(self, view: WorldState, robot_id: int, task: tuple[str, int]) -> Vec | None:
         """Where ``task`` takes the robot on its own ``view`` (its team's frame): the
@@ -247,7 +248,7 @@ class ScriptedOpponents:
         omega = max(-lim, min(lim, face_omega(r, heading, self.cfg.skills.motion)))
         if abs(wrap_angle(heading - r.heading)) <= self.cfg.clear_aim_tolerance_rad:
             return Command(kick_speed_mps=self.cfg.clear_speed_mps)
-        return Command(omega=omega)
+        return _command((0.0, 0.0), omega, 0.0, True)
 
     def _chaser(self, view: WorldState, free: list[RobotState]) -> RobotState | None:
         """The defender that reaches a fast ball's path first, if any can."""
@@ -297,8 +298,8 @@ class ScriptedOpponents:
         target = self._press_target(view, r)
         if target is None:
             return approach_ball(view, r, sc)
-        return Command(vel=drive_velocity(view, r, target, sc.motion),
-                       omega=face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion))
+        return _command(drive_velocity(view, r, target, sc.motion),
+                        face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, True)
 
     def _cover_target(self, view: WorldState, arg: int) -> Vec:
         """A lane blocker's spot: part-way from the ball to the attacker ``arg``, or on

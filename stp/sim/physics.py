@@ -131,6 +131,9 @@ class Physics:
         self._space_ptr = space._space if _cp is not None else None
         self._ball_ptr = self.ball._body
         self._ctrl_ptr = [c._body for c in self._ctrl]
+        self._limits = [(lim.max_speed_mps, lim.holding_speed_mps, lim.max_turn_rate_radps,
+                         lim.max_kick_speed_mps) for lim in (st.spec.limits for st in self.setups)]
+        """Per robot: (speed, speed while holding, turn rate, kick speed) limits."""
 
     def _body_order(self) -> list[int] | None:
         """Record index (in pymunk's batch order) of the ball and of each robot, or
@@ -200,16 +203,16 @@ class Physics:
         """Command robot ``i``: world-frame velocity (capped by its speed limit, lower
         while it holds the ball), turn rate, kick and dribbler. The physics reaches
         the velocity with the robot's acceleration limits."""
-        lim = self.setups[i].spec.limits
-        cap = lim.holding_speed_mps if self.holder == i else lim.max_speed_mps
+        top, holding, max_w, max_kick = self._limits[i]
+        cap = holding if self.holder == i else top
         sp2 = vx * vx + vy * vy
         if sp2 > cap * cap:
             k = cap / math.sqrt(sp2)
             vx, vy = vx * k, vy * k
-        if omega > lim.max_turn_rate_radps:
-            omega = lim.max_turn_rate_radps
-        elif omega < -lim.max_turn_rate_radps:
-            omega = -lim.max_turn_rate_radps
+        if omega > max_w:
+            omega = max_w
+        elif omega < -max_w:
+            omega = -max_w
         if _cp is not None:
             ptr = self._ctrl_ptr[i]
             _cp.cpBodySetVelocity(ptr, (vx, vy))
@@ -222,7 +225,7 @@ class Physics:
         if not dribble and self.holder == i:
             self._release("dribbler off")
         if kick_mps > 0.0:
-            self._kick(i, min(kick_mps, lim.max_kick_speed_mps))
+            self._kick(i, min(kick_mps, max_kick))
 
     def _kick(self, i: int, speed: float) -> None:
         body = self.bodies[i]

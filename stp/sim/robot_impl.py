@@ -25,7 +25,7 @@ from stp.errors import RobotInterfaceError
 from stp.geometry import Disc, Polygon
 from stp.robot import Command, SkillStatus, Value
 from stp.sim.skills import DECISIONS, SKILLS, RobotMemory, SkillConfig, SkillController
-from stp.world import WorldState
+from stp.world import RobotState, WorldState
 
 __all__ = ["SimRobot", "SkillPolicy", "SkillPlan", "check_args", "catalogue", "skill_config_for"]
 
@@ -101,12 +101,17 @@ def check_args(what: str, params: tuple[tuple[str, str], ...],
     if len(args) == len(params):
         # Fast path (every control tick): names match and values already normalised.
         out: dict[str, Value] = {}
+        if not params:
+            return out
         for p, k in params:
             v = args.get(p, _MISSING)
-            if _fast_ok(k, v):
-                out[p] = v  # type: ignore[assignment]
-            else:
+            t = type(v)
+            if k == "zone":
+                if t is not Polygon and t is not Disc:
+                    break
+            elif not _fast_ok(k, v):
                 break
+            out[p] = v  # type: ignore[assignment]
         else:
             return out
     names = [p for p, _ in params]
@@ -147,6 +152,8 @@ class SimRobot:
         self.cfg = cfg if cfg is not None else SkillConfig()
         self._source = source
         self._world: WorldState | None = None
+        self._me: RobotState | None = None
+        """``_world.robot(robot_id)``, looked up once per observation."""
         self._skill: str | None = None
         self._ctrl: SkillController | None = None
         self._command = Command(vel=(0.0, 0.0))
@@ -180,6 +187,7 @@ class SimRobot:
         """Set this robot's current world model (its belief)."""
         self._world = world
         me = world.robot(self._id)
+        self._me = me
         has = me is not None and me.has_ball
         if has and not self._had_ball and me is not None:
             self.memory.carry_start = me.pos
@@ -212,7 +220,8 @@ class SimRobot:
                 self._ctrl.terminate()
             self._ctrl = cls(self.cfg, self._id)
             self._skill = skill
-        cmd, status = self._ctrl.tick(world, checked, self.memory)
+        me = self._me if world is self._world else None
+        cmd, status = self._ctrl.tick(world, checked, self.memory, me)
         self._command = cmd
         self.last_status = status
         return status

@@ -124,23 +124,28 @@ class ScriptedTeam:
     def tick_robot(self, robot: SimRobot) -> SkillStatus:
         """One control tick of one robot, on its own world model."""
         world = robot.world()
-        me = world.robot(robot.robot_id)
+        rid = robot.robot_id
+        me = None
+        for r in world.own:  # world.robot(rid), inlined (every robot, every tick)
+            if r.id == rid:
+                me = r
+                break
         if me is None or not me.active:
             return self._run(robot, None, "stop", {})
-        if me.id == self.keeper_id:
+        if rid == self.keeper_id:
             if me.has_ball:
-                rid = robot.decide("choose_pass_receiver", {})
-                assert isinstance(rid, int)
-                if rid != me.id:
-                    return self._run(robot, GOALKEEPER, "pass_to", {"receiver": rid})
+                mate = robot.decide("choose_pass_receiver", {})
+                assert isinstance(mate, int)
+                if mate != rid:
+                    return self._run(robot, GOALKEEPER, "pass_to", {"receiver": mate})
                 return self._run(robot, GOALKEEPER, "shoot_at_target", {"target": (0.0, 11.0)})
             return self._run(robot, GOALKEEPER, "keep_goal", {})
         receiver = self._pass_receiver(world)
         if receiver is not None:
-            if receiver == me.id:
+            if receiver == rid:
                 return self._run(robot, ATTACKER_MAIN, "receive_pass", {})
             return self._support(robot, world, me)
-        if self._attacker(world) == me.id:
+        if self._attacker(world) == rid:
             return self._attack(robot, world, me)
         return self._support(robot, world, me)
 
@@ -198,33 +203,51 @@ class ScriptedTeam:
     # ------------------------------------------------------------------ roles
 
     def _field_players(self, world: WorldState) -> list[RobotState]:
-        return [r for r in world.own if r.active and r.id != self.keeper_id]
+        keeper = self.keeper_id
+        return [r for r in world.own if r.active and r.id != keeper]
 
     def _attacker(self, world: WorldState) -> int | None:
-        b = world.ball.pos
-        players = self._field_players(world)
-        if not players:
-            return None
-        holder = next((r for r in players if r.has_ball), None)
-        if holder is not None:
-            return holder.id
-        return min(players, key=lambda r: (math.hypot(r.pos[0] - b[0], r.pos[1] - b[1]), r.id)).id
+        """The field player holding the ball, else the one nearest it (ties: lower id)."""
+        bx, by = world.ball.pos
+        keeper = self.keeper_id
+        hypot = math.hypot
+        best: RobotState | None = None
+        best_d = 0.0
+        for r in world.own:
+            if not r.active or r.id == keeper:
+                continue
+            if r.has_ball:
+                return r.id
+            px, py = r.pos
+            d = hypot(px - bx, py - by)
+            # min() by the key (distance, id): the first minimal one
+            if best is None or (d < best_d if d != best_d else r.id < best.id):
+                best, best_d = r, d
+        return None if best is None else best.id
 
     def _pass_receiver(self, world: WorldState) -> int | None:
         """The teammate a fast rolling ball is heading for, if any."""
-        bx, by = world.ball.pos
-        vx, vy = world.ball.vel
+        ball = world.ball
+        vx, vy = ball.vel
         s = math.hypot(vx, vy)
-        if s < self.cfg.receive_min_speed_mps or any(r.has_ball for r in world.own):
+        cfg = self.cfg
+        if s < cfg.receive_min_speed_mps:
             return None
+        own = world.own
+        for r in own:
+            if r.has_ball:
+                return None
+        bx, by = ball.pos
         ux, uy = vx / s, vy / s
+        lateral = cfg.receive_lateral_m
         best, best_along = None, math.inf
-        for r in world.own:
+        for r in own:
             if not r.active:
                 continue
-            rx, ry = r.pos[0] - bx, r.pos[1] - by
+            px, py = r.pos
+            rx, ry = px - bx, py - by
             along = rx * ux + ry * uy
-            if along > 0.4 and abs(ux * ry - uy * rx) < self.cfg.receive_lateral_m and along < best_along:
+            if along > 0.4 and abs(ux * ry - uy * rx) < lateral and along < best_along:
                 best, best_along = r.id, along
         return best
 
@@ -278,7 +301,8 @@ class ScriptedTeam:
         return status
 
     def _support(self, robot: SimRobot, world: WorldState, me: RobotState) -> SkillStatus:
-        players = sorted(r.id for r in self._field_players(world))
+        keeper = self.keeper_id
+        players = sorted([r.id for r in world.own if r.active and r.id != keeper])
         k = players.index(me.id) if me.id in players else 0
         k %= len(self._support_args)
         return self._run(robot, self._support_roles[k], "position_in_zone", self._support_args[k], k)

@@ -268,11 +268,13 @@ class SkillController:
         self._started = False
 
     def tick(self, world: WorldState, args: Mapping[str, Value],
-             mem: RobotMemory) -> tuple[Command, SkillStatus]:
-        """Run one control tick on ``world`` (this robot's belief)."""
-        me = world.robot(self.robot_id)
+             mem: RobotMemory, me: RobotState | None = None) -> tuple[Command, SkillStatus]:
+        """Run one control tick on ``world`` (this robot's belief). ``me``, when given,
+        must be ``world.robot(robot_id)`` (a caller that already looked it up)."""
         if me is None:
-            return STOP, SkillStatus.FAILED
+            me = world.robot(self.robot_id)
+            if me is None:
+                return STOP, SkillStatus.FAILED
         if not self._started:
             self._started = True
             self.initialise(world, me, args)
@@ -293,9 +295,13 @@ class SkillController:
 # --------------------------------------------------------------------------- geometry helpers
 
 
+_PI = math.pi
+_TWO_PI = 2 * math.pi
+
+
 def wrap_angle(a: float) -> float:
     """``a`` wrapped into [-pi, pi)."""
-    return (a + math.pi) % (2 * math.pi) - math.pi
+    return (a + _PI) % _TWO_PI - _PI
 
 
 def angle_to(p: Vec, q: Vec) -> float:
@@ -333,7 +339,7 @@ def ball_position_at(pos: Vec, vel: Vec, t_s: float, decel_mps2: float) -> Vec:
 
 def face_omega(me: RobotState, heading: float, m: MotionConfig) -> float:
     """Turn rate that turns ``me`` towards ``heading`` (P control, clamped)."""
-    w = wrap_angle(heading - me.heading) * m.heading_gain_per_s
+    w = ((heading - me.heading + _PI) % _TWO_PI - _PI) * m.heading_gain_per_s
     lim = m.max_omega_radps
     return lim if w > lim else (-lim if w < -lim else w)
 
@@ -345,41 +351,63 @@ def drive_velocity(world: WorldState, me: RobotState, target: Vec, m: MotionConf
     to stop at the target, and steering round the first robot (ours or theirs) that
     blocks the straight path. ``ignore_ids`` are own robot ids not avoided."""
     px, py = me.pos
-    dx, dy = target[0] - px, target[1] - py
-    dist = math.hypot(dx, dy)
+    tx, ty = target
+    dx, dy = tx - px, ty - py
+    hypot = math.hypot
+    dist = hypot(dx, dy)
     if dist < 1e-6:
         return (0.0, 0.0)
     ux, uy = dx / dist, dy / dist
     if avoid:
         clearance = 2 * m.robot_radius_m + m.avoid_margin_m
-        reach = min(dist, m.avoid_lookahead_m)
+        lookahead = m.avoid_lookahead_m
+        reach = lookahead if lookahead < dist else dist
+        half = clearance * 0.5
         best_along = math.inf
         block: tuple[float, float, float] | None = None
-        for team, is_own in ((world.own, True), (world.opponents, False)):
-            for r in team:
-                if not r.active or (is_own and (r.id == me.id or r.id in ignore_ids)):
+        my_id = me.id
+        # The same test for both teams (two loops: this runs for every robot, every tick).
+        for r in world.own:
+            if not r.active or r.id == my_id or r.id in ignore_ids:
+                continue
+            ox, oy = r.pos
+            rx, ry = ox - px, oy - py
+            along = rx * ux + ry * uy
+            if along <= 0.0 or along > reach or along >= best_along:
+                continue
+            lateral = ux * ry - uy * rx
+            if -clearance < lateral < clearance:
+                # Do not detour round a robot standing on the target itself.
+                if hypot(tx - ox, ty - oy) < half:
                     continue
-                rx, ry = r.pos[0] - px, r.pos[1] - py
-                along = rx * ux + ry * uy
-                if along <= 0.0 or along > reach or along >= best_along:
+                best_along, block = along, (ox, oy, lateral)
+        for r in world.opponents:
+            if not r.active:
+                continue
+            ox, oy = r.pos
+            rx, ry = ox - px, oy - py
+            along = rx * ux + ry * uy
+            if along <= 0.0 or along > reach or along >= best_along:
+                continue
+            lateral = ux * ry - uy * rx
+            if -clearance < lateral < clearance:
+                if hypot(tx - ox, ty - oy) < half:
                     continue
-                lateral = ux * ry - uy * rx
-                if -clearance < lateral < clearance:
-                    # Do not detour round a robot standing on the target itself.
-                    if math.hypot(target[0] - r.pos[0], target[1] - r.pos[1]) < clearance * 0.5:
-                        continue
-                    best_along, block = along, (r.pos[0], r.pos[1], lateral)
+                best_along, block = along, (ox, oy, lateral)
         if block is not None:
             bx, by, lateral = block
             side = -1.0 if lateral >= 0.0 else 1.0  # pass on the side away from it
             # Normal to the path, pointing to the side we pass on.
             nx, ny = -uy * side, ux * side
             wx, wy = bx + nx * clearance * 1.1 - px, by + ny * clearance * 1.1 - py
-            wn = math.hypot(wx, wy)
+            wn = hypot(wx, wy)
             if wn > 1e-6:
                 ux, uy = wx / wn, wy / wn
     # Brake so as to stop at the target: v = sqrt(2 a d), capped.
-    speed = min(m.max_speed_mps, math.sqrt(2.0 * m.max_accel_mps2 * 0.8 * dist))
+    speed = math.sqrt(2.0 * m.max_accel_mps2 * 0.8 * dist)
+    top = m.max_speed_mps
+    if not speed < top:  # min(top, speed)
+        speed = top
     if speed_cap_mps is not None and speed > speed_cap_mps:
         speed = speed_cap_mps
     return (ux * speed, uy * speed)

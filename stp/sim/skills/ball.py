@@ -6,6 +6,7 @@ import math
 from collections.abc import Mapping
 
 from stp.robot import Command, SkillStatus, Value
+from stp.sim._fast import command as _command
 from stp.sim.skills._common import (
     RobotMemory,
     SkillConfig,
@@ -79,7 +80,9 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
     lo, t = 0.0, 0.0
     skip = -1.0
     while t < horizon:
-        t = min(t + step, horizon)
+        t += step
+        if t > horizon:
+            t = horizon
         if t < skip:
             lo = t
             continue
@@ -133,7 +136,7 @@ def approach_ball(world: WorldState, me: RobotState, cfg: SkillConfig) -> Comman
     if near and math.hypot(goal[0] - me.pos[0], goal[1] - me.pos[1]) < 0.08:
         # Braking to zero just short of the ball would never take it: keep a creep.
         vel = (vel[0] + ux * 0.2, vel[1] + uy * 0.2)
-    return Command(vel=vel, omega=face_omega(me, face, m))
+    return _command(vel, face_omega(me, face, m), 0.0, True)
 
 
 class InterceptBall(SkillController):
@@ -152,7 +155,8 @@ class InterceptBall(SkillController):
             return Command(omega=0.0), SkillStatus.SUCCEEDED
         if any(r.has_ball and r.id != me.id for r in world.own):
             # A teammate has it: do not tackle our own robot; wait facing the ball.
-            return Command(omega=face_omega(me, angle_to(me.pos, world.ball.pos), self.cfg.motion)), \
+            return _command((0.0, 0.0), face_omega(me, angle_to(me.pos, world.ball.pos), self.cfg.motion),
+                            0.0, True), \
                 SkillStatus.RUNNING
         return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
 
@@ -177,7 +181,7 @@ class ReceivePass(SkillController):
         face_ball = face_omega(me, angle_to(me.pos, bp), m)
         if any(r.has_ball and r.id != me.id for r in world.own):
             # The pass has not been kicked yet: wait where we are, facing the ball.
-            return Command(omega=face_ball), SkillStatus.RUNNING
+            return _command((0.0, 0.0), face_ball, 0.0, True), SkillStatus.RUNNING
         s = math.hypot(bv[0], bv[1])
         if s < bh.receive_min_speed_mps:
             return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
@@ -192,7 +196,7 @@ class ReceivePass(SkillController):
             k = bh.cushion_fraction * s
             vel = (vel[0] + dx * k, vel[1] + dy * k)
         face = math.atan2(-dy, -dx)
-        return Command(vel=vel, omega=face_omega(me, face, m)), SkillStatus.RUNNING
+        return _command(vel, face_omega(me, face, m), 0.0, True), SkillStatus.RUNNING
 
 
 def _point(args: Mapping[str, Value], name: str) -> Vec:
@@ -239,4 +243,4 @@ class DribbleTo(SkillController):
         vel = drive_velocity(world, me, goal, m, speed_cap_mps=cap)
         omega = face_omega(me, heading, m)
         omega = max(-bh.dribble_omega_radps, min(bh.dribble_omega_radps, omega))
-        return Command(vel=vel, omega=omega), SkillStatus.RUNNING
+        return _command(vel, omega, 0.0, True), SkillStatus.RUNNING

@@ -7,6 +7,7 @@ import math
 from collections.abc import Mapping
 
 from stp.robot import Command, SkillStatus, Value
+from stp.sim._fast import command as _command
 from stp.sim.skills._common import (
     RobotMemory,
     SkillConfig,
@@ -79,14 +80,18 @@ class Block(SkillController):
         m = self.cfg.motion
         target = block_point(world.ball.pos, self.cfg)
         vel = drive_velocity(world, me, target, m)
-        return Command(vel=vel, omega=face_omega(me, angle_to(me.pos, world.ball.pos), m)), \
+        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, True), \
             SkillStatus.RUNNING
 
 
 def _loose_in_goal_area(world: WorldState, cfg: SkillConfig) -> bool:
     """A slow ball nobody holds, in our goal area (grown by 0.3 m): the keeper takes it."""
-    if any(r.has_ball for r in world.own) or any(r.has_ball for r in world.opponents):
-        return False
+    for r in world.own:
+        if r.has_ball:
+            return False
+    for r in world.opponents:
+        if r.has_ball:
+            return False
     (bx, by), (vx, vy) = world.ball.pos, world.ball.vel
     p = cfg.pitch
     return (math.hypot(vx, vy) < 1.0 and abs(bx) <= p.goal_area_half_width_m + 0.3
@@ -108,7 +113,7 @@ class KeepGoal(SkillController):
             return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
         target = keeper_point(world, self.cfg)
         vel = drive_velocity(world, me, target, m, avoid=False)
-        return Command(vel=vel, omega=face_omega(me, angle_to(me.pos, world.ball.pos), m)), \
+        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, True), \
             SkillStatus.RUNNING
 
 
@@ -130,5 +135,5 @@ class Mark(SkillController):
         m = self.cfg.motion
         target = mark_point(world.opponents[i].pos, world.ball.pos, self.cfg)
         vel = drive_velocity(world, me, target, m)
-        return Command(vel=vel, omega=face_omega(me, angle_to(me.pos, world.ball.pos), m)), \
+        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, True), \
             SkillStatus.RUNNING
