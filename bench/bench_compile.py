@@ -91,9 +91,10 @@ def bench_table2() -> bool:
     finally:
         shutil.rmtree(cache, ignore_errors=True)
     med = statistics.median(warm)
-    cpu = statistics.median(_CPU[1:])
+    cpu = statistics.median(_CPU[-RUNS:])
     ok = med < STARTUP_TARGET_S
-    print(f"stp compile table2.tu (subprocess, start-up included): cold {cold * 1000:.0f} ms, "
+    print(f"stp compile table2.tu (subprocess, start-up included): cold {cold * 1000:.0f} ms "
+          f"({_CPU[-RUNS - 1] * 1000:.0f} ms CPU), "
           f"warm median of {RUNS} {med * 1000:.0f} ms (min {min(warm) * 1000:.0f}, "
           f"max {max(warm) * 1000:.0f}); CPU time median {cpu * 1000:.0f} ms; "
           f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
@@ -130,7 +131,7 @@ def bench_big() -> bool:
     """In-process compile time of the generated 1,000-play playbook."""
     sys.path.insert(0, str(ROOT))
     from stp.lang.json_ir import dumps
-    from stp.lang.loader import compile_file
+    from stp.lang.loader import compile_file, parse_source
 
     with tempfile.TemporaryDirectory() as d:
         path = Path(d) / "generated.stp"
@@ -150,9 +151,15 @@ def bench_big() -> bool:
                 raise RuntimeError("the generated playbook did not compile")
             times.append(t1 - t0)
             json_times.append(t2 - t1)
+        parse_cpu = []
+        for _ in range(3):
+            c0 = time.process_time()
+            parse_source(text, str(path))
+            parse_cpu.append(time.process_time() - c0)
     med = statistics.median(times)
     print(f"1,000-play native playbook ({len(text) / 1024:.0f} KiB, {len(result.plays)} plays): "
           f"compile median {med * 1000:.0f} ms wall, {statistics.median(cpu_times) * 1000:.0f} ms CPU; "
+          f"(of which parsing {statistics.median(parse_cpu) * 1000:.0f} ms CPU); "
           f"JSON output {statistics.median(json_times) * 1000:.0f} ms")
     ok = med < BIG_TARGET_S
     verdict = "met" if ok else f"MISSED by {(med - BIG_TARGET_S) * 1000:.0f} ms"

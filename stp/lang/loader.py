@@ -23,7 +23,6 @@ import importlib
 import json
 import os
 import re
-import tempfile
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -52,7 +51,7 @@ _PRELUDE_DISPLAY = "<stp>/prelude/"
 # A literal such as 1e99999999 would take minutes to expand exactly; refuse it before parsing.
 # So would a literal of thousands of digits (Python also refuses to convert those).
 _HUGE_EXPONENT = re.compile(
-    r"(?<![\w.])[0-9]+(?:\.[0-9]*)?(?:\([0-9]+\))?[eE][+-]?0*[0-9]{5,}|[0-9]{300,}")
+    r"(?<![\w.])[0-9]+(?:\.[0-9]*)?(?:\([0-9]+\))?[eE][+-]?0*[1-9][0-9]{4,}|[0-9]{300,}")
 
 
 def prelude_path(name: str) -> Path:
@@ -309,6 +308,8 @@ def _cache_key(text: str, display: str, dialect: str) -> str:
 
 
 def _write_cache(file: Path, module: ir.Module, diags: list[Diagnostic]) -> None:
+    import tempfile  # only when writing (it imports random)
+
     from stp.lang._ircodec import encode_diagnostics, encode_module
 
     try:

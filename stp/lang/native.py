@@ -117,13 +117,17 @@ def parse_number(text: str) -> Fraction:
     if text.isdigit() and len(text) <= MAX_NUMBER_DIGITS:
         return Fraction(int(text))
     mantissa, _, exponent = text.lower().partition("e")
-    if len(mantissa) > MAX_NUMBER_DIGITS + 4 or (
-            exponent and (len(exponent.lstrip("+-").lstrip("0")) > 3
-                          or abs(int(exponent)) > MAX_NUMBER_DIGITS)):
+    # the exponent's digits without sign and leading zeros (int() of thousands of digits raises)
+    digits = exponent.lstrip("+-").lstrip("0")
+    if len(mantissa) > MAX_NUMBER_DIGITS + 4 or len(digits) > 3 or (
+            digits and int(digits) > MAX_NUMBER_DIGITS):
         shown = text if len(text) <= 40 else text[:37] + "..."
         raise NumberTooLarge(f"the number `{shown}` is too large to handle exactly")
     m = re.fullmatch(r"(\d+)\.(\d*)\((\d+)\)", text)
     if m is None:
+        if len(exponent) > 8 and exponent.lstrip("+-").isdigit():  # leading zeros: drop them
+            sign = "-" if exponent.startswith("-") else ""
+            return Fraction(f"{mantissa}e{sign}{digits or '0'}")
         return Fraction(text)
     whole, fixed, period = m.groups()
     value = Fraction(int(whole)) + (Fraction(int(fixed), 10 ** len(fixed)) if fixed else 0)

@@ -364,6 +364,19 @@ def test_huge_numbers_are_refused_quickly() -> None:
     assert error("const X = " + "9" * 5000)[0] == "E124"
     assert error("play P { timeout 1e999999 }")[0] == "E124"
     assert expr("1e400") == ir.NumLit(F(10) ** 400)
+    # native.parse itself (without the driver's guard) refuses them cleanly
+    for literal in ("1e99999999", "9" * 5000, "1." + "9" * 5000, "0.(" + "3" * 5000 + ")",
+                    "1e-99999999", "1e" + "0" * 5000 + "401"):
+        module, diags = parse("const X = " + literal, "t.stp")
+        assert [d.code for d in diags] == ["E124"], literal[:20]
+        assert diags[0].span is not None and diags[0].span.column == 11
+    # an exponent with thousands of leading zeros is a small exponent
+    for literal, value in (("1e" + "0" * 5000 + "5", F(10 ** 5)),
+                           ("1.5e-" + "0" * 4400 + "1", F(3, 20)),
+                           ("1e+0000000000000000000000000000001", F(10))):
+        module, diags = parse("const X = " + literal, "t.stp")
+        item = module.items[0]
+        assert diags == [] and isinstance(item, ir.ConstDecl) and item.value == ir.NumLit(value)
 
 
 def test_empty_file_is_an_empty_module() -> None:
