@@ -31,6 +31,11 @@ from stp.diagnostics import Diagnostic, Related, Span
 from stp.lang import ir
 from stp.lang._check_expr import BARE_INT_SETTING, ExprChecker, Scope, non_negative
 from stp.lang._types import POINT, REAL, ROBOT, ROLE, ZONE, from_ir, suggest
+from stp.lang.check_arith import check_arithmetic
+from stp.lang.check_geometry import check_geometry
+from stp.lang.check_names import check_enum_names
+from stp.lang.check_roles import check_roles
+from stp.lang.check_states import check_states
 from stp.lang.program import Program, link
 
 __all__ = ["PASSES", "check_program", "check_modules", "lower_module", "lower_expr",
@@ -369,6 +374,11 @@ PASSES: tuple[Callable[[Program], list[Diagnostic]], ...] = (
     check_tactics,
     check_plays,
     check_playbooks,
+    check_enum_names,
+    check_arithmetic,
+    check_geometry,
+    check_roles,
+    check_states,
 )
 """The checker passes, in order."""
 

@@ -130,7 +130,8 @@ def test_enum_members_resolve_against_the_other_side() -> None:
              ir.PredicateDecl("p", (), ir.Compare(ir.CmpOp.EQ, ir.Name("b"), ir.Name("none"))),
              ir.PredicateDecl("q", (), ir.Compare(ir.CmpOp.EQ, ir.Name("b"), ir.Name("x")))]
     diags = check_modules([ir.Module(tuple(items))])
-    assert [d.code for d in diags] == ["E102"]
+    # The shared member is itself an error (E129); resolution still works around it.
+    assert [d.code for d in diags] == ["E102", "E129"]
     assert "`B` value" in diags[0].message
 
 

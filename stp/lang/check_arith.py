@@ -1,0 +1,123 @@
+"""The arithmetic pass: expressions stay in linear arithmetic (``E125``) and never
+divide by zero (``E126``).
+
+The checker hands conditions to z3 in linear real/integer arithmetic, where
+satisfiability is decidable and fast; a product of two non-constant terms
+(``r * r``, ``ball_pos.x * ball_pos.y``) or a division by a non-constant term
+(``1 / r``) would leave it. A constant times anything is linear: constants are
+literals, ``const`` declarations and expressions of them (see
+:mod:`stp.lang._consteval`). Zones (a point in a disc is quadratic) are the
+checker's own business; only arithmetic written by the user is restricted.
+
+>>> from fractions import Fraction as F
+>>> from stp.lang import ir
+>>> from stp.lang.program import link
+>>> r = ir.Name("r")
+>>> body = ir.Compare(ir.CmpOp.GT, ir.Arith(ir.ArithOp.MUL, r, r), ir.NumLit(F(1)))
+>>> prog, _ = link([ir.Module((ir.PredicateDecl("q", (ir.Param("r", ir.RealType()),), body),))])
+>>> [d.code for d in check_arithmetic(prog)]
+['E125']
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+from collections.abc import Iterator
+from fractions import Fraction
+from typing import Any
+
+from stp.diagnostics import Diagnostic, Severity, Span
+from stp.lang import ir
+from stp.lang._consteval import ConstEval
+from stp.lang._types import show
+from stp.lang.program import Program
+
+__all__ = ["check_arithmetic", "program_items", "local_names"]
+
+_SKIP = (str, int, bool, Fraction, type(None), enum.Enum, ir.EnumDecl, ir.GameStatesDecl, ir.Import)
+
+
+def program_items(prog: Program) -> Iterator[Any]:
+    """Every declaration of ``prog`` that may hold expressions."""
+    yield from prog.vocabulary.values()
+    yield from prog.constraints.values()
+    yield from prog.settings.values()
+    yield from prog.role_types.values()
+    yield from prog.tactics.values()
+    yield from prog.plays.values()
+    yield from prog.playbooks.values()
+
+
+def local_names(item: Any) -> set[str]:
+    """Names bound inside ``item`` that are never constants: parameters, state
+    bindings, count variables, role and opponent-role names."""
+    out: set[str] = set()
+    stack = [item]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, tuple):
+            stack.extend(node)
+            continue
+        if isinstance(node, _SKIP) or not dataclasses.is_dataclass(node):
+            continue
+        if isinstance(node, ir.Param | ir.Binding | ir.Role):
+            out.add(node.name)
+        elif isinstance(node, ir.Count):
+            out.add(node.var)
+        elif isinstance(node, ir.OpponentRole):
+            out.add(f"opp{node.index}")
+        for f in dataclasses.fields(node):
+            if f.name not in ("span", "comments"):
+                stack.append(getattr(node, f.name))
+    return out
+
+
+def _error(code: str, span: Span | None, message: str, *notes: str) -> Diagnostic:
+    return Diagnostic(code, Severity.ERROR, span, message, check="types", notes=notes)
+
+
+_LINEAR_HELP = ("note: conditions stay in linear arithmetic, which the checker (z3) decides "
+                "exactly; multiply or divide by constants only")
+
+
+def check_arithmetic(prog: Program) -> list[Diagnostic]:
+    """``E125`` for non-linear arithmetic, ``E126`` for a division by (constant) zero."""
+    diags: list[Diagnostic] = []
+    ce = ConstEval(prog)
+    for item in program_items(prog):
+        local = local_names(item)
+        stack: list[tuple[Any, Span | None]] = [(item, getattr(item, "span", None))]
+        while stack:
+            node, ctx = stack.pop()
+            if isinstance(node, tuple):
+                stack.extend((x, ctx) for x in reversed(node))
+                continue
+            if isinstance(node, _SKIP) or not dataclasses.is_dataclass(node):
+                continue
+            span = getattr(node, "span", None) or ctx
+            if isinstance(node, ir.Arith) and node.op in (ir.ArithOp.MUL, ir.ArithOp.DIV):
+                problem = _arith_problem(ce, node, local, span)
+                if problem is not None:
+                    diags.append(problem)
+                    continue
+            for f in reversed(dataclasses.fields(node)):
+                if f.name not in ("span", "comments"):
+                    stack.append((getattr(node, f.name), span))
+    return diags
+
+
+def _arith_problem(ce: ConstEval, e: ir.Arith, local: set[str], span: Span | None) -> Diagnostic | None:
+    right_const = ce.is_constant(e.right, local)
+    if e.op == ir.ArithOp.DIV:
+        if right_const:
+            if ce.value(e.right, local) == 0:
+                return _error("E126", span, f"division by zero: `{show(e)}`")
+            return None
+        return _error("E125", span, f"division by a non-constant term: `{show(e)}` divides by "
+                      f"`{show(e.right)}`", _LINEAR_HELP)
+    if right_const or ce.is_constant(e.left, local):
+        return None
+    return _error("E125", span, f"non-linear arithmetic: `{show(e)}` multiplies two non-constant "
+                  f"terms, `{show(e.left)}` and `{show(e.right)}`", _LINEAR_HELP)
+
