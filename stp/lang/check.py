@@ -332,6 +332,15 @@ def _too_big(v: object) -> bool:
     return False
 
 
+def _too_big_why(v: object) -> str:
+    f = Fraction(v) if isinstance(v, int | Fraction) else Fraction(0)
+    if abs(f) >= 2 ** MAX_NUMBER_BITS:
+        return "is too large to keep exactly"
+    if f != 0 and abs(f) * 2 ** MAX_NUMBER_BITS <= 1:
+        return "is too small to keep exactly"
+    return "has too many digits to keep exactly"
+
+
 def check_numbers(prog: Program) -> list[Diagnostic]:
     """``E124`` for every number too large to handle exactly (run first: the other
     passes and the JSON output may print numbers)."""
@@ -346,8 +355,9 @@ def check_numbers(prog: Program) -> list[Diagnostic]:
                 walk(x, span)
             return
         if _too_big(node):
-            ec.error("E124", span, "this number is too large: at most "
-                     f"{MAX_NUMBER_BITS} bits (about 77 digits) in its numerator and denominator")
+            ec.error("E124", span, f"this number {_too_big_why(node)}: at most "
+                     f"{MAX_NUMBER_BITS} bits (about 77 digits) in its numerator and denominator",
+                     "help: round it; nothing on a field needs more than a dozen digits")
             return
         if cls in _LEAF_TYPES and cls not in _NUMERIC_LEAVES:
             return

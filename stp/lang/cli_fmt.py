@@ -14,9 +14,11 @@ from __future__ import annotations
 import argparse
 import contextlib
 import dataclasses
+import enum
 import os
 import shutil
 import sys
+from typing import Any
 
 from stp.diagnostics import Diagnostic, Severity, Span
 
@@ -40,6 +42,13 @@ def format_text(text: str, path: str) -> tuple[str | None, list[Diagnostic]]:
     module, diags = parse(text, path)
     if any(d.severity >= Severity.ERROR for d in diags):
         return None, diags
+    huge = _first_huge_number(module)
+    if huge is not None:
+        return None, [Diagnostic(
+            "E015", Severity.ERROR, huge if isinstance(huge, Span) else Span.point(path, 1, 1),
+            "cannot format this file: a number here has no exact form short enough to compile "
+            "(error E124); the file was left unchanged", check="fmt",
+            notes=("help: round the number, for example to 12 decimal places",))]
     header, trailing = file_comments(text, module)
     items = list(module.items)
     if header and items:
@@ -58,6 +67,33 @@ def format_text(text: str, path: str) -> tuple[str | None, list[Diagnostic]]:
                                  "parse back to the same program; the file was left unchanged",
                                  check="fmt")]
     return out, diags
+
+
+def _first_huge_number(module: Any) -> Span | None | bool:
+    """The span of the first number ``stp compile`` refuses as too large (``E124``),
+    ``True`` if it has no span, ``None`` if there is none: its canonical decimal
+    would not compile again, so the file must not be rewritten."""
+    from fractions import Fraction
+
+    from stp.lang.check import MAX_NUMBER_BITS
+
+    stack: list[tuple[Any, Span | None]] = [(module.items, None)]
+    while stack:
+        node, ctx = stack.pop()
+        if isinstance(node, tuple):
+            stack.extend((x, ctx) for x in reversed(node))
+        elif isinstance(node, bool | str | enum.Enum) or node is None:
+            continue
+        elif isinstance(node, int | Fraction):
+            v = Fraction(node)
+            if max(v.numerator.bit_length(), v.denominator.bit_length()) > MAX_NUMBER_BITS:
+                return ctx or True
+        elif dataclasses.is_dataclass(node):
+            here = getattr(node, "span", None) or ctx
+            for f in reversed(dataclasses.fields(node)):
+                if f.name not in ("span", "comments"):
+                    stack.append((getattr(node, f.name), here))
+    return None
 
 
 def run(args: argparse.Namespace) -> int:
