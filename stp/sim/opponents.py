@@ -122,6 +122,7 @@ class ScriptedOpponents:
     def __init__(self, robot_ids: Iterable[int], cfg: OpponentConfig | None = None,
                  keeper_id: int | None = None) -> None:
         self.robot_ids = tuple(sorted(robot_ids))
+        self._id_set = frozenset(self.robot_ids)
         self.cfg = cfg if cfg is not None else OpponentConfig()
         self.keeper_id = keeper_id
         self._presser: int | None = None
@@ -137,15 +138,25 @@ class ScriptedOpponents:
         """The team's plan on ``view``: robot id -> (task, argument). Tasks: ``keep``,
         ``clear``, ``chase`` (a ball in flight), ``press``, ``cover`` (argument: the
         id of the attacker whose lane to block, -1 for the ball-goal line)."""
-        mine = [r for r in view.own if r.id in self.robot_ids and r.active]
+        ids = self._id_set
+        mine = [r for r in view.own if r.id in ids and r.active]
         plan: dict[int, tuple[str, int]] = {}
-        holder = next((r for r in mine if r.has_ball), None)
+        holder = None
+        for r in mine:
+            if r.has_ball:
+                holder = r
+                break
         if holder is not None:
             plan[holder.id] = ("clear", -1)
-        keeper = next((r for r in mine if r.id == self.keeper_id), None)
+        keeper = None
+        kid = self.keeper_id
+        for r in mine:
+            if r.id == kid:
+                keeper = r
+                break
         if keeper is not None and keeper is not holder:
             plan[keeper.id] = ("keep", -1)
-        free = [r for r in mine if r.id not in plan]
+        free = [r for r in mine if r.id not in plan] if plan else mine
         chaser = self._chaser(view, free)
         if chaser is not None:
             plan[chaser.id] = ("chase", -1)
@@ -271,14 +282,18 @@ class ScriptedOpponents:
     def _pick_presser(self, view: WorldState, free: list[RobotState]) -> RobotState | None:
         if not free:
             return None
-        b = view.ball.pos
-
-        def d(r: RobotState) -> float:
-            return math.hypot(r.pos[0] - b[0], r.pos[1] - b[1])
-
-        nearest = min(free, key=lambda r: (d(r), r.id))
-        current = next((r for r in free if r.id == self._presser), None)
-        if current is not None and d(current) <= d(nearest) + self.cfg.press_hysteresis_m:
+        bx, by = view.ball.pos
+        hypot = math.hypot
+        # min() by the key (distance to the ball, id): the first minimal one
+        nearest, d_near = free[0], hypot(free[0].pos[0] - bx, free[0].pos[1] - by)
+        current, d_cur = None, 0.0
+        for r in free:
+            d = hypot(r.pos[0] - bx, r.pos[1] - by)
+            if r is not nearest and (d < d_near if d != d_near else r.id < nearest.id):
+                nearest, d_near = r, d
+            if current is None and r.id == self._presser:
+                current, d_cur = r, d
+        if current is not None and d_cur <= d_near + self.cfg.press_hysteresis_m:
             nearest = current
         self._presser = nearest.id
         return nearest
@@ -313,12 +328,13 @@ class ScriptedOpponents:
 
     def _threats(self, view: WorldState) -> list[int]:
         """Attackers away from the ball, most dangerous (nearest our goal) first."""
-        b = view.ball.pos
+        bx, by = view.ball.pos
         gy = self.cfg.skills.pitch.our_goal[1]
-        threats = sorted(
-            (o for o in view.opponents
-             if o.active and math.hypot(o.pos[0] - b[0], o.pos[1] - b[1]) > 1.0),
-            key=lambda o: (o.pos[1] - gy, o.id))
+        hypot = math.hypot
+        threats = [o for o in view.opponents
+                   if o.active and hypot(o.pos[0] - bx, o.pos[1] - by) > 1.0]
+        if len(threats) > 1:
+            threats.sort(key=lambda o: (o.pos[1] - gy, o.id))
         return [o.id for o in threats]
 
 

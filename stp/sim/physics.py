@@ -31,14 +31,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import pymunk
 import pymunk.batch
 
 try:  # pymunk's C library: stepping through it skips the Python wrapper's bookkeeping
+    from pymunk._chipmunk import ffi as _ffi
     from pymunk._chipmunk import lib as _cp
 except ImportError:  # pragma: no cover - other pymunk builds
-    _cp = None
+    _cp = _ffi = None
 
 from stp.sim.field import FieldGeometry
 from stp.sim.specs import (
@@ -131,9 +133,26 @@ class Physics:
         self._space_ptr = space._space if _cp is not None else None
         self._ball_ptr = self.ball._body
         self._ctrl_ptr = [c._body for c in self._ctrl]
+        self._robot_offsets = [6 * o for o in self._batch_order[1:]] if self._batch_order else []
+        self._raw_batch = self._raw_batch_reader()
         self._limits = [(lim.max_speed_mps, lim.holding_speed_mps, lim.max_turn_rate_radps,
                          lim.max_kick_speed_mps) for lim in (st.spec.limits for st in self.setups)]
         """Per robot: (speed, speed while holding, turn rate, kick speed) limits."""
+
+    def _raw_batch_reader(self) -> tuple[Any, Any, Any, Any] | None:
+        """The cffi pieces of ``pymunk.batch.get_space_bodies`` (made once), or None."""
+        if _cp is None or _ffi is None or self._batch_order is None:
+            return None
+        try:
+            buf = self._batch
+            data = _ffi.new("pmBatchedData *")
+            data.fields = self._batch_fields.value
+            data.floatArray = buf._float_arr
+            data.intArray = buf._int_arr
+            it = _ffi.addressof(_cp, "pmSpaceBodyGetIteratorFuncBatched")
+            return (data, it, buf._float_arr, buf._int_arr)
+        except Exception:  # pragma: no cover - another pymunk: use the public call
+            return None
 
     def _body_order(self) -> list[int] | None:
         """Record index (in pymunk's batch order) of the ball and of each robot, or
@@ -367,14 +386,23 @@ class Physics:
         order = self._batch_order
         if order is None:  # pragma: no cover
             return self.ball_state(), tuple(self.robot_state(i) for i in range(len(self.bodies)))
-        buf = self._batch
-        buf.clear()
-        pymunk.batch.get_space_bodies(self.space, self._batch_fields, buf)
-        v = memoryview(buf.float_buf()).cast("d").tolist()
+        raw = self._raw_batch
+        if raw is not None:
+            # pymunk.batch.get_space_bodies without its per-call set-up
+            data, it, floats, ints = raw
+            floats.num = 0
+            ints.num = 0
+            _cp.cpSpaceEachBody(self._space_ptr, it, data)
+            v = _ffi.unpack(floats.arr, floats.num)
+        else:  # pragma: no cover
+            buf = self._batch
+            buf.clear()
+            pymunk.batch.get_space_bodies(self.space, self._batch_fields, buf)
+            v = memoryview(buf.float_buf()).cast("d").tolist()
         k = 6 * order[0]
         ball = (v[k + 1], v[k + 2], v[k + 3], v[k + 4])
-        robots = tuple((v[k + 1], v[k + 2], v[k], v[k + 3], v[k + 4], v[k + 5])
-                       for k in [6 * o for o in order[1:]])
+        robots = tuple([(v[k + 1], v[k + 2], v[k], v[k + 3], v[k + 4], v[k + 5])
+                        for k in self._robot_offsets])
         return ball, robots
 
     def place_ball(self, pos: Vec, vel: Vec = (0.0, 0.0)) -> None:

@@ -115,21 +115,52 @@ def _lane_many(a: np.ndarray, b: np.ndarray, q: np.ndarray, cap: float) -> np.nd
     return np.minimum(np.sqrt(np.einsum("kmj,kmj->km", d, d).min(axis=1)), cap)
 
 
+_BASE_CACHE: dict[tuple[object, ...], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+"""Per (zone, grid, weights, target, goal): the parts of the score and of the lane
+arrays that do not depend on the robots (computed with the same operations)."""
+
+
+def _base(zone: Zone, cand: np.ndarray, cfg: SkillConfig, target: Vec | None,
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    pc = cfg.position
+    goal = cfg.pitch.their_goal
+    key = (zone, pc.grid_n, pc.goal_weight, pc.target_weight, target, goal)
+    hit = _BASE_CACHE.get(key)
+    if hit is not None:
+        return hit
+    score = pc.goal_weight * cand[:, 1]
+    if target is not None:
+        score = score - pc.target_weight * np.hypot(cand[:, 0] - target[0], cand[:, 1] - target[1])
+    k = len(cand)
+    # Both lanes at once: ball -> candidate (a filled in per call), then candidate -> goal.
+    a = np.empty((2 * k, 2))
+    b = np.empty((2 * k, 2))
+    b[:k] = cand
+    a[k:] = cand
+    b[k:] = goal
+    for arr in (score, a, b):
+        arr.flags.writeable = False
+    if len(_BASE_CACHE) > 256:
+        _BASE_CACHE.clear()
+    hit = (score, a, b)
+    _BASE_CACHE[key] = hit
+    return hit
+
+
 def find_optimal_position(world: WorldState, me_id: int, zone: Zone, cfg: SkillConfig,
                           target: Vec | None = None) -> Vec:
     """An open point of ``zone``: far from opponents, with an open lane from the ball
     and an open lane to the goal we attack, away from teammates, and (when
     ``target`` is given) near ``target``. Deterministic: ties go to the first
     candidate (the centroid, then the grid in order). Vectorised over the
-    candidates (numpy), as this is the costliest call of the catalogue."""
+    candidates (numpy), as this is the costliest call of the catalogue; the parts
+    that depend only on the zone and the target are computed once."""
     pc = cfg.position
     pts, cand = _candidates(zone, pc.grid_n)
     k = len(pts)
     opp_list = [o.pos for o in world.opponents if o.active]
     mate_list = [r.pos for r in world.own if r.active and r.id != me_id]
-    score = pc.goal_weight * cand[:, 1]
-    if target is not None:
-        score = score - pc.target_weight * np.hypot(cand[:, 0] - target[0], cand[:, 1] - target[1])
+    score, a_tpl, b = _base(zone, cand, cfg, target)
     if not opp_list:
         score = score + pc.opponent_cap_m + 3.0 * pc.lane_cap_m
     if mate_list or opp_list:
@@ -144,13 +175,8 @@ def find_optimal_position(world: WorldState, me_id: int, zone: Zone, cfg: SkillC
         else:
             score = score + 0.5 * pc.opponent_cap_m
         if m:
-            # Both lanes at once: ball -> candidate, then candidate -> goal.
-            a = np.empty((2 * k, 2))
-            b = np.empty((2 * k, 2))
+            a = a_tpl.copy()
             a[:k] = world.ball.pos
-            b[:k] = cand
-            a[k:] = cand
-            b[k:] = cfg.pitch.their_goal
             lanes = _lane_many(a, b, q[:m], pc.lane_cap_m)
             score = score + 2.0 * lanes[:k] + lanes[k:]
     else:
