@@ -14,7 +14,7 @@ venv: $(STAMP)
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PY) -m venv $(VENV)
 	@$(BIN)/python -m pip install --quiet --upgrade pip
-	@$(BIN)/python -m pip install --quiet -e '.[dev,zenoh]'
+	@$(BIN)/python -m pip install --quiet -e '.[dev,zenoh]' --config-settings editable_mode=compat
 	@touch $(STAMP)
 
 run: venv
