@@ -31,6 +31,9 @@ from stp.world import BallState, GameState, Possession, RobotState, WorldState
 __all__ = ["load_recording"]
 
 _MAX_LINE = 64 * 1024 * 1024
+_MAX_COORD = 10_000.0
+"""Largest magnitude (m, m/s) of a position, velocity or dimension; bigger values
+are corrupt (and would make the pictures hang)."""
 _ROBOT_FIELDS = 9  # id, x, y, heading, vx, vy, omega, active, has_ball
 
 _MAGIC = {
@@ -173,9 +176,15 @@ class _V:
                 raise self.fail(f"{what}: {k!r} must be a JSON scalar, got {_kind(x)}")
         return d
 
+    def coord(self, v: Any, what: str) -> float:
+        x = self.num(v, what)
+        if abs(x) > _MAX_COORD:
+            raise self.fail(f"{what} is {x!r}, beyond +-{_MAX_COORD:g}: not a plausible value")
+        return x
+
     def point(self, v: Any, what: str) -> tuple[float, float]:
         p = self.list_(v, what, 2)
-        return (self.num(p[0], f"{what}[0]"), self.num(p[1], f"{what}[1]"))
+        return (self.coord(p[0], f"{what}[0]"), self.coord(p[1], f"{what}[1]"))
 
 
 def _kind(v: Any) -> str:
@@ -202,7 +211,7 @@ def _parse_zone(v: _V, name: str, obj: Any) -> Zone:
             return Polygon(tuple(v.point(p, f"zone {name!r} vertex") for p in pts))
         if "disc" in d:
             disc = v.obj(d["disc"], f"zone {name!r} disc")
-            radius = v.num(v.key(disc, "radius", f"zone {name!r} disc"), f"zone {name!r} radius")
+            radius = v.coord(v.key(disc, "radius", f"zone {name!r} disc"), f"zone {name!r} radius")
             if radius <= 0:
                 raise v.fail(f"zone {name!r}: radius must be positive, got {radius}")
             return Disc(v.point(v.key(disc, "center", f"zone {name!r} disc"), f"zone {name!r} center"), radius)
@@ -228,7 +237,7 @@ def _parse_header(v: _V, d: dict[str, Any]) -> RecordingHeader:
     fld = v.obj(v.key(d, "field", "header"), "header field")
     for k in FIELD_KEYS:
         v.key(fld, k, "header field")
-    geometry = {k: v.num(x, f"field {k}") for k, x in fld.items()}
+    geometry = {k: v.coord(x, f"field {k}") for k, x in fld.items()}
     for k in FIELD_KEYS:
         x = geometry[k]
         if x <= 0:
@@ -277,7 +286,8 @@ def _parse_robots(v: _V, lst: Any, team: str, expected: Sequence[int]) -> tuple[
         got = v.int_(r[0], f"{team!r} robot id")
         if got != rid:
             raise v.fail(f"{team!r} robot id {got} where the header says {rid}")
-        n = [v.num(r[i], f"{team!r} robot {rid} field {i}") for i in range(1, 7)]
+        n = [(v.num if i in (3, 6) else v.coord)(r[i], f"{team!r} robot {rid} field {i}")
+             for i in range(1, 7)]  # headings and turn rates are not bounded
         out.append(
             RobotState(
                 id=rid,
@@ -309,7 +319,7 @@ def _parse_ann(v: _V, obj: Any, team: str, ids: Sequence[int]) -> dict[int, Mapp
 def _parse_frame(v: _V, d: dict[str, Any], h: RecordingHeader) -> Frame:
     t = v.num(v.key(d, "t", "frame"), "frame t")
     ball = v.list_(v.key(d, "ball", "frame"), "frame ball", 4)
-    b = [v.num(x, "frame ball") for x in ball]
+    b = [v.coord(x, "frame ball") for x in ball]
     poss = v.str_(v.key(d, "possession", "frame"), "frame possession")
     game = v.str_(v.key(d, "game", "frame"), "frame game")
     try:

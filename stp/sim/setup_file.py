@@ -85,9 +85,11 @@ def load_setup(path: str | os.PathLike[str]) -> FreeSetup:
     """Read and validate a set-up file."""
     p = Path(path)
     try:
-        if p.stat().st_size > _MAX_BYTES:
+        with open(p, "rb") as fh:  # bounded read: also safe on a device or a pipe
+            raw = fh.read(_MAX_BYTES + 1)
+        if len(raw) > _MAX_BYTES:
             raise ConfigError(f"{p}: set-up file is larger than {_MAX_BYTES} bytes")
-        text = p.read_text(encoding="utf-8")
+        text = raw.decode("utf-8")
     except OSError as e:
         raise ConfigError(f"{p}: cannot read set-up file: {e.strerror or e}") from None
     except UnicodeDecodeError:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import gzip
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -134,3 +135,32 @@ def test_sim_setup_bad_files(tmp_path: Path, capsys: pytest.CaptureFixture[str],
     code, err = _stp(capsys, "sim", "--scenario", "file", "--setup", str(p), "--duration", "0.02",
                      "--quiet")
     _check_outcome(code, err, p, "stp sim")
+
+
+# ------------------------------------------------------------------ implausible numbers
+
+
+def _edited(tmp: Path, edit: object) -> Path:
+    lines = [json.loads(ln) for ln in _valid_recording_text(tmp).decode().splitlines()]
+    edit(lines)  # type: ignore[operator]
+    p = tmp / "e.rec"
+    p.write_bytes(gzip.compress(("\n".join(json.dumps(o) for o in lines) + "\n").encode()))
+    return p
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda L: L[0]["zones"].__setitem__("z", {"disc": {"center": [0, 0], "radius": 1e300}}),
+     "line 1: zone 'z' radius is 1e+300"),
+    (lambda L: L[0]["field"].__setitem__("length_m", 1e12), "line 1: field length_m is"),
+    (lambda L: L[1].__setitem__("ball", [1e300, 0, 0, 0]), "line 2: frame ball is 1e+300"),
+    (lambda L: L[1]["ours"][0].__setitem__(1, -1e9), "line 2: 'ours' robot 1 field 1 is"),
+])
+def test_implausible_coordinates_are_refused(tmp_path: Path, edit: object, message: str) -> None:
+    """Such values used to make the PNG renderer hang; they are corrupt anyway."""
+    with pytest.raises(RecordingError, match=re.escape(message)):
+        load_recording(_edited(tmp_path, edit))
+
+
+def test_headings_are_not_bounded(tmp_path: Path) -> None:
+    p = _edited(tmp_path, lambda L: L[1]["ours"][0].__setitem__(3, 123456.0))
+    assert load_recording(p).frames[0].state.own[0].heading == 123456.0
