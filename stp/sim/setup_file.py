@@ -237,6 +237,9 @@ def _field(c: _Ctx, v: Any) -> FieldGeometry:
     names = {f.name for f in fields(FieldGeometry)}
     obj = c.obj(v, "field", names)
     values = {k: c.number(x, f"field.{k}", positive=True) for k, x in obj.items()}
+    for k, x in values.items():
+        if x > 1000:
+            raise c.fail(f"field.{k}", f"expected at most 1000 m, got {x}")
     try:
         return FieldGeometry(**values)
     except ConfigError as e:

@@ -106,3 +106,8 @@ def test_known_policies_and_null_are_accepted(tmp_path: Path) -> None:
 
 def test_deeply_nested_setup_is_an_error(tmp_path: Path) -> None:
     assert "nested too deeply" in _error(tmp_path, '{"ours": ' + "[" * 100_000 + "]" * 100_000 + "}")
+
+
+def test_field_dimensions_are_bounded(tmp_path: Path) -> None:
+    msg = _error(tmp_path, {**BASE, "field": {"length_m": 1e300}})
+    assert "key 'field.length_m'" in msg and "at most 1000 m" in msg
