@@ -40,6 +40,7 @@ from stp.world import GameState, WorldState
 __all__ = ["SimConfig", "StepResult", "SimEnv"]
 
 _NO_EVENTS: tuple[Event, ...] = ()
+_new_tuple = tuple.__new__
 _isfinite = math.isfinite
 
 
@@ -219,8 +220,9 @@ class SimEnv:
             self.referee.check_ball(t, x, y)
         if len(log) == n_log:
             if not with_state and not observe:
-                return StepResult(t, n, _NO_EVENTS, self._terminated, n >= self._limit_steps,
-                                  self._outcome)
+                # StepResult(...) without its Python-level __new__ (the same tuple)
+                return _new_tuple(StepResult, (t, n, _NO_EVENTS, self._terminated,
+                                               n >= self._limit_steps, self._outcome, None, None))
             events = _NO_EVENTS
         else:
             events = tuple(log[n_log:])
