@@ -27,7 +27,7 @@ from fractions import Fraction
 
 from stp.diagnostics import Diagnostic, Severity, Span
 from stp.lang import ir
-from stp.lang._syntax import SyntaxProblem, Token, Tree, span_of
+from stp.lang._syntax import CODE_TOO_DEEP, SyntaxProblem, Token, Tree, span_of
 
 __all__ = [
     "ExprBuilder",
@@ -42,6 +42,8 @@ __all__ = [
     "base_name",
     "comments_before",
     "CHECK",
+    "MAX_EXPR_DEPTH",
+    "printed_depth_problem",
 ]
 
 CHECK = "legacy"
@@ -140,11 +142,72 @@ _ARITH = {"add": ir.ArithOp.ADD, "sub": ir.ArithOp.SUB, "mul": ir.ArithOp.MUL,
           "div": ir.ArithOp.DIV}
 
 
+MAX_EXPR_DEPTH = 200
+"""The native parser's limit (:data:`stp.lang.native.MAX_EXPR_DEPTH`, equal by a
+test; not imported, to keep compiling legacy files light). A legacy expression
+is refused (``E013``) when it, or its native translation with the parentheses the
+printer adds, would be nested deeper: ``--format stp`` must always compile."""
+
+_TOO_DEEP_HELP = ("help: split it into named predicates or constants",)
+
+_P_OR, _P_AND, _P_NOT, _P_CMP, _P_SUM, _P_PRODUCT, _P_UNARY, _P_ATOM = range(8)
+
+
+def _children(e: ir.Expr) -> tuple[int, list[tuple[ir.Expr, int, int]]]:
+    """The precedence the printer gives ``e`` and its sub-expressions, each with the
+    precedence it must have and extra parentheses forced around it (mirrors
+    :mod:`stp.lang.printer`)."""
+    if isinstance(e, ir.NumLit):
+        return (_P_UNARY if e.value < 0 else _P_ATOM), []
+    if isinstance(e, ir.Attr):
+        return _P_ATOM, [(e.value, _P_ATOM, 1 if isinstance(e.value, ir.NumLit) else 0)]
+    if isinstance(e, ir.Call):
+        return _P_ATOM, [(a, 0, 0) for a in e.args]
+    if isinstance(e, ir.PointLit):
+        return _P_ATOM, [(e.x, 0, 0), (e.y, 0, 0)]
+    if isinstance(e, ir.Count):
+        return _P_ATOM, [(e.condition, 0, 0)]
+    if isinstance(e, ir.Not):
+        return _P_NOT, [(e.operand, _P_NOT if isinstance(e.operand, ir.Not) else _P_UNARY, 0)]
+    if isinstance(e, ir.BoolOp):
+        if e.op is ir.BoolOperator.AND:
+            return _P_AND, [(o, _P_NOT, 0) for o in e.operands]
+        return _P_OR, [(o, _P_AND, 0) for o in e.operands]
+    if isinstance(e, ir.Compare):
+        return _P_CMP, [(e.left, _P_SUM, 0), (e.right, _P_SUM, 0)]
+    if isinstance(e, ir.InZone):
+        return _P_CMP, [(e.point, _P_SUM, 0), (e.zone, _P_SUM, 0)]
+    if isinstance(e, ir.Arith):
+        prec = _P_SUM if e.op in (ir.ArithOp.ADD, ir.ArithOp.SUB) else _P_PRODUCT
+        return prec, [(e.left, prec, 0), (e.right, prec + 1, 0)]
+    if isinstance(e, ir.Neg):
+        return _P_UNARY, [(e.operand, _P_UNARY, 1 if isinstance(e.operand, ir.NumLit) else 0)]
+    return _P_ATOM, []
+
+
+def printed_depth_problem(e: ir.Expr, limit: int = MAX_EXPR_DEPTH) -> ir.Expr | None:
+    """The first sub-expression at which the native text of ``e`` (as the printer
+    writes it, each parenthesis a level) is nested deeper than ``limit``, else ``None``.
+    ``e`` itself must be at most ``limit`` levels deep (the builder ensures it)."""
+    stack: list[tuple[ir.Expr, int, int]] = [(e, 0, 0)]
+    while stack:
+        node, min_prec, depth = stack.pop()
+        prec, kids = _children(node)
+        depth += 1 + (1 if prec < min_prec else 0)
+        if depth > limit:
+            return node
+        for child, want, forced in reversed(kids):
+            stack.append((child, want, depth + forced))
+    return None
+
+
 class ExprBuilder:
-    """Builds IR expressions from the shared expression rules of the line grammars."""
+    """Builds IR expressions from the shared expression rules of the line grammars,
+    refusing (``E013``) expressions nested deeper than :data:`MAX_EXPR_DEPTH`."""
 
     def __init__(self, path: str) -> None:
         self.path = path
+        self.depth = 0
 
     def span(self, node: Tree | Token) -> Span | None:
         """The span of a tree or token in this file."""
@@ -152,6 +215,24 @@ class ExprBuilder:
 
     def expr(self, node: Tree | Token) -> ir.Expr:
         """The IR of one expression sub-tree."""
+        self.depth += 1
+        try:
+            if self.depth > MAX_EXPR_DEPTH:
+                raise SyntaxProblem(f"expression nested more than {MAX_EXPR_DEPTH} levels deep",
+                                    self.span(node), CODE_TOO_DEEP, _TOO_DEEP_HELP)
+            out = self._expr(node)
+        finally:
+            self.depth -= 1
+        if self.depth == 0:
+            deep = printed_depth_problem(out)
+            if deep is not None:
+                raise SyntaxProblem(
+                    f"expression nested more than {MAX_EXPR_DEPTH} levels deep, counting "
+                    "the parentheses of its native form", getattr(deep, "span", None)
+                    or self.span(node), CODE_TOO_DEEP, _TOO_DEEP_HELP)
+        return out
+
+    def _expr(self, node: Tree | Token) -> ir.Expr:
         sp = self.span(node)
         if isinstance(node, Token):
             if node.type == "NUMBER" or node.type == "INT":

@@ -305,16 +305,26 @@ def check_playbooks(prog: Program) -> list[Diagnostic]:
         for ref in pb.plays:
             rspan = ref.span or pb.span
             if ref.play not in prog.plays:
-                ec.unknown(f"play in playbook `{pb.name}`", ref.play, rspan, plays)
+                _unknown_play(ec, f"play `{ref.play}` in playbook `{pb.name}`", ref.play, rspan, plays)
             if ref.play in seen:
                 ec.warn("W104", rspan, f"play `{ref.play}` is listed twice in playbook `{pb.name}`")
             seen[ref.play] = rspan
             non_negative(ec, ref.weight, f"the weight of `{ref.play}`", rspan)
         if pb.default_play is not None and pb.default_play not in prog.plays:
-            ec.unknown(f"default play of playbook `{pb.name}`", pb.default_play, pb.span, plays)
+            _unknown_play(ec, f"default play `{pb.default_play}` of playbook `{pb.name}`",
+                          pb.default_play, pb.span, plays)
         if pb.coverage is not None:
             ec.expect_bool(pb.coverage, {}, pb.span)
     return diags
+
+
+def _unknown_play(ec: ExprChecker, what: str, name: str, span: Span | None,
+                  plays: Sequence[str]) -> None:
+    near = suggest(name, plays)
+    ec.error("E101", span, f"unknown {what}",
+             f"help: did you mean `{near}`?" if near else
+             f"help: the plays in scope are {', '.join(f'`{p}`' for p in plays[:8])}"
+             f"{' ...' if len(plays) > 8 else ''}" if plays else "help: no play is declared")
 
 
 MAX_NUMBER_BITS = 256

@@ -22,7 +22,7 @@ import dataclasses
 import re
 from fractions import Fraction
 
-from stp.diagnostics import Diagnostic
+from stp.diagnostics import Diagnostic, Span
 from stp.lang import ir
 from stp.lang._legacy import (
     ExprBuilder,
@@ -109,6 +109,7 @@ class _Builder:
         timeout: Fraction | None = None
         roles: list[ir.Role] = []
         seen: set[str] = set()
+        robots_span: Span | None = None
         for node in tree.children:
             if not isinstance(node, Tree):
                 continue
@@ -134,6 +135,7 @@ class _Builder:
             elif kind == "invariant":
                 inv = self.x.expr(node.children[1])
             elif kind == "numrobots":
+                robots_span = self.x.span(node)
                 lo = integer_of(str(node.children[1]), self.x.span(node.children[1]))
                 hi = integer_of(str(node.children[2]), self.x.span(node.children[2]))
                 if lo > hi:
@@ -155,7 +157,9 @@ class _Builder:
             max_robots=hi,
             roles=tuple(roles),
             timeout_s=timeout,
-            span=self.x.span(tree),
+            # A play has one span; the checker's play-level diagnostics are about the robot
+            # count (E109, E110), so it starts at NUMROBOTS when there is one.
+            span=span_between(robots_span, self.x.span(tree)) if robots_span else self.x.span(tree),
             comments=(f"PLAY {raw_name}",) if raw_name is not None and raw_name != name else (),
         )
 
@@ -180,8 +184,9 @@ class _Builder:
         if params:
             zone = self.x.expr(params[0])
         tactics = tuple(self.tactic(line) for line in lines[1:])
+        # The span starts at the role type word (what the checker reports about a role).
         return ir.Role(index=index, name=f"role{index}", role_type=role_type, tactics=tactics,
-                       zone=zone, span=span_between(self.x.span(node.children[0]),
+                       zone=zone, span=span_between(self.x.span(first.children[0]),
                                                     self.x.span(lines[-1])))
 
     def tactic(self, line: Tree) -> ir.TacticCall:

@@ -163,6 +163,8 @@ class _Builder:
         role_type = str(kids[2])
         target = self.x.expr(kids[3])
         zone = self.x.expr(kids[4]) if len(kids) > 4 else None
-        span = span_between(self.x.span(kids[0]), self.x.span(kids[-1]))
+        # The role's span starts at its type word: what the checker reports about a
+        # role (an unknown role type above all) is about that word, not `role[i]`.
+        span = span_between(self.x.span(kids[2]), self.x.span(kids[-1]))
         return ir.Role(index=index, name=f"role{index}", role_type=role_type, target=target,
                        zone=zone, span=span)

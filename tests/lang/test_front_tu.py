@@ -43,7 +43,8 @@ def test_table2_verbatim_is_attack_with_three_with_five_roles() -> None:
         ir.PointLit(ir.NumLit(Fraction(0)), ir.Neg(ir.Name("CIRCLERADIUS")))]
     assert [r.zone for r in play.roles] == [None, None, ir.Name("ZONE_A"), ir.Name("ZONE_B"), None]
     assert (play.min_robots, play.max_robots) == (1, 5)
-    assert play.roles[4].span is not None and play.roles[4].span.line == 20
+    # A role's span starts at its role type (line 21), below `role[4]` (line 20).
+    assert play.roles[4].span is not None and (play.roles[4].span.line, play.roles[4].span.column) == (21, 3)
 
 
 @pytest.mark.skipif(not SEED.exists(), reason="the paper's text is not next to the checkout")
