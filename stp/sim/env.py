@@ -334,9 +334,14 @@ class SimEnv:
     def observe(self, robot_id: int, team: Team = Team.OURS) -> WorldState:
         """That robot's world model (noisy, delayed; in its team's frame), as of the
         last control tick."""
-        if self.sensing is None:
+        sensing = self.sensing
+        if sensing is None:
             raise RuntimeError("call reset() before observe()")
-        return self.sensing.view(self._key(team, robot_id))
+        i = self.index.get((team, robot_id))
+        if i is None:
+            raise ConfigError(f"no robot {robot_id} in team {team.value}")
+        v = sensing._views[i]
+        return v if v is not None else sensing.view(i)
 
     def observations(self) -> dict[tuple[Team, int], WorldState]:
         """Every robot's world model, by ``(team, id)``."""
