@@ -5,7 +5,6 @@ back). Also: the shipped native files are in the canonical layout (`stp fmt --ch
 from __future__ import annotations
 
 import importlib
-import os
 from pathlib import Path
 
 import pytest
@@ -84,13 +83,18 @@ def test_every_playbook_round_trips(path: Path) -> None:
     check_roundtrip(m)
 
 
-MY_NATIVE_FILES = [ROOT / p for p in (
-    "playbooks/native_demo.stp", "playbooks/tactics.stp", "playbooks/msl_default.stp",
-    "stp/lang/prelude/msl.stp", "stp/lang/prelude/msl18.stp", "stp/lang/prelude/msl_base.stp",
-    "stp/lang/prelude/msl_tactics.stp")]
+# Every shipped native file: the preludes and the playbooks (not the fixtures).
+SHIPPED_NATIVE_FILES = sorted({*ROOT.glob("stp/lang/prelude/*.stp"), *ROOT.glob("playbooks/**/*.stp")})
 
 
-@pytest.mark.parametrize("path", MY_NATIVE_FILES, ids=lambda p: os.path.basename(p))
+def test_the_shipped_native_files_are_found() -> None:
+    names = {str(p.relative_to(ROOT)) for p in SHIPPED_NATIVE_FILES}
+    for must in ("stp/lang/prelude/tu.stp", "stp/lang/prelude/cmd.stp", "stp/lang/prelude/cmd02.stp",
+                 "stp/lang/prelude/msl.stp", "playbooks/native_demo.stp", "playbooks/paper/section5.stp"):
+        assert must in names
+
+
+@pytest.mark.parametrize("path", SHIPPED_NATIVE_FILES, ids=lambda p: str(p.relative_to(ROOT)))
 def test_shipped_native_files_are_canonical(path: Path) -> None:
     text = path.read_text(encoding="utf-8")
     out, diags = format_text(text, str(path))
