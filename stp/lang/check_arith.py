@@ -22,7 +22,6 @@ checker's own business; only arithmetic written by the user is restricted.
 from __future__ import annotations
 
 import dataclasses
-import enum
 from collections.abc import Iterator
 from fractions import Fraction
 from typing import Any
@@ -35,7 +34,6 @@ from stp.lang.program import Program
 
 __all__ = ["check_arithmetic", "program_items", "local_names"]
 
-_SKIP = (str, int, bool, Fraction, type(None), enum.Enum, ir.EnumDecl, ir.GameStatesDecl, ir.Import)
 
 
 def program_items(prog: Program) -> Iterator[Any]:
@@ -49,6 +47,27 @@ def program_items(prog: Program) -> Iterator[Any]:
     yield from prog.playbooks.values()
 
 
+_LEAVES = frozenset({str, int, bool, Fraction, type(None), ir.Name, ir.NumLit, ir.BoolLit,
+                     ir.Symbol, ir.OnTimeout, ir.OnSkill, ir.OnEvent, ir.Import, ir.EnumDecl,
+                     ir.GameStatesDecl, ir.BoolType, ir.IntType, ir.RealType, ir.EnumType,
+                     ir.PointType, ir.ZoneType, ir.RoleRefType, ir.RobotType, ir.OpponentRole,
+                     ir.Outcome, ir.TerminalKind, ir.SkillOutcome, ir.CmpOp, ir.ArithOp,
+                     ir.BoolOperator, ir.Collection, ir.SelectionMode})
+_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
+def _fields(cls: type) -> tuple[str, ...]:
+    """The child fields of an IR class (none for leaves and non-IR values)."""
+    names = _FIELDS.get(cls)
+    if names is None:
+        if cls in _LEAVES or not dataclasses.is_dataclass(cls):
+            names = ()
+        else:
+            names = tuple(f.name for f in dataclasses.fields(cls) if f.name not in ("span", "comments"))
+        _FIELDS[cls] = names
+    return names
+
+
 def local_names(item: Any) -> set[str]:
     """Names bound inside ``item`` that are never constants: parameters, state
     bindings, count variables, role and opponent-role names."""
@@ -56,20 +75,18 @@ def local_names(item: Any) -> set[str]:
     stack = [item]
     while stack:
         node = stack.pop()
-        if isinstance(node, tuple):
+        cls = type(node)
+        if cls is tuple:
             stack.extend(node)
             continue
-        if isinstance(node, _SKIP) or not dataclasses.is_dataclass(node):
+        if isinstance(node, ir.OpponentRole):
+            out.add(f"opp{node.index}")
             continue
         if isinstance(node, ir.Param | ir.Binding | ir.Role):
             out.add(node.name)
         elif isinstance(node, ir.Count):
             out.add(node.var)
-        elif isinstance(node, ir.OpponentRole):
-            out.add(f"opp{node.index}")
-        for f in dataclasses.fields(node):
-            if f.name not in ("span", "comments"):
-                stack.append(getattr(node, f.name))
+        stack.extend(getattr(node, f) for f in _fields(cls))
     return out
 
 
@@ -86,24 +103,24 @@ def check_arithmetic(prog: Program) -> list[Diagnostic]:
     diags: list[Diagnostic] = []
     ce = ConstEval(prog)
     for item in program_items(prog):
-        local = local_names(item)
-        stack: list[tuple[Any, Span | None]] = [(item, getattr(item, "span", None))]
+        local: set[str] | None = None
+        stack: list[Any] = [item]
+        pop, push, extend = stack.pop, stack.append, stack.extend
         while stack:
-            node, ctx = stack.pop()
-            if isinstance(node, tuple):
-                stack.extend((x, ctx) for x in reversed(node))
+            node = pop()
+            cls = type(node)
+            if cls is tuple:
+                extend(node)
                 continue
-            if isinstance(node, _SKIP) or not dataclasses.is_dataclass(node):
-                continue
-            span = getattr(node, "span", None) or ctx
-            if isinstance(node, ir.Arith) and node.op in (ir.ArithOp.MUL, ir.ArithOp.DIV):
-                problem = _arith_problem(ce, node, local, span)
+            if cls is ir.Arith and node.op in (ir.ArithOp.MUL, ir.ArithOp.DIV):
+                if local is None:
+                    local = local_names(item)
+                problem = _arith_problem(ce, node, local, node.span or getattr(item, "span", None))
                 if problem is not None:
                     diags.append(problem)
                     continue
-            for f in reversed(dataclasses.fields(node)):
-                if f.name not in ("span", "comments"):
-                    stack.append((getattr(node, f.name), span))
+            for f in _fields(cls):
+                push(getattr(node, f))
     return diags
 
 
