@@ -160,6 +160,8 @@ class Sensing:
         if self.robots[: self._n_ours] != tuple(r for r in self.robots if r[0] is Team.OURS):
             raise ValueError("robots must list our team first")
         self._block = np.empty((n, _BLOCK, self._k))
+        self._rows: list[list[list[float]]] = []
+        """The block as Python floats (converted once per block, not once per tick)."""
         self._row = _BLOCK
         self._has = [False] * n
 
@@ -190,6 +192,7 @@ class Sensing:
             if r == _BLOCK:
                 for i, g in enumerate(self.rngs):
                     g.standard_normal(out=self._block[i])
+                self._rows = self._block.tolist()  # [robot][tick] -> list of floats
                 r = 0
             self._row = r + 1
         n = len(self.robots)
@@ -226,8 +229,8 @@ class Sensing:
         m, hoff = (-1.0, _PI) if mirror else (1.0, 0.0)
         off, end = (k, n) if mirror else (0, k)
         oa, ob = (0, k) if mirror else (k, n)
-        block = self._block
-        noises = [block[i, r].tolist() for i in range(off, end)]
+        rows = self._rows
+        noises = [rows[i][r] for i in range(off, end)]
         rs = robot_state
         two_pi, pi = _TWO_PI, _PI
         # the truth in this team's frame, heading shifted by +pi for the wrap below
