@@ -81,6 +81,7 @@ def test_bare_int_lowering_rewrites_to_comparison() -> None:
     # The root module keeps the source form, for --format stp.
     assert result.root is not None
     root_play = result.root.of_type(ir.Play)[0]
+    assert isinstance(root_play.precondition, ir.BoolOp)
     assert root_play.precondition.operands[1] == ir.NumLit(Fraction(4))
 
 
