@@ -126,7 +126,7 @@ def test_int_promotes_to_real_and_point_arithmetic() -> None:
 
 
 def test_enum_members_resolve_against_the_other_side() -> None:
-    items = [ir.EnumDecl("A", ("x", "none")), ir.EnumDecl("B", ("none", "y")),
+    items: list[ir.Item] = [ir.EnumDecl("A", ("x", "none")), ir.EnumDecl("B", ("none", "y")),
              ir.StateVarDecl("b", ir.EnumType("B")),
              ir.PredicateDecl("p", (), ir.Compare(ir.CmpOp.EQ, ir.Name("b"), ir.Name("none"))),
              ir.PredicateDecl("q", (), ir.Compare(ir.CmpOp.EQ, ir.Name("b"), ir.Name("x")))]
@@ -137,7 +137,8 @@ def test_enum_members_resolve_against_the_other_side() -> None:
 
 
 def test_count_binds_its_robot() -> None:
-    items = [ir.ZoneDecl("Z", ir.RectShape(ir.PointLit(ir.NumLit(Fraction(0)), ir.NumLit(Fraction(0))),
+    items: list[ir.Item] = [
+             ir.ZoneDecl("Z", ir.RectShape(ir.PointLit(ir.NumLit(Fraction(0)), ir.NumLit(Fraction(0))),
                                            ir.PointLit(ir.NumLit(Fraction(1)), ir.NumLit(Fraction(1))))),
              ir.PredicateDecl("crowded", (), ir.Compare(
                  ir.CmpOp.GE, ir.Count("o", ir.Collection.OPPONENTS,
