@@ -202,10 +202,19 @@ class FastLALR:
                     if simple:
                         children = [ch[i] for i in keep]
                     else:
+                        # An expanded child is an inlined helper rule (`_items` of a
+                        # `*`/`+` repetition) that is dropped here, so its list can be
+                        # reused when it comes first: a long repetition then grows one
+                        # list in place instead of being copied at every item
+                        # (quadratic in the number of items).
                         children = []
-                        for i, expand in keep_exp:
+                        for j, (i, expand) in enumerate(keep_exp):
                             if expand:
-                                children.extend(ch[i].children)
+                                sub = ch[i].children
+                                if j == 0 and type(sub) is list:
+                                    children = sub
+                                else:
+                                    children.extend(sub)
                             else:
                                 children.append(ch[i])
                     if kind == _EXPAND1 and len(children) == 1:
