@@ -27,11 +27,28 @@ EXPECTED = {
     "find_optimal_position": ("decision", (("zone", "zone"),)),
 }
 
+# The cmd02 dialect's decisions (stp/lang/prelude/cmd02.stp): OROLE functions,
+# coordinate functions and regions.
+_P = (("p", "point"),)
+_A = (("a", "real"),)
+EXPECTED_CMD02 = {
+    **{n: ("decision", ()) for n in ("best_shot", "most_downfield", "most_upfield",
+                                     "closest_to_ball", "closest_to_shot", "best_pass",
+                                     "goalie")},
+    **{n: ("decision", _P) for n in ("side_ball", "side_strong", "side_ball_or_strong",
+                                     "side_gui", "dynamic")},
+    **{n: ("decision", _A) for n in ("side_ball_angle", "side_strong_angle",
+                                     "side_ball_or_strong_angle", "side_gui_angle",
+                                     "dynamic_angle")},
+    "seg_region": ("decision", (("p1", "point"), ("p2", "point"), ("half_width", "real"))),
+    "circle_region": ("decision", (("center", "point"), ("radius", "real"))),
+}
+
 MSL = Path(__file__).resolve().parents[2] / "stp" / "lang" / "prelude" / "msl.stp"
 
 
 def test_registry_matches_the_catalogue() -> None:
-    assert catalogue() == EXPECTED
+    assert catalogue() == {**EXPECTED, **EXPECTED_CMD02}
 
 
 def _kind(t: object) -> str:
@@ -78,4 +95,25 @@ def test_registry_matches_the_vocabulary() -> None:
             elif isinstance(item, ir.DecisionDecl):
                 declared[item.name] = ("decision",
                                        tuple((p.name, _kind(p.type)) for p in item.params))
-    assert declared == catalogue()
+    msl_part = {k: v for k, v in catalogue().items() if k not in EXPECTED_CMD02}
+    assert declared == msl_part
+
+
+def test_registry_implements_the_cmd02_vocabulary() -> None:
+    """Every decision cmd02.stp declares (its own and msl's, through the import) is
+    implemented with the same parameter names and kinds, and the result kinds agree."""
+    from stp.lang import ir
+    from stp.lang.loader import compile_file, prelude_path
+    from stp.sim.skills import DECISIONS
+
+    result = compile_file(prelude_path("cmd02"), use_cache=False)
+    assert result.ok, [d.message for d in result.diagnostics]
+    decls = {k: v for k, v in result.vocabulary.items() if isinstance(v, ir.DecisionDecl)}
+    assert set(EXPECTED_CMD02) <= set(decls)
+    have = catalogue()
+    for name, decl in decls.items():
+        assert name in have, f"cmd02 decision `{name}` is not implemented"
+        assert have[name] == ("decision", tuple((p.name, _kind(p.type)) for p in decl.params))
+        assert DECISIONS[name].result == _kind(decl.returns), name
+    implemented = {k for k, v in have.items() if v[0] == "decision"}
+    assert implemented == set(decls)

@@ -14,6 +14,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from stp.robot import Value
+from stp.sim.skills import cmd02_decisions
 from stp.sim.skills._common import (
     BallHandlingConfig,
     BallModel,
@@ -80,11 +81,20 @@ def _optimal(world: WorldState, me: int, args: Mapping[str, Value], cfg: SkillCo
     return find_optimal_position(world, me, zone, cfg)
 
 
+def _cmd02(name: str) -> Callable[[WorldState, int, Mapping[str, Value], SkillConfig], Value]:
+    def fn(world: WorldState, me: int, args: Mapping[str, Value], cfg: SkillConfig) -> Value:
+        return cmd02_decisions.decide(name, world, me, args, cfg)
+
+    return fn
+
+
 DECISIONS: dict[str, DecisionSpec] = {
     d.name: d
     for d in (
         DecisionSpec("choose_pass_receiver", (), "role", _choose),
         DecisionSpec("find_optimal_position", (("zone", "zone"),), "point", _optimal),
+        *(DecisionSpec(n, ps, res, _cmd02(n)) for n, ps, res in cmd02_decisions.CMD02_DECISIONS),
     )
 }
-"""Decision function name -> spec."""
+"""Decision function name -> spec: the MSL catalogue's, then the cmd02 dialect's
+(:mod:`stp.sim.skills.cmd02_decisions`)."""
