@@ -9,6 +9,7 @@ from dataclasses import field as dc_field
 
 from stp.errors import RecordingError
 from stp.geometry import Zone
+from stp.sim.field import MSL_22x14
 from stp.world import WorldState
 
 __all__ = [
@@ -50,18 +51,7 @@ FIELD_KEYS: tuple[str, ...] = (
 """The field dimensions every header carries (metres; length along y, width along x).
 A header may carry more numeric dimensions (e.g. ``post_radius_m``); they are kept."""
 
-DEFAULT_FIELD: dict[str, float] = {
-    "length_m": 22.0,
-    "width_m": 14.0,
-    "penalty_area_width_m": 6.5,
-    "penalty_area_depth_m": 2.25,
-    "goal_area_width_m": 3.5,
-    "goal_area_depth_m": 0.75,
-    "centre_circle_radius_m": 2.0,
-    "goal_width_m": 2.0,
-    "goal_depth_m": 0.6,
-    "runoff_m": 1.5,
-}
+DEFAULT_FIELD: dict[str, float] = {key: float(getattr(MSL_22x14, key)) for key in FIELD_KEYS}
 """The MSL 22 x 14 m field, used when a header is built without explicit geometry."""
 
 
