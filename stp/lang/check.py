@@ -32,6 +32,7 @@ from stp.lang import ir
 from stp.lang._check_expr import BARE_INT_SETTING, ExprChecker, Scope, non_negative
 from stp.lang._types import POINT, REAL, ROBOT, ROLE, ZONE, from_ir, suggest
 from stp.lang.check_arith import check_arithmetic
+from stp.lang.check_exact import check_exactness
 from stp.lang.check_geometry import check_geometry
 from stp.lang.check_names import check_enum_names
 from stp.lang.check_roles import check_roles
@@ -80,6 +81,8 @@ def check_vocabulary(prog: Program) -> list[Diagnostic]:
         elif isinstance(decl, ir.EnumDecl):
             _dup_names(ec, [(m, decl.span) for m in decl.members], "member",
                        owner=f"of enum `{decl.name}`")
+    if prog.team is not None:
+        _check_team(ec, prog.team)
     for c in prog.constraints.values():
         ec.expect_bool(c.expr, {}, c.span)
     for rt in prog.role_types.values():
@@ -103,6 +106,28 @@ def check_vocabulary(prog: Program) -> list[Diagnostic]:
                     ec.error("E119", s.value.span or s.span, f"setting `{s.name}` needs an int, "
                              f"but `{s.value.id}` is not an int")
     return diags
+
+
+def _check_team(ec: ExprChecker, team: ir.TeamDecl) -> None:
+    if team.own < 1 or team.opponents < 0:
+        ec.error("E132", team.span, f"a team needs at least one robot of its own, got own {team.own}"
+                 if team.own < 1 else f"the number of opponents must not be negative, got "
+                 f"{team.opponents}")
+    seen: set[int] = set()
+    for o in team.outside:
+        span = o.span or team.span
+        if not 0 <= o.robot < max(team.own, 1):
+            ec.error("E132", span, f"robot {o.robot} kept outside plays is not one of the team's "
+                     f"{team.own} robots (ids 0..{team.own - 1})")
+        if o.robot in seen:
+            ec.error("E132", span, f"robot {o.robot} is kept outside plays twice")
+        seen.add(o.robot)
+        tactic = ec.prog.tactics.get(o.tactic)
+        if tactic is None:
+            ec.unknown("tactic", o.tactic, span, list(ec.prog.tactics))
+        elif any(p.default is None for p in tactic.params):
+            ec.error("E103", span, f"tactic `{o.tactic}` of a robot kept outside plays must not "
+                     "need arguments", "help: give its parameters defaults")
 
 
 def _check_type(ec: ExprChecker, t: ir.Type, ctx: Span | None) -> None:
@@ -396,6 +421,7 @@ PASSES: tuple[Callable[[Program], list[Diagnostic]], ...] = (
     check_playbooks,
     check_enum_names,
     check_arithmetic,
+    check_exactness,
     check_geometry,
     check_roles,
     check_states,

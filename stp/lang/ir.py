@@ -41,7 +41,7 @@ __all__ = [
     # vocabulary
     "Param", "Import", "ConstDecl", "EnumDecl", "StateVarDecl", "PointDecl", "ZoneDecl",
     "PredicateDecl", "ConstraintDecl", "SkillDecl", "DecisionDecl", "RoleTypeDecl",
-    "SettingDecl", "GameStatesDecl",
+    "SettingDecl", "GameStatesDecl", "TeamDecl", "OutsideRobot",
     # tactics
     "Arg", "SkillCall", "Binding", "Emit", "Trigger", "WhenCond", "OnEvent", "OnTimeout",
     "OnSkill", "SkillOutcome", "Transition", "TerminalKind", "TacticState", "Tactic",
@@ -412,13 +412,18 @@ class EnumDecl:
 
 @dataclass(frozen=True, slots=True)
 class StateVarDecl:
-    """``state name: type``: a variable of the world state (set by perception).
-    ``binding`` names the world-model field the runtime reads (``ball.pos``,
-    ``possession``, ``n_own_active``...); ``None`` means the same as ``name``."""
+    """``state name: type [= binding] [sensed e]``: a variable of the world state
+    (set by perception). ``binding`` names the world-model field the runtime reads
+    (``ball.pos``, ``possession``, ``n_own_active``...); ``None`` means the same as
+    ``name``. ``sensed_error`` is the standard error (metres for points) of the
+    variable as each robot senses it for itself (``sensed 0.05``); ``None`` means the
+    team shares the value exactly (own poses, possession, game state, counts).
+    See ``docs/semantics.md``, "What each robot senses"."""
 
     name: str
     type: Type
     binding: str | None = None
+    sensed_error: Fraction | None = None
     span: Span | None = _span()
     comments: tuple[str, ...] = _comments()
 
@@ -471,10 +476,14 @@ class ConstraintDecl:
 
 @dataclass(frozen=True, slots=True)
 class SkillDecl:
-    """``skill name(params)``: a low-level behaviour the robot interface implements."""
+    """``skill name(params) [outcomes ...]``: a low-level behaviour the robot
+    interface implements. ``outcomes`` are the outcomes its controller can report by
+    itself: ``()`` for a skill that runs until it is pre-empted (``outcomes none``),
+    ``None`` when the declaration does not say (then it may report either)."""
 
     name: str
     params: tuple[Param, ...]
+    outcomes: tuple[SkillOutcome, ...] | None = None
     span: Span | None = _span()
     comments: tuple[str, ...] = _comments()
 
@@ -521,6 +530,33 @@ class GameStatesDecl:
     members of the enum ``GameState`` and the state variable ``game``."""
 
     members: tuple[str, ...]
+    span: Span | None = _span()
+    comments: tuple[str, ...] = _comments()
+
+
+@dataclass(frozen=True, slots=True)
+class OutsideRobot:
+    """``outside robot 0: Goalie``: robot id ``robot`` is kept outside plays and runs
+    the tactic ``tactic`` (the cmd02 goalie). If that robot is not active, nobody is
+    kept outside (``docs/semantics.md``, "Play robots")."""
+
+    robot: int
+    tactic: str
+    span: Span | None = _span()
+
+
+@dataclass(frozen=True, slots=True)
+class TeamDecl:
+    """``team { own 5; opponents 5 sensed 0.1; outside robot 0: Goalie }``: the
+    declared team sizes per side (``count(...)`` ranges over them, and
+    ``n_own_active`` / ``n_opponents_active`` count their active robots), the
+    standard error in metres of an opponent's position as each robot senses it
+    (``None``: exact), and the robots kept outside plays."""
+
+    own: int
+    opponents: int
+    opponent_error: Fraction | None = None
+    outside: tuple[OutsideRobot, ...] = ()
     span: Span | None = _span()
     comments: tuple[str, ...] = _comments()
 
@@ -774,7 +810,7 @@ class Playbook:
 Item = (
     Import | ConstDecl | EnumDecl | StateVarDecl | PointDecl | ZoneDecl | PredicateDecl
     | ConstraintDecl | SkillDecl | DecisionDecl | RoleTypeDecl | SettingDecl
-    | GameStatesDecl | Tactic | Play | Playbook
+    | GameStatesDecl | TeamDecl | Tactic | Play | Playbook
 )
 
 

@@ -105,6 +105,7 @@ def result_to_json(result: CompileResult) -> dict[str, Any]:
     vocab["constraints"] = [node_to_json(c) for c in prog.constraints.values()]
     vocab["role_types"] = [node_to_json(r) for r in prog.role_types.values()]
     vocab["settings"] = [node_to_json(s) for s in prog.settings.values()]
+    vocab["team"] = node_to_json(prog.team) if prog.team is not None else None
     return {
         "ir_version": ir.IR_VERSION,
         "source": {

@@ -27,7 +27,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from stp.diagnostics import Diagnostic, Severity, Span, has_errors
 from stp.lang import ir
@@ -36,6 +36,9 @@ from stp.lang.check import check_program, lower_module
 from stp.lang.dialects import DIALECTS, FRONT_ENDS, detect, is_playbook_file
 from stp.lang.program import Program, link
 from stp.lang.source import read_source
+
+if TYPE_CHECKING:
+    from stp.lang.resolve import Resolved
 
 __all__ = ["CompileResult", "compile_file", "compile_text", "parse_source", "PRELUDES", "PRELUDE_DIR",
            "prelude_path", "cache_dir"]
@@ -85,6 +88,20 @@ class CompileResult:
     root: ir.Module | None = None
     diagnostics: list[Diagnostic] = field(default_factory=list)
     sources: dict[str, str] = field(default_factory=dict)
+    _resolved: Any = field(default=None, repr=False, compare=False)
+
+    @property
+    def resolved(self) -> Resolved:
+        """The resolved, typed IR (:mod:`stp.lang.resolved`), built on first use.
+        Only for a compilation without errors (``ValueError`` otherwise)."""
+        if self._resolved is None:
+            if not self.ok:
+                raise ValueError(f"{self.path} has errors; it cannot be resolved")
+            from stp.lang.resolve import resolve
+
+            self._resolved = resolve(self.program, self.modules[-1] if self.modules else None)
+        out: Resolved = self._resolved
+        return out
 
     @property
     def ok(self) -> bool:

@@ -74,6 +74,10 @@ TYPE_NAMES = ("bool", "int", "real", "point", "zone", "role", "robot", "symbol")
 _ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "\\": "\\", "'": "'", '"': '"'}
 
 
+_OUTCOME_ORDER = (ir.SkillOutcome.SUCCEEDED, ir.SkillOutcome.FAILED)
+_OUTCOME_WORDS = frozenset({"succeeded", "failed", "none"})
+
+
 def unescape(quoted: str) -> str:
     """The text of a quoted string or symbol literal (``\\n``, ``\\t``, ``\\r``,
     ``\\\\``, quote escapes, ``\\uXXXX``, ``\\UXXXXXXXX``)."""
@@ -218,7 +222,17 @@ class _Builder:
         typ = self.type_(self.trees(t, "type")[0])
         if typ is None:
             raise self.problem("a state variable cannot have type `symbol`", t)
-        return ir.StateVarDecl(str(t.children[0]), typ, binding, span=self.span(t))
+        sensed = self.sensed(t)
+        return ir.StateVarDecl(str(t.children[0]), typ, binding, sensed, span=self.span(t))
+
+    def sensed(self, t: Tree) -> Fraction | None:
+        found = self.trees(t, "sensed")
+        if not found:
+            return None
+        value = self.signed(found[0].children[0])
+        if value < 0:
+            raise self.problem(f"a sensing error must not be negative, found `{value}`", found[0])
+        return value
 
     def i_point_decl(self, t: Tree) -> ir.Item:
         name, value = t.children
@@ -273,7 +287,50 @@ class _Builder:
         return self.params(ps[0]) if ps else ()
 
     def i_skill_decl(self, t: Tree) -> ir.Item:
-        return ir.SkillDecl(str(t.children[0]), self.opt_params(t), span=self.span(t))
+        outcomes: tuple[ir.SkillOutcome, ...] | None = None
+        for o in self.trees(t, "outcomes"):
+            words = [str(w) for w in o.children]
+            if words == ["none"]:
+                outcomes = ()
+                continue
+            found: list[ir.SkillOutcome] = []
+            for w, tok in zip(words, o.children, strict=True):
+                if w not in _OUTCOME_WORDS or w == "none":
+                    raise self.problem(
+                        f"unknown skill outcome `{w}`", tok,
+                        "help: a skill's outcomes are `succeeded`, `failed`, both "
+                        "(`outcomes succeeded, failed`) or `none` (it runs until pre-empted)")
+                outcome = ir.SkillOutcome(w)
+                if outcome in found:
+                    raise self.problem(f"skill outcome `{w}` given twice", tok)
+                found.append(outcome)
+            outcomes = tuple(sorted(found, key=_OUTCOME_ORDER.index))
+        return ir.SkillDecl(str(t.children[0]), self.opt_params(t), outcomes, span=self.span(t))
+
+    def i_team_decl(self, t: Tree) -> ir.Item:
+        own: int | None = None
+        opponents: int | None = None
+        error: Fraction | None = None
+        outside: list[ir.OutsideRobot] = []
+        for c in self.trees(t):
+            kind = str(c.data)
+            if kind == "team_own":
+                if own is not None:
+                    raise self.problem("`own` given twice", c)
+                own = self.integer(c.children[0], "a team size")
+            elif kind == "team_opponents":
+                if opponents is not None:
+                    raise self.problem("`opponents` given twice", c)
+                opponents = self.integer(c.children[0], "a team size")
+                error = self.sensed(c)
+            elif kind == "team_outside":
+                robot = self.integer(c.children[0], "a robot id")
+                outside.append(ir.OutsideRobot(robot, str(c.children[1]), span=self.span(c)))
+        if own is None or opponents is None:
+            missing = "own" if own is None else "opponents"
+            raise self.problem(f"a team declaration needs `{missing} N`", t,
+                               "help: for example `team { own 5; opponents 5 }`")
+        return ir.TeamDecl(own, opponents, error, tuple(outside), span=self.span(t))
 
     def i_decision_decl(self, t: Tree) -> ir.Item:
         typ = self.type_(self.trees(t, "type")[0])

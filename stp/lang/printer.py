@@ -377,6 +377,16 @@ def _playbook(b: ir.Playbook) -> list[str]:
     return lines
 
 
+def _team(t: ir.TeamDecl) -> list[str]:
+    lines = ["team {", f"  own {t.own}"]
+    err = f" sensed {format_number(t.opponent_error)}" if t.opponent_error is not None else ""
+    lines.append(f"  opponents {t.opponents}{err}")
+    for o in t.outside:
+        lines.append(f"  outside robot {o.robot}: {_ident(o.tactic, 'tactic')}")
+    lines.append("}")
+    return lines
+
+
 def _item_lines(item: ir.Item) -> list[str]:
     if isinstance(item, ir.Import):
         return [f"import {quote(item.path)}"]
@@ -388,7 +398,8 @@ def _item_lines(item: ir.Item) -> list[str]:
         return _wrapped_names("gamestates", item.members)
     if isinstance(item, ir.StateVarDecl):
         b = f" = {_binding(item.binding)}" if item.binding is not None else ""
-        return [f"state {_ident(item.name)}: {_type(item.type)}{b}"]
+        e = f" sensed {format_number(item.sensed_error)}" if item.sensed_error is not None else ""
+        return [f"state {_ident(item.name)}: {_type(item.type)}{b}{e}"]
     if isinstance(item, ir.PointDecl):
         return [f"point {_ident(item.name)} = {print_expr(item.value)}"]
     if isinstance(item, ir.ZoneDecl):
@@ -404,7 +415,13 @@ def _item_lines(item: ir.Item) -> list[str]:
     if isinstance(item, ir.ConstraintDecl):
         return _wrapped(f"constraint {_ident(item.name)}: ", item.expr, "").split("\n")
     if isinstance(item, ir.SkillDecl):
-        return [f"skill {_ident(item.name)}{_params(item.params, always=True)}"]
+        out = ""
+        if item.outcomes is not None:
+            out = " outcomes " + (", ".join(o.value for o in item.outcomes) if item.outcomes
+                                  else "none")
+        return [f"skill {_ident(item.name)}{_params(item.params, always=True)}{out}"]
+    if isinstance(item, ir.TeamDecl):
+        return _team(item)
     if isinstance(item, ir.DecisionDecl):
         return [f"decision {_ident(item.name)}{_params(item.params, always=True)} -> {_type(item.returns)}"]
     if isinstance(item, ir.RoleTypeDecl):

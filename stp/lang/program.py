@@ -22,12 +22,16 @@ from typing import Any
 from stp.diagnostics import Diagnostic, Related, Severity, Span
 from stp.lang import ir
 
-__all__ = ["Program", "VocabDecl", "link", "GAME_STATE_ENUM", "GAME_STATE_VAR"]
+__all__ = ["Program", "VocabDecl", "link", "GAME_STATE_ENUM", "GAME_STATE_VAR", "DEFAULT_TEAM"]
 
 GAME_STATE_ENUM = "GameState"
 """The enum a ``gamestates { ... }`` declaration defines."""
 GAME_STATE_VAR = "game"
 """The state variable a ``gamestates { ... }`` declaration defines."""
+
+DEFAULT_TEAM = ir.TeamDecl(5, 5)
+"""The team of a vocabulary that declares none: 5 a side, the Middle Size League's
+number of robots per team on the field (MSL rules, "Number of robots")."""
 
 VocabDecl = (
     ir.ConstDecl | ir.EnumDecl | ir.StateVarDecl | ir.PointDecl | ir.ZoneDecl
@@ -41,6 +45,8 @@ class Program:
 
     ``game_states`` is the merged ``gamestates`` declaration (``None`` if there is
     none); its enum is :data:`GAME_STATE_ENUM` and its variable :data:`GAME_STATE_VAR`.
+    ``team`` is the vocabulary's ``team`` declaration (``None``: the default of
+    :data:`DEFAULT_TEAM`, see ``docs/semantics.md``).
     """
 
     vocabulary: dict[str, VocabDecl] = field(default_factory=dict)
@@ -52,6 +58,11 @@ class Program:
     settings: dict[str, ir.SettingDecl] = field(default_factory=dict)
     imports: tuple[ir.Import, ...] = ()
     game_states: ir.GameStatesDecl | None = None
+    team: ir.TeamDecl | None = None
+
+    def team_decl(self) -> ir.TeamDecl:
+        """The declared team, or :data:`DEFAULT_TEAM`."""
+        return self.team if self.team is not None else DEFAULT_TEAM
 
     def tactics_of(self, role: ir.Role) -> tuple[ir.TacticCall, ...]:
         """The tactic sequence a role runs: its own, else its role type's."""
@@ -146,6 +157,11 @@ def link(modules: Iterable[ir.Module]) -> tuple[Program, list[Diagnostic]]:
                     put(prog.vocabulary, "enum", GAME_STATE_ENUM, item, item.span)
                 else:
                     diags.append(_dup("gamestates", "gamestates", item.span, prog.game_states.span))
+            elif isinstance(item, ir.TeamDecl):
+                if prog.team is None:
+                    prog.team = item
+                else:
+                    diags.append(_dup("team", "team", item.span, prog.team.span))
             elif isinstance(item, ir.RoleTypeDecl):
                 put(prog.role_types, "role type", item.name, item, item.span)
             elif isinstance(item, ir.Tactic):

@@ -205,6 +205,10 @@ def playbooks() -> st.SearchStrategy[ir.Playbook]:
 _PATH_CHARS = st.characters(codec="utf-8", exclude_categories=["Cs"])
 
 
+_OUTCOME_SETS = (None, (), (ir.SkillOutcome.SUCCEEDED,), (ir.SkillOutcome.FAILED,),
+                 (ir.SkillOutcome.SUCCEEDED, ir.SkillOutcome.FAILED))
+
+
 def items() -> st.SearchStrategy[ir.Item]:
     """Any top-level item."""
     c = comments()
@@ -214,13 +218,17 @@ def items() -> st.SearchStrategy[ir.Item]:
         st.builds(ir.Import, st.text(_PATH_CHARS, max_size=12), comments=c),
         st.builds(ir.ConstDecl, names(), exprs(6), comments=c),
         st.builds(ir.EnumDecl, _enum_names(), member_lists, comments=c),
-        st.builds(ir.StateVarDecl, names(), types(), binding, comments=c),
+        st.builds(ir.StateVarDecl, names(), types(), binding, st.none() | numbers(True),
+                  comments=c),
         st.builds(ir.PointDecl, names(), exprs(4), comments=c),
         st.builds(ir.ZoneDecl, names(), shapes(), comments=c),
         st.builds(ir.PredicateDecl, names(), params(), st.none() | exprs(), st.none() | numbers(True),
                   comments=c),
         st.builds(ir.ConstraintDecl, names(), exprs(6), comments=c),
-        st.builds(ir.SkillDecl, names(), params(), comments=c),
+        st.builds(ir.SkillDecl, names(), params(), st.sampled_from(_OUTCOME_SETS), comments=c),
+        st.builds(ir.TeamDecl, st.integers(0, 12), st.integers(0, 12), st.none() | numbers(True),
+                  st.lists(st.builds(ir.OutsideRobot, st.integers(0, 11), names()),
+                           max_size=2).map(tuple), comments=c),
         st.builds(ir.DecisionDecl, names(), params(), types(), comments=c),
         st.builds(ir.RoleTypeDecl, names(), _tactic_calls(), st.none() | exprs(3),
                   st.none() | exprs(3), comments=c),
