@@ -42,7 +42,10 @@ from stp.lang.program import Program, link
 __all__ = ["PASSES", "check_program", "check_modules", "lower_module", "lower_expr",
            "KNOWN_SETTINGS", "MAX_NUMBER_BITS"]
 
-KNOWN_SETTINGS = (BARE_INT_SETTING,)
+DEFAULT_PLAY_SETTING = "default_play"
+"""``setting default_play = P``: the vocabulary's default play (``docs/semantics.md``)."""
+
+KNOWN_SETTINGS = (BARE_INT_SETTING, DEFAULT_PLAY_SETTING)
 """Vocabulary settings the compiler understands."""
 
 
@@ -96,6 +99,12 @@ def check_vocabulary(prog: Program) -> list[Diagnostic]:
         if s.name not in KNOWN_SETTINGS:
             ec.warn("W103", s.span, f"unknown setting `{s.name}`; it has no effect",
                     *((f"help: did you mean `{n}`?",) if (n := suggest(s.name, KNOWN_SETTINGS)) else ()))
+        elif s.name == DEFAULT_PLAY_SETTING:
+            if not isinstance(s.value, ir.Name):
+                ec.error("E119", s.span, f"setting `{s.name}` takes the name of a play")
+            elif s.value.id not in prog.plays:
+                _unknown_play(ec, f"default play `{s.value.id}` of the vocabulary", s.value.id,
+                              s.value.span or s.span, list(prog.plays))
         elif s.name == BARE_INT_SETTING:
             if not isinstance(s.value, ir.Name):
                 ec.error("E119", s.span, f"setting `{s.name}` takes the name of an int state "

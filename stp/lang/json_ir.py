@@ -4,7 +4,9 @@ The schema is documented in ``docs/ir-schema.md`` and ``docs/ir.schema.json``.
 In short:
 
 - the top level is ``{"ir_version": 1, "source": {...}, "plays": [...],
-  "tactics": [...], "playbooks": [...], "vocabulary": {...}}``;
+  "tactics": [...], "playbooks": [...], "vocabulary": {...}}``; ``plays`` are the
+  plays of the compiled files, and the shipped vocabularies' own plays (``MSLDefault``)
+  are in ``vocabulary.plays``;
 - every IR node is an object whose ``"kind"`` is the node's class in snake case
   (``bool_op``, ``in_zone``, ``tactic_call``) and whose other keys are the IR's
   field names (plays say ``timeout`` for the IR's ``timeout_s``);
@@ -35,6 +37,7 @@ from stp.lang import ir
 
 if TYPE_CHECKING:
     from stp.lang.loader import CompileResult
+
 
 __all__ = ["node_to_json", "result_to_json", "dumps", "number", "VOCABULARY_SECTIONS"]
 
@@ -106,6 +109,8 @@ def result_to_json(result: CompileResult) -> dict[str, Any]:
     vocab["role_types"] = [node_to_json(r) for r in prog.role_types.values()]
     vocab["settings"] = [node_to_json(s) for s in prog.settings.values()]
     vocab["team"] = node_to_json(prog.team) if prog.team is not None else None
+    own = {p.name for p in result.plays}
+    vocab["plays"] = [node_to_json(p) for p in prog.plays.values() if p.name not in own]
     return {
         "ir_version": ir.IR_VERSION,
         "source": {
@@ -113,7 +118,7 @@ def result_to_json(result: CompileResult) -> dict[str, Any]:
             "dialect": result.dialect,
             "modules": [{"path": m.path, "dialect": m.dialect} for m in result.modules],
         },
-        "plays": [node_to_json(p) for p in prog.plays.values()],
+        "plays": [node_to_json(p) for p in result.plays],
         "tactics": [node_to_json(t) for t in prog.tactics.values()],
         "playbooks": [node_to_json(p) for p in prog.playbooks.values()],
         "vocabulary": vocab,

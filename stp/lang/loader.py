@@ -50,6 +50,8 @@ PRELUDES = ("msl", "msl18", "tu", "cmd", "cmd02")
 """Import names that refer to shipped vocabularies rather than files."""
 
 _PRELUDE_DISPLAY = "<stp>/prelude/"
+PRELUDE_DISPLAY = _PRELUDE_DISPLAY
+"""How the shipped vocabularies' paths start in spans and module paths."""
 
 # A literal such as 1e99999999 would take minutes to expand exactly; refuse it before parsing.
 # So would a literal of thousands of digits (Python also refuses to convert those).
@@ -110,8 +112,11 @@ class CompileResult:
 
     @property
     def plays(self) -> tuple[ir.Play, ...]:
-        """Every play of the program, in declaration order."""
-        return tuple(self.program.plays.values())
+        """Every play of the program in declaration order, except the shipped
+        vocabularies' own plays (``MSLDefault``; they are in ``program.plays``)."""
+        shipped = {p.name for m in self.modules if m.path.startswith(PRELUDE_DISPLAY)
+                   for p in m.of_type(ir.Play)}
+        return tuple(p for p in self.program.plays.values() if p.name not in shipped)
 
     @property
     def own_plays(self) -> tuple[ir.Play, ...]:

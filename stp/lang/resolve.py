@@ -30,13 +30,12 @@ from typing import Any
 from stp.lang import ir
 from stp.lang import resolved as r
 from stp.lang._types import BOOL, INT, POINT, REAL, ROBOT, ROLE, SYMBOL, ZONE, Ty, from_ir
+from stp.lang.check import DEFAULT_PLAY_SETTING
 from stp.lang.program import GAME_STATE_ENUM, GAME_STATE_VAR, Program
 
 __all__ = ["Resolved", "resolve", "ResolveError", "DEFAULT_PLAY_SETTING", "ACTIVE_BINDINGS"]
 
-DEFAULT_PLAY_SETTING = "default_play"
-"""``setting default_play = P``: the vocabulary's default play (``docs/semantics.md``,
-"Implied playbooks and default plays")."""
+
 
 ACTIVE_BINDINGS: Mapping[str, ir.Collection] = {
     "n_own_active": ir.Collection.OWN,

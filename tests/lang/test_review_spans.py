@@ -36,7 +36,7 @@ def test_unknown_plays_of_a_playbook_are_worded_naturally() -> None:
     code, line, col, msg, notes = _only(base + "playbook B {\n  play PP\n}\n", "p.stp")
     assert (code, line, col) == ("E101", 6, 3)
     assert msg == "unknown play `PP` in playbook `B`"
-    assert notes == ("help: the plays in scope are `Attack`",)
+    assert notes == ("help: the plays in scope are `MSLDefault`, `Attack`",)
     code, _, _, msg, notes = _only(base + "playbook B {\n  play Attack\n  default Atack\n}\n", "p.stp")
     assert msg == "unknown default play `Atack` of playbook `B`"
     assert notes == ("help: did you mean `Attack`?",)
