@@ -64,13 +64,14 @@ def check_exactness(prog: Program) -> list[Diagnostic]:
             return
         here = getattr(node, "span", None) or span
         if isinstance(node, ir.Compare):
-            for side, other in ((node.left, node.right), (node.right, node.left)):
+            sides: tuple[tuple[Any, Any], ...] = ((node.left, node.right), (node.right, node.left))
+            for side, other in sides:
                 if _is_dist(side, prog) and not _has_dist(other, prog):
                     walk(side.args, here)
                 else:
                     walk(side, here)
             return
-        if _is_dist(node, prog):
+        if isinstance(node, ir.Call) and _is_dist(node, prog):
             err("E130", here, "`dist(...)` may only be compared with a constant or a linear term",
                 "help: write `dist(p, q) < r` (or `>`, `<=`, `>=`), with no other `dist` and no "
                 "arithmetic on the distance; both sides are then squared exactly",

@@ -102,7 +102,7 @@ def node_to_json(v: Any) -> Any:
 def result_to_json(result: CompileResult) -> dict[str, Any]:
     """The whole compilation as JSON-ready data."""
     prog = result.program
-    vocab: dict[str, list[Any]] = {s: [] for s in sorted(set(VOCABULARY_SECTIONS.values()))}
+    vocab: dict[str, Any] = {s: [] for s in sorted(set(VOCABULARY_SECTIONS.values()))}
     for decl in prog.vocabulary.values():
         vocab[VOCABULARY_SECTIONS[type(decl)]].append(node_to_json(decl))
     vocab["constraints"] = [node_to_json(c) for c in prog.constraints.values()]

@@ -29,7 +29,7 @@ from typing import Any
 
 from stp.lang import ir
 from stp.lang import resolved as r
-from stp.lang._types import BOOL, INT, POINT, REAL, ROBOT, ROLE, SYMBOL, ZONE, Ty, from_ir
+from stp.lang._types import BOOL, INT, POINT, REAL, ROBOT, ZONE, Ty, from_ir
 from stp.lang.check import DEFAULT_PLAY_SETTING
 from stp.lang.program import GAME_STATE_ENUM, GAME_STATE_VAR, Program
 
@@ -303,8 +303,8 @@ class _Resolver:
             if isinstance(c1, r.Const) and isinstance(c2, r.Const):
                 (x1, y1), (x2, y2) = c1.value, c2.value  # type: ignore[misc]
                 lx, hx, ly, hy = min(x1, x2), max(x1, x2), min(y1, y2), max(y1, y2)
-                vs = ((lx, ly), (hx, ly), (hx, hy), (lx, hy))
-                return r.Polygon(tuple(r.Const(v, POINT) for v in vs), name, span=sp)
+                corners_q = ((lx, ly), (hx, ly), (hx, hy), (lx, hy))
+                return r.Polygon(tuple(r.Const(v, POINT) for v in corners_q), name, span=sp)
             xs = (_coord(c1, "x"), _coord(c2, "x"))
             ys = (_coord(c1, "y"), _coord(c2, "y"))
             lo_x, hi_x = r.Func("min", xs, REAL), r.Func("max", xs, REAL)
@@ -312,12 +312,12 @@ class _Resolver:
             corners = ((lo_x, lo_y), (hi_x, lo_y), (hi_x, hi_y), (lo_x, hi_y))
             return r.Polygon(tuple(r.PointOf(x, y) for x, y in corners), name, span=sp)
         if isinstance(s, ir.PolygonShape):
-            vs = tuple(self.expr(v, scope) for v in s.vertices)
-            if all(isinstance(v, r.Const) for v in vs):
-                pts = [v.value for v in vs if isinstance(v, r.Const)]
-                if _signed_area2(pts) < 0:  # type: ignore[arg-type]
-                    vs = tuple(reversed(vs))
-            return r.Polygon(vs, name, span=sp)
+            verts = tuple(self.expr(v, scope) for v in s.vertices)
+            if all(isinstance(v, r.Const) for v in verts):
+                pts: list[Any] = [v.value for v in verts if isinstance(v, r.Const)]
+                if _signed_area2(pts) < 0:
+                    verts = tuple(reversed(verts))
+            return r.Polygon(verts, name, span=sp)
         if isinstance(s, ir.RotatedRectShape):
             return self._rotrect(s, scope, name)
         return r.Disc(self.expr(s.center, scope), self.expr(s.radius, scope), name, span=sp)

@@ -1,0 +1,149 @@
+"""What an expression is evaluated on: one robot's world state, its hold timers and
+the play context (``docs/semantics.md``, "Evaluation").
+
+>>> from stp.world import BallState, WorldState
+>>> w = WorldState(0.0, BallState((0.0, -5.0)), (), ())
+>>> ctx = Context(w)
+>>> ctx.now
+0.0
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from stp.lang import resolved as r
+from stp.world import WorldState
+
+__all__ = ["Context", "HoldTimers", "EvalError", "Decide", "STALE_AFTER_S", "held_predicates"]
+
+Decide = Callable[[str, tuple[Any, ...]], Any]
+"""A decision function: ``decide(name, args) -> value`` (the robot interface's)."""
+
+STALE_AFTER_S = 0.5
+"""A world model older than this (no fresh observation) is stale: its robot abstains
+from voting and its hold timers restart (``docs/semantics.md``, "Hysteresis").
+Estimate: ten control ticks at 20 Hz, longer than any latency of the sensing model
+(tens of milliseconds) and shorter than the 0.2 s hysteresis plus a pass's flight."""
+
+
+class EvalError(Exception):
+    """An expression cannot be evaluated in this context (a free predicate or a local
+    the context does not supply, a decision without a ``decide`` function, a binding
+    the world model does not have). A fault of the caller, reported with the node."""
+
+
+class HoldTimers:
+    """One robot's hysteresis timers, on its own clock.
+
+    For each held predicate (keyed by its resolved node, so that ``p(1)`` and
+    ``p(2)`` have their own timers) the timer holds the time since which the
+    predicate's body has been true at every tick. :meth:`update` is called once
+    per tick with the body values, before conditions are evaluated; :meth:`reset`
+    after a sensing gap (and at start-up, timers are empty). A held predicate is
+    true when its body is true and ``now - since >= hold``.
+
+    >>> from fractions import Fraction as F
+    >>> from stp.lang import resolved as r
+    >>> p = r.Pred("p", r.Const(True, r.BOOL), F(1, 5))
+    >>> h = HoldTimers()
+    >>> h.update(0.0, {p: True}); h.held(p, 0.1)
+    False
+    >>> h.update(0.25, {p: True}); h.held(p, 0.25)
+    True
+    """
+
+    __slots__ = ("_since",)
+
+    def __init__(self) -> None:
+        self._since: dict[r.Pred, float] = {}
+
+    def update(self, now: float, bodies: Mapping[r.Pred, bool]) -> None:
+        """Record this tick's body values: a true body starts (or keeps) its timer,
+        a false one clears it."""
+        since = self._since
+        for pred, value in bodies.items():
+            if value:
+                if pred not in since:
+                    since[pred] = now
+            else:
+                since.pop(pred, None)
+
+    def since(self, pred: r.Pred) -> float | None:
+        """Since when the body of ``pred`` has been true (``None``: it is not)."""
+        return self._since.get(pred)
+
+    def held(self, pred: r.Pred, now: float) -> bool:
+        """Whether the timer of ``pred`` has run for its hold time at ``now``."""
+        s = self._since.get(pred)
+        return s is not None and pred.hold_s is not None and now - s >= float(pred.hold_s)
+
+    def reset(self) -> None:
+        """Forget every timer (a sensing gap: evidence from before it does not count)."""
+        self._since.clear()
+
+    def snapshot(self) -> dict[str, float]:
+        """The running timers by predicate name (for annotations and messages)."""
+        return {_key(p): s for p, s in self._since.items()}
+
+
+def _key(p: r.Pred) -> str:
+    return p.name if not p.args else f"{p.name}/{len(p.args)}#{hash(p.args) & 0xffff:04x}"
+
+
+@dataclass(slots=True)
+class Context:
+    """One evaluation's inputs.
+
+    - ``world``: the robot's world model (``now`` defaults to its ``t_s``);
+    - ``holds``: its hold timers; with ``settled`` set, held predicates equal their
+      bodies (the settled states of the static analyses) and timers are not read;
+    - ``locals``: tactic parameters, ``let`` bindings and cmd02 opponent roles, by name;
+    - ``facts``: the values of free predicates (declared without a body);
+    - ``decide``: the robot's decision functions;
+    - ``me``: the evaluating robot's id; ``roles``: role index -> robot id of the
+      filled roles of the running play.
+    """
+
+    world: WorldState
+    holds: HoldTimers | None = None
+    settled: bool = False
+    locals: Mapping[str, Any] = field(default_factory=dict)
+    facts: Mapping[str, bool] = field(default_factory=dict)
+    decide: Decide | None = None
+    me: int | None = None
+    roles: Mapping[int, int] = field(default_factory=dict)
+    now_s: float | None = None
+
+    @property
+    def now(self) -> float:
+        """The robot's clock: ``now_s``, else the world model's time."""
+        return self.world.t_s if self.now_s is None else self.now_s
+
+
+def held_predicates(exprs: Iterable[r.Expr | r.Zone | None]) -> tuple[r.Pred, ...]:
+    """Every predicate with a positive hold reachable from ``exprs`` (bodies
+    included), in first-seen order: the timers a robot must keep."""
+    out: dict[r.Pred, None] = {}
+    seen: set[int] = set()
+
+    def walk(node: Any) -> None:
+        if node is None or isinstance(node, str | int | float | bool) or id(node) in seen:
+            return
+        if isinstance(node, tuple):
+            for x in node:
+                walk(x)
+            return
+        seen.add(id(node))
+        if isinstance(node, r.Pred):
+            if node.hold_s is not None and node.hold_s > 0:
+                out.setdefault(node, None)
+        for name in getattr(node, "__slots__", ()):
+            if name != "span":
+                walk(getattr(node, name, None))
+
+    for e in exprs:
+        walk(e)
+    return tuple(out)
