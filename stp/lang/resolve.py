@@ -236,10 +236,7 @@ class _Resolver:
     def _arith(self, e: ir.Arith, scope: Scope) -> r.Expr:
         a, b = self.expr(e.left, scope), self.expr(e.right, scope)
         sp = e.span
-        if a.ty == POINT or b.ty == POINT:
-            ty = POINT
-        else:
-            ty = _num_ty(a.ty, b.ty, e.op)
+        ty = POINT if POINT in (a.ty, b.ty) else _num_ty(a.ty, b.ty, e.op)
         if isinstance(a, r.Const) and isinstance(b, r.Const):
             folded = _fold(e.op, a.value, b.value)
             if folded is not None:

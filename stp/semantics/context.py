@@ -137,9 +137,8 @@ def held_predicates(exprs: Iterable[r.Expr | r.Zone | None]) -> tuple[r.Pred, ..
                 walk(x)
             return
         seen.add(id(node))
-        if isinstance(node, r.Pred):
-            if node.hold_s is not None and node.hold_s > 0:
-                out.setdefault(node, None)
+        if isinstance(node, r.Pred) and node.hold_s is not None and node.hold_s > 0:
+            out.setdefault(node, None)
         for name in getattr(node, "__slots__", ()):
             if name != "span":
                 walk(getattr(node, name, None))

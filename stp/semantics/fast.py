@@ -300,7 +300,7 @@ class _Compiler:
 
             def in_poly(c: Context) -> bool:
                 px, py = fp(c)
-                for x1, y1, dx, dy in edges:
+                for x1, y1, dx, dy in edges:  # noqa: SIM110 (a plain loop is faster than all())
                     if dx * (py - y1) - dy * (px - x1) < 0:
                         return False
                 return True
