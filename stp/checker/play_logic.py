@@ -1,0 +1,274 @@
+"""Play-logic analyses of one playbook (``docs/checker.md``, "Play logic").
+
+Every query is over settled world states (held predicates equal their bodies)
+with the vocabulary's domain constraints; play applicability is the precondition
+and the robot range on the number of play robots (``docs/semantics.md``).
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from typing import Any
+
+import z3
+
+from stp.diagnostics import Related, Severity
+from stp.lang import ir
+from stp.lang import resolved as r
+
+from .context import Analysis, conjuncts, reads
+from .findings import Finding, make
+from .regions import gap_regions
+from .show import show
+
+__all__ = ["check_plays", "check_playbook", "OVERLAP_CAP"]
+
+OVERLAP_CAP = 8
+"""How many overlapping plays one ``precondition-overlap`` finding lists by name."""
+
+
+def _span(play: r.Play, e: Any = None) -> Any:
+    sp = getattr(e, "span", None)
+    if sp is not None and play.span is not None and sp.file == play.span.file:
+        return sp
+    return play.span
+
+
+def _why(parts: list[r.Expr]) -> str:
+    if len(parts) == 2:
+        shared = reads(parts[0]) & reads(parts[1])
+        if shared:
+            names = ", ".join(f"`{n}`" for n in sorted(shared))
+            return (f"`{show(parts[0])}` and `{show(parts[1])}` exclude each other: "
+                    f"both read {names}")
+        return f"`{show(parts[0])}` and `{show(parts[1])}` exclude each other"
+    if len(parts) == 1:
+        return f"`{show(parts[0])}` can never hold under the domain constraints"
+    return "together, " + ", ".join(f"`{show(p)}`" for p in parts) + " can never hold"
+
+
+def _unsat(an: Analysis, play: r.Play, which: str, e: r.Expr) -> list[Finding]:
+    enc, s = an.enc, an.solver
+    if s.sat(enc.expr(e)):
+        return []
+    parts = conjuncts(e)
+    core_labels = s.core([enc.expr(p) for p in parts], [str(i) for i in range(len(parts))])
+    core = [parts[int(i)] for i in core_labels]
+    related = tuple(Related(_span(play, p), f"`{show(p)}`") for p in core
+                    if getattr(p, "span", None) is not None)
+    return [make(f"unsat-{which}", _span(play, e),
+                 f"the {which} of `{play.name}` can never hold: {_why(core)}",
+                 plays=(play.name,), related=related,
+                 notes=tuple(f"conflicting conjunct: `{show(p)}`" for p in core),
+                 data={"core": [show(p) for p in core]}, key=which)]
+
+
+def check_plays(an: Analysis, plays: list[r.Play]) -> list[Finding]:
+    """The per-play checks: unsatisfiable conditions, invariant-not-implied,
+    unreachable-done, role-count."""
+    out: list[Finding] = []
+    for play in plays:
+        out += an.guarded(f"the conditions of `{play.name}`", play.span, (play.name,),
+                          lambda p=play: _per_play(an, p)) or []
+    return out
+
+
+def _per_play(an: Analysis, play: r.Play) -> list[Finding]:
+    enc, s = an.enc, an.solver
+    out: list[Finding] = []
+    unsat_pre = _unsat(an, play, "precondition", play.precondition)
+    out += unsat_pre
+    unsat_inv = _unsat(an, play, "invariant", play.invariant)
+    out += unsat_inv
+    if unsat_pre:
+        return out
+    out += _role_count(an, play)
+    app = an.applies(play)
+    if not unsat_inv and s.sat(app):
+        bad = z3.And(app, z3.Not(enc.expr(play.invariant)))
+        ans = s.find(bad, z3.And(an.applies_robust(play),
+                                 enc.robust(play.invariant, positive=False)))
+        if ans.sat:
+            assert ans.witness is not None
+            always = not s.sat(app, enc.expr(play.invariant))
+            failing = [c for c in conjuncts(play.invariant) if s.sat(app, z3.Not(enc.expr(c)))]
+            names = ", ".join(f"`{show(c)}`" for c in failing)
+            where = "in every state where it applies" if always else "in some states where it applies"
+            out.append(make(
+                "invariant-not-implied", _span(play, play.precondition),
+                f"`{play.name}` aborts as soon as it is chosen {where}: its precondition holds "
+                f"and its invariant fails ({names})",
+                plays=(play.name,), witness=ans.witness,
+                notes=(f"witness: {_words(ans.witness)}",),
+                related=tuple(Related(_span(play, c), f"failing invariant conjunct `{show(c)}`")
+                              for c in failing if getattr(c, "span", None) is not None),
+                data={"failing": [show(c) for c in failing], "always": always},
+                key="inv"))
+    if not unsat_inv:
+        inv = enc.expr(play.invariant)
+        for i, (outcome, cond) in enumerate(play.done):
+            if not s.sat(inv, enc.expr(cond)):
+                out.append(make(
+                    "unreachable-done", _span(play, cond),
+                    f"the DONE condition `{show(cond)}` ({outcome.value}) of `{play.name}` can "
+                    "never hold while its invariant holds",
+                    plays=(play.name,), key=f"done{i}"))
+    return out
+
+
+def _role_count(an: Analysis, play: r.Play) -> list[Finding]:
+    res, enc, s = an.res, an.enc, an.solver
+    outside = {o.robot for o in res.team.outside}
+    team_play = len([i for i in range(res.team.own) if i not in outside])
+    pre = enc.expr(play.precondition)
+    n = enc.n_play_robots()
+    feasible = [k for k in range(0, team_play + 1) if s.sat(pre, n == k)]
+    in_range = [k for k in feasible if play.min_robots <= k <= play.max_robots]
+    out: list[Finding] = []
+    if not in_range:
+        out.append(make(
+            "role-count", play.span,
+            f"`{play.name}` can never apply: its robot range {play.min_robots}..{play.max_robots}, "
+            f"its precondition's robot counts (possible: {_ks(feasible)} play robots) and the team "
+            f"({team_play} play robots) have nothing in common",
+            plays=(play.name,), data={"feasible": feasible, "team": team_play}, key="none"))
+    elif play.max_robots > team_play:
+        out.append(make(
+            "role-count", play.span,
+            f"`{play.name}` allows up to {play.max_robots} robots but the team has only "
+            f"{team_play} play robots", plays=(play.name,), severity=Severity.WARNING,
+            data={"feasible": feasible, "team": team_play}, key="max"))
+    return out
+
+
+def _ks(ks: list[int]) -> str:
+    if not ks:
+        return "none"
+    if ks == list(range(ks[0], ks[-1] + 1)) and len(ks) > 2:
+        return f"{ks[0]}..{ks[-1]}"
+    return ", ".join(map(str, ks))
+
+
+def _words(w: Any) -> str:
+    from .witness import describe_world
+
+    return describe_world(w)
+
+
+# ---------------------------------------------------------------------------------------
+# Across the plays of a playbook
+
+
+def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
+    """Overlaps, shadowed plays, coverage gaps of one playbook."""
+    plays = [an.res.plays[name] for name, _w in pb.plays]
+    weights = dict(pb.plays)
+    live = [p for p in plays if an.guarded("applicability", p.span, (p.name,),
+                                           lambda p=p: an.solver.sat(an.applies(p)))]
+    out: list[Finding] = []
+    out += _overlaps(an, pb, live, weights)
+    if pb.selection == ir.SelectionMode.PRIORITY:
+        out += _shadowed(an, live, plays)
+    out += an.guarded(f"the coverage of `{pb.name}`", pb.span, tuple(p.name for p in plays),
+                      lambda: gap_regions(an, pb, plays)) or []
+    return out
+
+
+def _abstract(an: Analysis, play: r.Play) -> dict[str, frozenset[int]]:
+    """For each enum state variable, the values under which the play can apply (a
+    sound filter: plays with disjoint value sets cannot overlap)."""
+    out: dict[str, frozenset[int]] = {}
+    app = an.applies(play)
+    for name, sv in an.res.state.items():
+        if isinstance(sv, r.StateVar) and sv.ty.kind == "enum" and sv.name in reads(
+                play.precondition):
+            v = an.enc.state_var(sv)
+            vals = frozenset(i for i in range(len(an.res.enums.get(sv.ty.enum or "", ())))
+                             if an.solver.sat(app, v == i))
+            out[name] = vals
+    return out
+
+
+def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
+              weights: dict[str, Fraction]) -> list[Finding]:
+    abstract = {p.name: an.guarded("applicability", p.span, (p.name,),
+                                   lambda p=p: _abstract(an, p)) or {} for p in plays}
+    pairs: dict[str, list[tuple[r.Play, Any]]] = {}
+    for j, b in enumerate(plays):
+        for a in plays[:j]:
+            if a.max_robots < b.min_robots or b.max_robots < a.min_robots:
+                continue
+            aa, ab = abstract[a.name], abstract[b.name]
+            if any(k in ab and not (aa[k] & ab[k]) for k in aa):
+                continue
+            ans = an.guarded(f"the overlap of `{a.name}` and `{b.name}`", b.span,
+                             (a.name, b.name),
+                             lambda a=a, b=b: an.solver.find(
+                                 z3.And(an.applies(a), an.applies(b)),
+                                 z3.And(an.applies_robust(a), an.applies_robust(b))))
+            if ans is not None and ans.sat:
+                pairs.setdefault(b.name, []).append((a, ans.witness))
+    out: list[Finding] = []
+    byname = {p.name: p for p in plays}
+    for bname, lst in pairs.items():
+        b = byname[bname]
+        real = [(a, w) for a, w in lst if not w.boundary_only]
+        edge = [(a, w) for a, w in lst if w.boundary_only]
+        for group, check in ((real, "precondition-overlap"), (edge, "boundary-only")):
+            if not group:
+                continue
+            a0, w0 = group[0]
+            names = [a.name for a, _ in group]
+            shown = ", ".join(f"`{n}`" for n in names[:OVERLAP_CAP])
+            more = f" and {len(names) - OVERLAP_CAP} more" if len(names) > OVERLAP_CAP else ""
+            sev = None
+            if pb.selection == ir.SelectionMode.PRIORITY:
+                tail = f"; in priority order {shown} win{'s' if len(names) == 1 else ''} there"
+            else:
+                zero = [n for n in [bname, *names] if weights.get(n, Fraction(1)) == 0]
+                tail = "; the weighted choice picks among them (intended)"
+                if zero and check == "precondition-overlap":
+                    sev = Severity.WARNING
+                    tail = (f"; {', '.join(f'`{z}`' for z in zero)} ha"
+                            f"{'s' if len(zero) == 1 else 've'} weight 0 and is never chosen there")
+            what = ("applies in the same states as" if check == "precondition-overlap"
+                    else "touches, on a boundary only (zero area),")
+            out.append(make(
+                check, b.span, f"`{bname}` {what} {shown}{more}{tail}",
+                plays=(bname, *names), witness=w0, severity=sev,
+                notes=(f"witness: {_words(w0)} (both `{bname}` and `{a0.name}` apply)",),
+                related=tuple(Related(a.span, f"`{a.name}` also applies") for a, _ in
+                              group[:OVERLAP_CAP]),
+                data={"overlaps": names, "count": len(names), "boundary_only": check != "precondition-overlap"},
+                key="overlap"))
+    return out
+
+
+def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play]) -> list[Finding]:
+    out: list[Finding] = []
+    for j, b in enumerate(plays):
+        if b not in live or j == 0:
+            continue
+        higher = [a for a in plays[:j] if a in live]
+        if not higher:
+            continue
+        free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
+        ok = an.guarded(f"whether `{b.name}` is shadowed", b.span, (b.name,),
+                        lambda free=free: an.solver.sat(free))
+        if ok is None or ok:
+            continue
+        ans = an.solver.find(an.applies(b), an.applies_robust(b))
+        assert ans.witness is not None
+        from stp.semantics.plays import applicable_plays  # noqa: F401  (documented link)
+
+        takers = [a.name for a in higher if an.solver.sat(an.applies(a), an.applies(b))]
+        out.append(make(
+            "shadowed-play", b.span,
+            f"`{b.name}` can never be selected: wherever it applies a higher-priority play "
+            f"applies too ({', '.join(f'`{t}`' for t in takers)})",
+            plays=(b.name, *takers), witness=ans.witness,
+            notes=(f"witness of `{b.name}` applying: {_words(ans.witness)}",),
+            related=tuple(Related(res_play.span, f"`{res_play.name}` takes it")
+                          for res_play in higher if res_play.name in takers),
+            data={"takers": takers}, key="shadowed"))
+    return out

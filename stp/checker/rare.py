@@ -1,0 +1,137 @@
+"""``rare-play``: the share of the state space in which each play applies.
+
+The measure (``docs/checker.md``, "rare-play"): the ball position uniform over the
+field (the ``FIELD`` zone when the vocabulary has one, else the ball's range under
+the domain constraints), possession and game state uniform over their members,
+the number of active own robots uniform over ``1..team`` (a random subset),
+opponents uniform over the field, each active with probability 1/2 (sic: an
+estimate, there is no better prior), free predicates fair coins. Samples are drawn
+from one seeded generator (:data:`SEED`, :data:`SAMPLES`), so the figures are
+reproducible; each sample is a settled state evaluated by the fast evaluator.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Mapping
+from fractions import Fraction
+from typing import Any
+
+from stp.lang import resolved as r
+from stp.lang.resolve import Resolved
+from stp.semantics.context import Context, EvalError
+from stp.semantics.fast import compile_expr
+from stp.semantics.plays import play_robots
+from stp.world import BallState, GameState, Possession, RobotState, WorldState
+
+from .findings import Finding, make
+
+__all__ = ["play_shares", "rare_findings", "SAMPLES", "SEED", "RARE_SHARE", "field_box"]
+
+SAMPLES = 2000
+"""Samples per program: a share's standard error is at most 1.1 % (sqrt(0.25/2000))."""
+
+SEED = 20170707
+"""The sampler's seed (the RoboCup 2017 symposium date: any fixed number would do)."""
+
+RARE_SHARE = 0.005
+"""Plays applying in less than 0.5 % of the samples are flagged (a note)."""
+
+
+def field_box(res: Resolved) -> tuple[float, float, float, float]:
+    """``(x0, x1, y0, y1)`` of the field the ball is drawn from."""
+    z = res.zones.get("FIELD")
+    if isinstance(z, r.Polygon) and z.constant:
+        pts = [v.value for v in z.vertices if isinstance(v, r.Const)]
+        xs = [float(p[0]) for p in pts]  # type: ignore[index]
+        ys = [float(p[1]) for p in pts]  # type: ignore[index]
+        return min(xs), max(xs), min(ys), max(ys)
+    for c in res.constraints:
+        e = c.expr
+        if isinstance(e, r.InZone) and isinstance(e.zone, r.Polygon) and e.zone.constant:
+            pts = [v.value for v in e.zone.vertices if isinstance(v, r.Const)]
+            xs = [float(p[0]) for p in pts]  # type: ignore[index]
+            ys = [float(p[1]) for p in pts]  # type: ignore[index]
+            return min(xs), max(xs), min(ys), max(ys)
+    return -7.0, 7.0, -11.0, 11.0
+
+
+def _free_preds(plays: list[r.Play]) -> list[str]:
+    out: dict[str, None] = {}
+    seen: set[int] = set()
+
+    def walk(n: Any) -> None:
+        if n is None or isinstance(n, str | int | float | bool | Fraction) or id(n) in seen:
+            return
+        if isinstance(n, tuple):
+            for x in n:
+                walk(x)
+            return
+        seen.add(id(n))
+        if isinstance(n, r.Pred) and n.body is None:
+            out[n.name] = None
+        for s in getattr(n, "__slots__", ()):
+            if s != "span":
+                walk(getattr(n, s, None))
+
+    for p in plays:
+        walk(p.precondition)
+    return list(out)
+
+
+def samples(res: Resolved, plays: list[r.Play], n: int = SAMPLES,
+            seed: int = SEED) -> list[Context]:
+    """The seeded sample of settled contexts."""
+    rng = random.Random(seed)
+    x0, x1, y0, y1 = field_box(res)
+    games = list(GameState)
+    names = res.enums.get("GameState")
+    if names:
+        games = [g for g in GameState if g.value in names]
+    poss = list(Possession)
+    free = _free_preds(plays)
+    out = []
+    for _ in range(n):
+        k = rng.randint(1, max(1, res.team.own))
+        active = set(rng.sample(range(res.team.own), k)) if res.team.own else set()
+        own = tuple(RobotState(i, (rng.uniform(x0, x1), rng.uniform(y0, y1)), 0.0,
+                               active=i in active) for i in range(res.team.own))
+        opp = tuple(RobotState(i, (rng.uniform(x0, x1), rng.uniform(y0, y1)), 0.0,
+                               active=rng.random() < 0.5) for i in range(res.team.opponents))
+        world = WorldState(0.0, BallState((rng.uniform(x0, x1), rng.uniform(y0, y1))), own, opp,
+                           rng.choice(poss), rng.choice(games))
+        out.append(Context(world, settled=True, facts={f: rng.random() < 0.5 for f in free}))
+    return out
+
+
+def play_shares(res: Resolved, plays: list[r.Play], n: int = SAMPLES) -> dict[str, float]:
+    """Each play's share of the sampled states in which it applies."""
+    ctxs = samples(res, plays, n)
+    nplay = [len(play_robots(res, c.world)) for c in ctxs]
+    out: dict[str, float] = {}
+    for p in plays:
+        f = compile_expr(p.precondition)
+        hits = 0
+        for c, k in zip(ctxs, nplay, strict=True):
+            if p.min_robots <= k <= p.max_robots:
+                try:
+                    hits += bool(f(c))
+                except EvalError:
+                    pass
+        out[p.name] = hits / len(ctxs) if ctxs else 0.0
+    return out
+
+
+def rare_findings(res: Resolved, plays: list[r.Play], shares: Mapping[str, float]
+                  ) -> list[Finding]:
+    """A ``rare-play`` note for each play applying in less than :data:`RARE_SHARE`."""
+    out = []
+    for p in plays:
+        s = shares.get(p.name, 0.0)
+        if s < RARE_SHARE:
+            out.append(make(
+                "rare-play", p.span,
+                f"`{p.name}` applies in {s * 100:.2f} % of the sampled state space "
+                f"(ball uniform over the field, other variables uniform; {SAMPLES} samples)",
+                plays=(p.name,), data={"share": s}, key="rare"))
+    return out

@@ -1,0 +1,236 @@
+"""Witnesses: a z3 model becomes a world state a person can picture and the
+evaluators can run (``docs/checker.md``, "Witnesses").
+
+A :class:`Witness` holds a :class:`~stp.world.WorldState` plus what a world state
+does not carry: the values of free predicates (``facts``), tactic locals and the
+results of decision functions. :meth:`Witness.context` gives the settled
+:class:`~stp.semantics.context.Context` on which the reference evaluator shows the
+finding.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import Any
+
+import z3
+
+from stp.geometry import Disc as GeoDisc
+from stp.lang import resolved as r
+from stp.lang._types import BOOL, POINT, ROBOT
+from stp.semantics.context import Context
+from stp.world import BallState, GameState, Possession, RobotState, WorldState
+
+from .encode import Encoding, RobotSlot
+
+__all__ = ["Witness", "from_model", "describe_world", "world_to_json"]
+
+
+@dataclass(frozen=True, slots=True)
+class Witness:
+    """A concrete settled world state, with the free values it needs.
+    ``boundary_only``: no state at the margin exists; this one lies on a boundary."""
+
+    world: WorldState
+    facts: Mapping[str, bool] = field(default_factory=dict)
+    locals: Mapping[str, Any] = field(default_factory=dict)
+    decisions: Mapping[tuple[str, tuple[Any, ...]], Any] = field(default_factory=dict)
+    boundary_only: bool = False
+
+    def context(self) -> Context:
+        """The settled evaluation context of this witness."""
+        decisions = dict(self.decisions)
+
+        def decide(name: str, args: tuple[Any, ...]) -> Any:
+            for (n, _a), v in decisions.items():
+                if n == name:
+                    return v
+            return None
+
+        return Context(self.world, settled=True, locals=dict(self.locals), facts=dict(self.facts),
+                       decide=decide)
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON object (``docs/checker.schema.json``, ``witness``)."""
+        out = world_to_json(self.world)
+        if self.facts:
+            out["facts"] = dict(sorted(self.facts.items()))
+        if self.locals:
+            out["locals"] = {k: _jsonable(v) for k, v in sorted(self.locals.items())}
+        out["boundary_only"] = self.boundary_only
+        return out
+
+
+def _jsonable(v: Any) -> Any:
+    if isinstance(v, tuple):
+        return [_jsonable(x) for x in v]
+    if isinstance(v, Fraction):
+        return float(v)
+    if isinstance(v, RobotState):
+        return {"id": v.id, "pos": list(v.pos)}
+    return v
+
+
+def world_to_json(w: WorldState) -> dict[str, Any]:
+    """The parts of a world state a finding is about, as JSON."""
+    return {
+        "ball": {"pos": list(w.ball.pos), "vel": list(w.ball.vel)},
+        "possession": w.possession.value,
+        "game": w.game.value,
+        "n_own_active": w.n_own_active,
+        "own": [{"id": x.id, "pos": list(x.pos), "active": x.active, "has_ball": x.has_ball}
+                for x in w.own],
+        "opponents": [{"id": x.id, "pos": list(x.pos), "active": x.active} for x in w.opponents],
+    }
+
+
+def _val(model: z3.ModelRef, v: Any) -> Any:
+    """The model's value of ``v`` (``None`` when the model leaves it free)."""
+    if isinstance(v, tuple):
+        a, b = _val(model, v[0]), _val(model, v[1])
+        if a is None and b is None:
+            return None
+        return (a if a is not None else Fraction(0), b if b is not None else Fraction(0))
+    if not _in_model(model, v):
+        return None
+    x = model.eval(v, model_completion=True)
+    if z3.is_true(x):
+        return True
+    if z3.is_false(x):
+        return False
+    if z3.is_int_value(x):
+        return Fraction(x.as_long())
+    if z3.is_rational_value(x):
+        return Fraction(x.numerator_as_long(), x.denominator_as_long())
+    if z3.is_algebraic_value(x):
+        return Fraction(x.approx(20).as_fraction())
+    return None
+
+
+_NAMES: dict[int, tuple[z3.ModelRef, frozenset[str]]] = {}
+
+
+def _in_model(model: z3.ModelRef, v: Any) -> bool:
+    hit = _NAMES.get(id(model))
+    if hit is None or hit[0] is not model:
+        _NAMES.clear()
+        hit = (model, frozenset(d.name() for d in model.decls()))
+        _NAMES[id(model)] = hit
+    try:
+        return v.decl().name() in hit[1]
+    except z3.Z3Exception:
+        return False
+
+
+# Default spots for robots the finding says nothing about: spread over each half,
+# clear of each other, the ball's usual places and the walls (metres, MSL axes).
+_OWN_SPOTS = ((0.0, -10.0), (-3.0, -7.0), (3.0, -7.0), (-5.0, -4.0), (5.0, -4.0), (-1.5, -2.5),
+              (1.5, -2.5), (-6.0, -9.0), (6.0, -9.0), (-4.0, -1.5), (4.0, -1.5))
+_OPP_SPOTS = ((0.0, 10.0), (-3.0, 7.0), (3.0, 7.0), (-5.0, 4.0), (5.0, 4.0), (-1.5, 2.5),
+              (1.5, 2.5), (-6.0, 9.0), (6.0, 9.0), (-4.0, 1.5), (4.0, 1.5))
+
+
+def _robot(model: z3.ModelRef, s: RobotSlot, spot: tuple[float, float], rid: int,
+           default_active: bool = True) -> RobotState:
+    x, y = _val(model, s.x), _val(model, s.y)
+    vx, vy = _val(model, s.vx), _val(model, s.vy)
+    act = _val(model, s.active)
+    hb = _val(model, s.has_ball)
+    hd = _val(model, s.heading)
+    return RobotState(
+        rid, (float(x) if x is not None else spot[0], float(y) if y is not None else spot[1]),
+        float(hd) if hd is not None else 0.0,
+        (float(vx) if vx is not None else 0.0, float(vy) if vy is not None else 0.0),
+        active=bool(act) if act is not None else default_active,
+        has_ball=bool(hb) if hb is not None else False)
+
+
+def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -> Witness:
+    """The witness of a z3 model of ``enc``'s variables."""
+    res = enc.res
+    ball = (Fraction(0), Fraction(0))
+    vel = (Fraction(0), Fraction(0))
+    possession = Possession.NONE
+    game = GameState.RUNNING
+    for sv in res.state.values():
+        if not isinstance(sv, r.StateVar):
+            continue
+        v = _val(model, enc.state_var(sv))
+        if v is None:
+            continue
+        if sv.binding == "ball.pos":
+            ball = v
+        elif sv.binding == "ball.vel":
+            vel = v
+        elif sv.binding == "possession":
+            possession = Possession(res.enums[sv.ty.enum or ""][int(v)])
+        elif sv.binding == "game":
+            game = GameState(res.enums[sv.ty.enum or ""][int(v)])
+    own = tuple(_robot(model, s, _OWN_SPOTS[i % len(_OWN_SPOTS)], i)
+                for i, s in enumerate(enc.own))
+    opp = tuple(_robot(model, s, _OPP_SPOTS[i % len(_OPP_SPOTS)], i)
+                for i, s in enumerate(enc.opponents))
+    world = WorldState(0.0, BallState((float(ball[0]), float(ball[1])),
+                                      (float(vel[0]), float(vel[1]))),
+                       own, opp, possession, game)
+    facts: dict[str, bool] = {}
+    locals_: dict[str, Any] = {}
+    decisions: dict[tuple[str, tuple[Any, ...]], Any] = {}
+    for key, var in enc.free_items():
+        kind = key[0]
+        if kind == "pred":
+            v = _val(model, var)
+            facts[key[1].name] = bool(v) if v is not None else False
+        elif kind == "local":
+            if isinstance(var, RobotSlot):
+                locals_[key[1]] = _robot(model, var, (0.0, 0.0), 99)
+            else:
+                v = _val(model, var)
+                locals_[key[1]] = _py(v, key[2] if len(key) > 2 else None)
+        elif kind == "decision":
+            d: r.Decision = key[1]
+            if isinstance(var, RobotSlot):
+                decisions[(d.name, ())] = _robot(model, var, (0.0, 0.0), 99)
+            else:
+                decisions[(d.name, ())] = _py(_val(model, var), None)
+        elif kind == "zone":
+            # an unknown convex zone: a small disc around the point, or far from it
+            inside = bool(_val(model, var))
+            src = key[1]
+            if isinstance(src, r.Decision):
+                decisions[(src.name, ())] = (GeoDisc((float(ball[0]), float(ball[1])), 0.5)
+                                             if inside else GeoDisc((1000.0, 1000.0), 0.5))
+    return Witness(world, facts, locals_, decisions, boundary_only)
+
+
+def _py(v: Any, _kind: Any) -> Any:
+    if v is None:
+        return Fraction(0)
+    return v
+
+
+def describe_world(w: Witness, res: Any = None) -> str:
+    """The witness in words: "ball at (1.2, 4.0) m, our ball, 4 robots active"."""
+    world = w.world
+    poss = {"ours": "our ball", "theirs": "their ball", "none": "loose ball"}[
+        world.possession.value]
+    n = world.n_own_active
+    parts = [f"ball at ({_fmt(world.ball.pos[0])}, {_fmt(world.ball.pos[1])}) m", poss,
+             f"{n} own robot{'s' if n != 1 else ''} active"]
+    if world.game != GameState.RUNNING:
+        parts.append(f"game {world.game.value}")
+    for k, v in sorted(w.facts.items()):
+        parts.append(f"{k} {'true' if v else 'false'}")
+    if w.boundary_only:
+        parts.append("(on a boundary)")
+    return ", ".join(parts)
+
+
+def _fmt(v: float) -> str:
+    s = f"{v:.3f}".rstrip("0").rstrip(".")
+    return "0" if s == "-0" else s
+
+
+_ = (BOOL, POINT, ROBOT)
