@@ -57,6 +57,7 @@ CHECKS: Mapping[str, CheckInfo] = {c.name: c for c in (
     CheckInfo("C301", "starved-role", _W,
               "a filled role waits for an event no filled role sends it"),
     CheckInfo("C900", "solver-unknown", _W, "the solver could not decide within its time limit"),
+    CheckInfo("C901", "unused-suppression", _N, "an inline suppression that matches no finding"),
 )}
 
 

@@ -139,9 +139,11 @@ def _tactic_findings(t: r.Tactic, dead: dict[tuple[str, int], Dead],
                         f"`{t.name}.{sname}` can never fire{where}: {d.reason}",
                         plays=plays, key=f"{t.name}.{sname}.{i}"))
     g = tactic_graph(t, dead)
+    stuck = set()
     for st in t.states:
         if st.terminal is None and any(tr.target != st.name for tr in st.transitions) and \
                 all((st.name, i) in dead for i in range(len(st.transitions))):
+            stuck.add(st.name)
             out.append(make("stuck-state", st.span,
                             f"`{t.name}.{st.name}` is stuck{where}: all its transitions are dead",
                             plays=plays, key=f"{t.name}.{st.name}"))
@@ -156,7 +158,7 @@ def _tactic_findings(t: r.Tactic, dead: dict[tuple[str, int], Dead],
     if terminals:
         ends = terminals | holds
         for st in t.states:
-            if st.name not in reach or st.name in ends:
+            if st.name not in reach or st.name in ends or st.name in stuck:
                 continue
             if not (nx.descendants(g, st.name) & ends):
                 path = nx.shortest_path(g, t.initial, st.name)

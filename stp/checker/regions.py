@@ -338,6 +338,11 @@ def gap_regions(an: Analysis, pb: r.Playbook, plays: list[r.Play]) -> list[Findi
         region = _region(an, w, gapf, exprs, bounds, ball, cov)
         regions.append((region, w))
         atom_conds = [_atom_cond(an, n, v) for n, v in region.atoms if v is not None]
+        exact = [b for b in region.boxes if b.exact]
+        if exact and ball is not None:
+            bx, by = an.enc.state_var(ball)
+            atom_conds.append(z3.Or([z3.And(bx >= q(b.x0), bx <= q(b.x1), by >= q(b.y0),
+                                            by <= q(b.y1)) for b in exact]))
         if not atom_conds:
             break
         blocks.append(z3.Not(z3.And(atom_conds)))
@@ -358,7 +363,7 @@ def gap_regions(an: Analysis, pb: r.Playbook, plays: list[r.Play]) -> list[Findi
                 (f"more gap regions exist than the {MAX_REGIONS} listed",) if more and
                 k == len(regions) - 1 else ()),
             related=tuple(Related(p.span, f"`{p.name}` does not apply") for p in plays[:3]),
-            data={"region": region.to_json(), "more": more},
+            data={"region": region.to_json(), "more": more, "playbook": pb.name},
             key=f"gap{k}"))
     return out
 
@@ -385,12 +390,65 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any],
                 return False
         return True
 
-    # widen one atom at a time: a value is kept when the cells are the same for it
-    # and every combination of the values already kept (capped: beyond
-    # MAX_COMBOS combinations a value is not widened)
+    raw = _merge(base_cells, xs, ys)[:8] if bounds is not None and ball is not None else []
+    some_play = z3.Or(*[an.applies(p) for p, _f in gapf.plays],
+                      *([] if cov is None else [z3.Not(an.enc.expr(cov))]))
+    atom_list = _atoms(an, w)
+    fixed = [_atom_cond(an, n, (cur,)) for n, _o, cur in atom_list]
+    boxes: list[Box] = []
+    interiors: list[Any] = []
+    if raw:
+        assert ball is not None
+        bx, by = an.enc.state_var(ball)
+        for i0, i1, j0, j1 in raw:
+            box = (xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1])
+            inside = z3.And(bx > q(box[0]), bx < q(box[1]), by > q(box[2]), by < q(box[3]))
+            exact = _proved(an, inside, *fixed, some_play)
+            boxes.append(Box(*box, exact=exact))
+            if exact:
+                interiors.append(inside)
+    atoms: list[tuple[str, tuple[str, ...] | None]] = []
+    if interiors or bounds is None:
+        # widen one atom at a time with z3: a value is kept when, for it, every
+        # value already kept of the earlier atoms and the witness's values of the
+        # later ones, no play applies anywhere in the exact boxes (for any value of
+        # the other variables)
+        where = z3.Or(interiors) if interiors else z3.BoolVal(True)
+        kept_conds: list[Any] = []
+        for k, (name, options, current) in enumerate(atom_list):
+            keep = [current]
+            for lab, _ch in options:
+                if lab == current:
+                    continue
+                if _proved(an, where, *kept_conds, _atom_cond(an, name, (lab,)),
+                           *fixed[k + 1:], some_play):
+                    keep.append(lab)
+            order = [lab for lab, _ch in options]
+            keep_t = tuple(sorted(keep, key=order.index))
+            kept_conds.append(_atom_cond(an, name, keep_t))
+            atoms.append((name, None if len(keep_t) == len(options) else keep_t))
+        boxes = [b for b in boxes if b.exact] or boxes
+    else:
+        atoms = _widen_by_cells(an, w, world, atom_list, same)
+    return Region(tuple(boxes), tuple(atoms))
+
+
+def _proved(an: Analysis, *conds: Any) -> bool:
+    """Whether ``conds`` together are unsatisfiable (``False`` when undecided)."""
+    try:
+        return not an.solver.sat(*conds)
+    except Exception:  # noqa: BLE001 - an undecided query proves nothing
+        return False
+
+
+def _widen_by_cells(an: Analysis, w: Witness, world: WorldState, atom_list: Any,
+                    same: Any) -> list[tuple[str, tuple[str, ...] | None]]:
+    """Widen the atoms by the cell maps (when z3 proved no box exact): a value is kept
+    when the cells are the same for it and every combination of the values already
+    kept (beyond MAX_COMBOS combinations a value is not widened)."""
     atoms: list[tuple[str, tuple[str, ...] | None]] = []
     kept: list[list[Any]] = []
-    for name, options, current in _atoms(an, w):
+    for name, options, current in atom_list:
         cur_change = next(ch for lab, ch in options if lab == current)
         keep = [current]
         changes = [cur_change]
@@ -415,21 +473,7 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any],
         order = [lab for lab, _ch in options]
         keep_t = tuple(sorted(keep, key=order.index))
         atoms.append((name, None if len(keep_t) == len(options) else keep_t))
-    boxes: list[Box] = []
-    if bounds is not None and ball is not None:
-        bx, by = an.enc.state_var(ball)
-        atom_conds = [_atom_cond(an, n, v) for n, v in atoms if v is not None]
-        for i0, i1, j0, j1 in _merge(base_cells, xs, ys)[:8]:
-            box = (xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1])
-            inside = z3.And(bx > q(box[0]), bx < q(box[1]), by > q(box[2]), by < q(box[3]))
-            some_play = z3.Or(*[an.applies(p) for p, _f in gapf.plays],
-                              *([] if cov is None else [z3.Not(an.enc.expr(cov))]))
-            try:
-                exact = not an.solver.sat(inside, *atom_conds, some_play)
-            except Exception:  # noqa: BLE001 - an undecided box is approximate
-                exact = False
-            boxes.append(Box(*box, exact=exact))
-    return Region(tuple(boxes), tuple(atoms))
+    return atoms
 
 
 _ = RobotState

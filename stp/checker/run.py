@@ -62,7 +62,11 @@ def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
     share_map: dict[str, float] = {}
     if shares and plays:
         share_map = play_shares(res, plays)
-        findings += _rare(res, plays, share_map)
+        never = {f.plays[0] for f in findings if f.plays and (
+            f.check == "unsat-precondition" or (f.check == "role-count"
+                                               and f.data.get("feasible") is not None
+                                               and f.key == "none"))}
+        findings += _rare(res, [p for p in plays if p.name not in never], share_map)
     findings = sorted(_dedupe(findings), key=_order)
     return CheckResult(tuple(findings), share_map, an.solver.queries, an.solver.seconds,
                        time.perf_counter() - t0)

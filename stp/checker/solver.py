@@ -117,7 +117,7 @@ class Solver:
             self.s.push()
             try:
                 if robust is not None:
-                    self.s.add(robust)
+                    self.s.add(robust, *self._robust_domain())
                     self._sync_inside()
                     res = self.s.check()
                     self.queries += 1
@@ -144,6 +144,12 @@ class Solver:
                 self.s.pop()
         finally:
             self.seconds += time.perf_counter() - t0
+
+    def _robust_domain(self) -> list[Any]:
+        """The domain constraints at the margin (a witness clear of the field's edge)."""
+        if not hasattr(self, "_rdom"):
+            self._rdom = [self.enc.robust(c.expr) for c in self.enc.res.constraints]
+        return self._rdom
 
     def _snap(self, model: z3.ModelRef) -> z3.ModelRef:
         """Pin the ball's and the robots' coordinates to a 5 cm grid, one at a time,

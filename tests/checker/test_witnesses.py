@@ -1,0 +1,54 @@
+"""The rule above all: every witness a finding reports shows the finding, by the
+reference evaluator and the fast evaluator, and (away from boundaries) still does
+with the ball moved 2 cm each way."""
+
+from __future__ import annotations
+
+import pytest
+
+from stp.checker.confirm import claims, confirm
+
+from .conftest import FIXTURES, SHIPPED, checked
+
+ALL = [*SHIPPED, *(str(p) for p in sorted(FIXTURES.glob("*.stp")))]
+WITH_WITNESS = {"precondition-overlap", "boundary-only", "coverage-gap", "invariant-not-implied",
+                "shadowed-play", "starved-role"}
+
+
+@pytest.mark.parametrize("path", ALL)
+def test_witnesses_show_their_findings(path: str) -> None:
+    cr, res = checked(path)
+    for f in res.findings:
+        if f.check not in WITH_WITNESS:
+            continue
+        assert f.witness is not None, f.diagnostic.message
+        assert claims(cr.resolved, f), f.check
+        assert confirm(cr.resolved, f, nudge_m=0.02) == [], f.diagnostic.message
+
+
+def test_every_witness_check_is_exercised() -> None:
+    seen = {f.check for p in ALL for f in checked(p)[1].findings if f.witness is not None}
+    assert WITH_WITNESS <= seen, WITH_WITNESS - seen
+
+
+def test_boundary_only_witness_is_on_the_boundary() -> None:
+    cr, res = checked(str(FIXTURES / "boundary_only.stp"))
+    f = next(f for f in res.findings if f.check == "boundary-only")
+    assert f.witness is not None and f.witness.boundary_only
+    assert f.witness.world.ball.pos[1] == 0.0
+    assert confirm(cr.resolved, f) == []
+
+
+def test_witness_margin_is_at_least_the_default() -> None:
+    from fractions import Fraction
+
+    from stp.semantics.reference import evaluate_with_margin
+
+    cr, res = checked(str(FIXTURES / "overlap_shadowed.stp"))
+    f = next(f for f in res.findings if f.check == "precondition-overlap")
+    assert f.witness is not None
+    ctx = f.witness.context()
+    zone1 = cr.resolved.predicates["ballZone1"]
+    value, margin = evaluate_with_margin(zone1, ctx)
+    # the margin of a polygon test is a cross product: edge length (14 m or 5 m) x distance
+    assert value is True and margin >= Fraction(5) * Fraction(5, 100)
