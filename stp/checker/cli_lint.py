@@ -14,6 +14,7 @@ import argparse
 import os
 import sys
 from pathlib import Path
+from typing import Any
 
 __all__ = ["add_arguments", "run", "lint_paths", "PLAYBOOK_SUFFIXES"]
 
@@ -62,7 +63,7 @@ def _files(paths: list[str]) -> tuple[list[str], list[str]]:
 
 
 def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None
-               ) -> tuple[list, dict, dict, list[str]]:  # type: ignore[type-arg]
+               ) -> tuple[list[Any], dict[str, str], dict[str, Any], list[str]]:
     """Compile and check every file; returns (findings, sources, summary, roots)."""
     from stp.lang.loader import compile_file
 

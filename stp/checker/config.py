@@ -165,7 +165,7 @@ def suppress(findings: Sequence[Finding], play_spans: Mapping[str, Any],
             used.add(hit)
             continue
         out.append(f)
-    for k, (play, names, _reason, span) in sorted(marks.items()):
+    for k, (play, names, _reason, _sp) in sorted(marks.items()):
         if k not in used:
             from stp.diagnostics import Span
 

@@ -86,9 +86,7 @@ def reads(e: Any) -> set[str]:
                 walk(x)
             return
         seen.add(id(node))
-        if isinstance(node, r.StateVar):
-            out.add(node.name)
-        elif isinstance(node, r.ActiveCount):
+        if isinstance(node, (r.StateVar, r.ActiveCount)):
             out.add(node.name)
         elif isinstance(node, r.Count):
             out.add(f"the {node.collection.value} robots")

@@ -351,7 +351,7 @@ class Encoding:
                 assert isinstance(c1, r.Const) and isinstance(c2, r.Const)
                 (a1, b1), (a2, b2) = c1.value, c2.value  # type: ignore[misc]
                 # an upper bound of the edge's length, so that the margin is at least m
-                lengths.append(Fraction(float(((a2 - a1) ** 2 + (b2 - b1) ** 2)) ** 0.5 * 1.000001))
+                lengths.append(Fraction(float((a2 - a1) ** 2 + (b2 - b1) ** 2) ** 0.5 * 1.000001))
             else:
                 lengths.append(Fraction(1))
         if const:

@@ -16,6 +16,7 @@ reaches the role, ``on e to me`` only one addressed to it.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
@@ -79,7 +80,7 @@ def dead_transitions(an: Analysis, t: r.Tactic, invariant: r.Expr | None = None,
             elif isinstance(trig, ir.WhenCond) and tr.condition is not None:
                 cond = an.enc.expr(tr.condition)
                 ok = an.guarded(f"the guard of {t.name}.{st.name}", tr.span, (),
-                                lambda cond=cond: an.solver.sat(cond, *inv))
+                                functools.partial(an.solver.sat, cond, *inv))
                 if ok is False:
                     reason = ("its guard can never hold" if not inv
                               else "its guard can never hold while the play's invariant holds")

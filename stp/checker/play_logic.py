@@ -7,6 +7,7 @@ and the robot range on the number of play robots (``docs/semantics.md``).
 
 from __future__ import annotations
 
+import functools
 from fractions import Fraction
 from typing import Any
 
@@ -69,7 +70,7 @@ def check_plays(an: Analysis, plays: list[r.Play]) -> list[Finding]:
     out: list[Finding] = []
     for play in plays:
         out += an.guarded(f"the conditions of `{play.name}`", play.span, (play.name,),
-                          lambda p=play: _per_play(an, p)) or []
+                          functools.partial(_per_play, an, play)) or []
     return out
 
 
@@ -164,7 +165,7 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
     plays = [an.res.plays[name] for name, _w in pb.plays]
     weights = dict(pb.plays)
     live = [p for p in plays if an.guarded("applicability", p.span, (p.name,),
-                                           lambda p=p: an.solver.sat(an.applies(p)))]
+                                           functools.partial(an.solver.sat, an.applies(p)))]
     out: list[Finding] = []
     out += _overlaps(an, pb, live, weights)
     if pb.selection == ir.SelectionMode.PRIORITY:
@@ -192,7 +193,7 @@ def _abstract(an: Analysis, play: r.Play) -> dict[str, frozenset[int]]:
 def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
               weights: dict[str, Fraction]) -> list[Finding]:
     abstract = {p.name: an.guarded("applicability", p.span, (p.name,),
-                                   lambda p=p: _abstract(an, p)) or {} for p in plays}
+                                   functools.partial(_abstract, an, p)) or {} for p in plays}
     pairs: dict[str, list[tuple[r.Play, Any]]] = {}
     for j, b in enumerate(plays):
         for a in plays[:j]:
@@ -203,8 +204,8 @@ def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
                 continue
             ans = an.guarded(f"the overlap of `{a.name}` and `{b.name}`", b.span,
                              (a.name, b.name),
-                             lambda a=a, b=b: an.solver.find(
-                                 z3.And(an.applies(a), an.applies(b)),
+                             functools.partial(
+                                 an.solver.find, z3.And(an.applies(a), an.applies(b)),
                                  z3.And(an.applies_robust(a), an.applies_robust(b))))
             if ans is not None and ans.sat:
                 pairs.setdefault(b.name, []).append((a, ans.witness))
@@ -254,7 +255,7 @@ def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play]) -> list[Fin
             continue
         free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
         ok = an.guarded(f"whether `{b.name}` is shadowed", b.span, (b.name,),
-                        lambda free=free: an.solver.sat(free))
+                        functools.partial(an.solver.sat, free))
         if ok is None or ok:
             continue
         ans = an.solver.find(an.applies(b), an.applies_robust(b))

@@ -12,6 +12,7 @@ reproducible; each sample is a settled state evaluated by the fast evaluator.
 
 from __future__ import annotations
 
+import contextlib
 import random
 from collections.abc import Mapping
 from fractions import Fraction
@@ -114,10 +115,8 @@ def play_shares(res: Resolved, plays: list[r.Play], n: int = SAMPLES) -> dict[st
         hits = 0
         for c, k in zip(ctxs, nplay, strict=True):
             if p.min_robots <= k <= p.max_robots:
-                try:
+                with contextlib.suppress(EvalError):
                     hits += bool(f(c))
-                except EvalError:
-                    pass
         out[p.name] = hits / len(ctxs) if ctxs else 0.0
     return out
 

@@ -138,7 +138,9 @@ def _cuts(exprs: list[Any], lo: tuple[Fraction, Fraction], hi: tuple[Fraction, F
                                min(p[1] for p in pts), max(p[1] for p in pts)))  # type: ignore[index]
         elif isinstance(node, r.Disc) and node.constant:
             assert isinstance(node.center, r.Const) and isinstance(node.radius, r.Const)
-            (cx, cy), rad = node.center.value, node.radius.value  # type: ignore[misc]
+            cval, rval = node.center.value, node.radius.value
+            assert isinstance(cval, tuple) and isinstance(rval, Fraction)
+            (cx, cy), rad = cval, rval
             xs.update((cx - rad, cx + rad, cx))
             ys.update((cy - rad, cy + rad, cy))
             curved.append((cx - rad, cx + rad, cy - rad, cy + rad))

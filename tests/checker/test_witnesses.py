@@ -28,7 +28,7 @@ def test_witnesses_show_their_findings(path: str) -> None:
 
 def test_every_witness_check_is_exercised() -> None:
     seen = {f.check for p in ALL for f in checked(p)[1].findings if f.witness is not None}
-    assert WITH_WITNESS <= seen, WITH_WITNESS - seen
+    assert seen >= WITH_WITNESS, WITH_WITNESS - seen
 
 
 def test_boundary_only_witness_is_on_the_boundary() -> None:
