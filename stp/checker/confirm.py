@@ -41,6 +41,9 @@ def claims(res: Resolved, f: Finding) -> list[tuple[str, bool]]:
             out.append(("coverage", True))
         out.append(("constraints", True))
         return out
+    if c == "transient-gap":
+        return ([(f"applies {name}", False) for name in p]
+                + [("settled: " + " or ".join(f"applies {name}" for name in p), True)])
     if c == "invariant-not-implied":
         return [(f"applies {p[0]}", True), (f"invariant {p[0]}", False)]
     if c == "shadowed-play":
@@ -52,6 +55,10 @@ def claims(res: Resolved, f: Finding) -> list[tuple[str, bool]]:
 
 
 def _holds(res: Resolved, f: Finding, w: Witness, stmt: str, exact: bool) -> bool:
+    if stmt.startswith("settled: "):
+        settled = replace(w, holds=None)
+        return any(_holds(res, f, settled, part, exact)
+                   for part in stmt.removeprefix("settled: ").split(" or "))
     kind, _, arg = stmt.partition(" ")
     ctx = w.context()
     if kind == "applies":

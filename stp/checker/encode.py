@@ -88,8 +88,9 @@ Val = Any  # z3 term, or a (x, y) pair of z3 terms for points, or a RobotSlot
 class Encoding:
     """The z3 variables of one world state and the encoder of expressions."""
 
-    def __init__(self, res: Resolved, prefix: str = "") -> None:
+    def __init__(self, res: Resolved, prefix: str = "", transient: bool = False) -> None:
         self.res = res
+        self.transient = transient
         self.prefix = prefix
         self.vars: dict[str, Any] = {}
         self.free: dict[Any, Any] = {}
@@ -213,6 +214,8 @@ class Encoding:
         if isinstance(e, r.Pred):
             if e.body is None:
                 return self._free(("pred", e), BOOL, f"pred:{e.name}")
+            if self.transient and e.hold_s:
+                return self._held(e, robots)
             if rb is not None:
                 raise AssertionError("robust predicates go through _rb")
             return self._ev(e.body, robots, None)
@@ -270,6 +273,16 @@ class Encoding:
             if ty.kind == "enum":
                 n = len(self.res.enums.get(ty.enum or "", ()))
                 self.side += [v >= 0, v < n]
+        return self.free[key]
+
+    def _held(self, e: r.Pred, robots: dict[str, RobotSlot]) -> Any:
+        """A held predicate in a transient state: a boolean that implies its body
+        (it may be false while the body is true: the timer has not run out)."""
+        key = ("held", e)
+        if key not in self.free:
+            v = self._free(key, BOOL, f"held:{e.name}")
+            assert e.body is not None
+            self.side.append(z3.Implies(v, self._ev(e.body, robots, None)))
         return self.free[key]
 
     def _free_robot(self, key: Any) -> RobotSlot:
@@ -401,6 +414,9 @@ class Encoding:
             if e.body is None:
                 b = self._ev(e, robots, None)
                 return b if positive else z3.Not(b)
+            if self.transient and e.hold_s:
+                h = self._held(e, robots)
+                return z3.And(h, self._rb(e.body, robots, m, True)) if positive else z3.Not(h)
             return self._rb(e.body, robots, m, positive)
         if isinstance(e, r.Not):
             return self._rb(e.operand, robots, m, not positive)

@@ -21,6 +21,7 @@ from .context import Analysis, conjuncts, reads
 from .findings import Finding, make
 from .regions import gap_regions
 from .show import show
+from .transient import transient_gaps
 
 __all__ = ["check_plays", "check_playbook", "OVERLAP_CAP"]
 
@@ -172,6 +173,7 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
         out += _shadowed(an, live, plays)
     out += an.guarded(f"the coverage of `{pb.name}`", pb.span, tuple(p.name for p in plays),
                       lambda: gap_regions(an, pb, plays)) or []
+    out += transient_gaps(an, pb, plays)
     return out
 
 

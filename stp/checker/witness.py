@@ -20,7 +20,7 @@ import z3
 from stp.geometry import Disc as GeoDisc
 from stp.lang import resolved as r
 from stp.lang._types import BOOL, POINT, ROBOT
-from stp.semantics.context import Context
+from stp.semantics.context import Context, HoldTimers
 from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
 from .encode import Encoding, RobotSlot
@@ -38,10 +38,22 @@ class Witness:
     locals: Mapping[str, Any] = field(default_factory=dict)
     decisions: Mapping[tuple[str, tuple[Any, ...]], Any] = field(default_factory=dict)
     boundary_only: bool = False
+    holds: Mapping[r.Pred, bool] | None = None
+    """Transient witnesses only: whether each held predicate's timer has run out."""
 
-    def context(self) -> Context:
-        """The settled evaluation context of this witness."""
+    def context(self, settled: bool | None = None) -> Context:
+        """The evaluation context of this witness: settled, or, for a transient
+        witness, with hold timers that have run out (or just started) as it says."""
         decisions = dict(self.decisions)
+        holds = None
+        if self.holds is not None and not settled:
+            holds = HoldTimers()
+            now = self.world.t_s
+            for p, ran_out in self.holds.items():
+                if ran_out:
+                    holds.update(now - float(p.hold_s or 0) - 1.0, {p: True})
+                elif p.body is not None:
+                    holds.update(now, {p: True})
 
         def decide(name: str, args: tuple[Any, ...]) -> Any:
             for (n, _a), v in decisions.items():
@@ -49,8 +61,8 @@ class Witness:
                     return v
             return None
 
-        return Context(self.world, settled=True, locals=dict(self.locals), facts=dict(self.facts),
-                       decide=decide)
+        return Context(self.world, holds=holds, settled=holds is None, locals=dict(self.locals),
+                       facts=dict(self.facts), decide=decide)
 
     def to_json(self) -> dict[str, Any]:
         """A JSON object (``docs/checker.schema.json``, ``witness``)."""
@@ -59,6 +71,9 @@ class Witness:
             out["facts"] = dict(sorted(self.facts.items()))
         if self.locals:
             out["locals"] = {k: _jsonable(v) for k, v in sorted(self.locals.items())}
+        if self.holds is not None:
+            out["hold_timers"] = {p.name: ("run out" if v else "just started")
+                                  for p, v in sorted(self.holds.items(), key=lambda kv: kv[0].name)}
         out["boundary_only"] = self.boundary_only
         return out
 
@@ -178,9 +193,13 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
     facts: dict[str, bool] = {}
     locals_: dict[str, Any] = {}
     decisions: dict[tuple[str, tuple[Any, ...]], Any] = {}
+    holds: dict[r.Pred, bool] = {}
     for key, var in enc.free_items():
         kind = key[0]
-        if kind == "pred":
+        if kind == "held":
+            v = _val(model, var)
+            holds[key[1]] = bool(v) if v is not None else True
+        elif kind == "pred":
             v = _val(model, var)
             facts[key[1].name] = bool(v) if v is not None else False
         elif kind == "local":
@@ -202,7 +221,8 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
             if isinstance(src, r.Decision):
                 decisions[(src.name, ())] = (GeoDisc((float(ball[0]), float(ball[1])), 0.5)
                                              if inside else GeoDisc((1000.0, 1000.0), 0.5))
-    return Witness(world, facts, locals_, decisions, boundary_only)
+    return Witness(world, facts, locals_, decisions, boundary_only,
+                   holds if enc.transient else None)
 
 
 def _py(v: Any, _kind: Any) -> Any:
@@ -223,6 +243,10 @@ def describe_world(w: Witness, res: Any = None) -> str:
         parts.append(f"game {world.game.value}")
     for k, v in sorted(w.facts.items()):
         parts.append(f"{k} {'true' if v else 'false'}")
+    if w.holds:
+        waiting = sorted({p.name for p, v in w.holds.items() if not v})
+        if waiting:
+            parts.append("hold timer not run out for " + ", ".join(f"`{n}`" for n in waiting))
     if w.boundary_only:
         parts.append("(on a boundary)")
     return ", ".join(parts)

@@ -12,7 +12,7 @@ from .conftest import FIXTURES, SHIPPED, checked
 
 ALL = [*SHIPPED, *(str(p) for p in sorted(FIXTURES.glob("*.stp")))]
 WITH_WITNESS = {"precondition-overlap", "boundary-only", "coverage-gap", "invariant-not-implied",
-                "shadowed-play", "starved-role"}
+                "shadowed-play", "starved-role", "transient-gap"}
 
 
 @pytest.mark.parametrize("path", ALL)
