@@ -29,6 +29,7 @@ class Analysis:
     enc: Encoding = field(init=False)
     solver: Solver = field(init=False)
     unknown: list[Finding] = field(default_factory=list)
+    _terms: dict[Any, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.enc = Encoding(self.res)
@@ -36,19 +37,33 @@ class Analysis:
 
     def play_count(self, play: r.Play) -> z3.BoolRef:
         """The play's robot range, on the number of play robots."""
-        n = self.enc.n_play_robots()
-        return z3.And(n >= play.min_robots, n <= play.max_robots)
+        key = ("count", play.min_robots, play.max_robots)
+        if key not in self._terms:
+            n = self.enc.n_play_robots()
+            self._terms[key] = z3.And(n >= play.min_robots, n <= play.max_robots)
+        out: z3.BoolRef = self._terms[key]
+        return out
 
     def applies(self, play: r.Play) -> z3.BoolRef:
         """The play applies (settled, exact)."""
-        return z3.And(self.play_count(play), self.enc.expr(play.precondition))
+        key = ("applies", play.name)
+        if key not in self._terms:
+            self._terms[key] = z3.And(self.play_count(play), self.enc.expr(play.precondition))
+        out: z3.BoolRef = self._terms[key]
+        return out
 
     def applies_robust(self, play: r.Play, positive: bool = True) -> z3.BoolRef:
         """The play applies (or does not), every atom at the margin."""
-        if positive:
-            return z3.And(self.play_count(play), self.enc.robust(play.precondition))
-        return z3.Or(z3.Not(self.play_count(play)), self.enc.robust(play.precondition,
-                                                                    positive=False))
+        key = ("robust", play.name, positive)
+        if key not in self._terms:
+            if positive:
+                t = z3.And(self.play_count(play), self.enc.robust(play.precondition))
+            else:
+                t = z3.Or(z3.Not(self.play_count(play)),
+                          self.enc.robust(play.precondition, positive=False))
+            self._terms[key] = t
+        out: z3.BoolRef = self._terms[key]
+        return out
 
     def guarded(self, what: str, span: Span | None, plays: tuple[str, ...],
                 fn: Callable[[], Any]) -> Any:

@@ -102,6 +102,8 @@ class Encoding:
         self._keep: list[Any] = []
         self.side: list[z3.BoolRef] = []
         self._rside: list[z3.BoolRef] = []
+        self._rcache: dict[tuple[int, Fraction, bool], z3.BoolRef] = {}
+        self._nplay: z3.ArithRef | None = None
 
     # -- variables ------------------------------------------------------------------
     def _slot(self, side: str, i: int) -> RobotSlot:
@@ -143,9 +145,11 @@ class Encoding:
 
     def n_play_robots(self) -> z3.ArithRef:
         """Active own robots minus the active ones kept outside plays."""
-        outside = {o.robot for o in self.res.team.outside}
-        ins = [s for s in self.own if s.index not in outside]
-        return z3.Sum([z3.If(s.active, 1, 0) for s in ins]) if ins else z3.IntVal(0)
+        if self._nplay is None:
+            outside = {o.robot for o in self.res.team.outside}
+            ins = [s for s in self.own if s.index not in outside]
+            self._nplay = z3.Sum([z3.If(s.active, 1, 0) for s in ins]) if ins else z3.IntVal(0)
+        return self._nplay
 
     # -- the domain ------------------------------------------------------------------
     def domain(self) -> z3.BoolRef:
@@ -183,11 +187,18 @@ class Encoding:
                positive: bool = True) -> z3.BoolRef:
         """``e`` holds (``positive``) or fails, with every atom at least ``margin``
         from its boundary."""
+        key = (id(e), margin, positive)
+        hit = self._rcache.get(key)
+        if hit is not None:
+            return hit
         start = len(self._rside)
         f = self._rb(e, {}, margin, positive)
         extra = self._rside[start:]
         del self._rside[start:]
-        return z3.And(f, *extra) if extra else f
+        out = z3.And(f, *extra) if extra else f
+        self._rcache[key] = out
+        self._keep.append(e)
+        return out
 
     def _ev(self, e: Any, robots: dict[str, RobotSlot], rb: Fraction | None) -> Any:  # noqa: C901
         key = (id(e), tuple(sorted((k, v.index, v.side) for k, v in robots.items())), rb)

@@ -8,6 +8,7 @@ and the robot range on the number of play robots (``docs/semantics.md``).
 from __future__ import annotations
 
 import functools
+from dataclasses import replace
 from fractions import Fraction
 from typing import Any
 
@@ -22,6 +23,7 @@ from .findings import Finding, make
 from .regions import gap_regions
 from .show import show
 from .transient import transient_gaps
+from .witness import Witness
 
 __all__ = ["check_plays", "check_playbook", "OVERLAP_CAP"]
 
@@ -168,9 +170,10 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
     live = [p for p in plays if an.guarded("applicability", p.span, (p.name,),
                                            functools.partial(an.solver.sat, an.applies(p)))]
     out: list[Finding] = []
-    out += _overlaps(an, pb, live, weights)
+    pairs: dict[str, list[str]] = {}
+    out += _overlaps(an, pb, live, weights, pairs)
     if pb.selection == ir.SelectionMode.PRIORITY:
-        out += _shadowed(an, live, plays)
+        out += _shadowed(an, live, plays, pairs)
     out += an.guarded(f"the coverage of `{pb.name}`", pb.span, tuple(p.name for p in plays),
                       lambda: gap_regions(an, pb, plays)) or []
     out += transient_gaps(an, pb, plays)
@@ -192,10 +195,77 @@ def _abstract(an: Analysis, play: r.Play) -> dict[str, frozenset[int]]:
     return out
 
 
+Box = tuple[Fraction | None, Fraction | None, Fraction | None, Fraction | None]
+
+
+def _ball_box(e: Any, box: Box | None = None) -> Box:
+    """An over-approximation of the ball positions under which ``e`` can hold, from
+    its top-level conjuncts (through predicates): zones the ball must be in, and
+    comparisons of a ball coordinate with a constant. ``None``: unbounded."""
+    lo_x, hi_x, lo_y, hi_y = box or (None, None, None, None)
+
+    def tighten(lo: Any, hi: Any, v_lo: Any, v_hi: Any) -> tuple[Any, Any]:
+        if v_lo is not None:
+            lo = v_lo if lo is None else max(lo, v_lo)
+        if v_hi is not None:
+            hi = v_hi if hi is None else min(hi, v_hi)
+        return lo, hi
+
+    stack = [e]
+    while stack:
+        c = stack.pop()
+        if isinstance(c, r.Pred) and c.body is not None:
+            stack.append(c.body)
+        elif isinstance(c, r.BoolOp) and c.op == ir.BoolOperator.AND:
+            stack.extend(c.operands)
+        elif isinstance(c, r.InZone) and _is_ball(c.point):
+            z = c.zone
+            pts: list[Any] = []
+            if isinstance(z, r.Polygon) and z.constant:
+                pts = [v.value for v in z.vertices if isinstance(v, r.Const)]
+            elif isinstance(z, r.Disc) and z.constant:
+                assert isinstance(z.center, r.Const) and isinstance(z.radius, r.Const)
+                (cx, cy), rad = z.center.value, z.radius.value  # type: ignore[misc]
+                pts = [(cx - rad, cy - rad), (cx + rad, cy + rad)]
+            if pts:
+                lo_x, hi_x = tighten(lo_x, hi_x, min(p[0] for p in pts), max(p[0] for p in pts))
+                lo_y, hi_y = tighten(lo_y, hi_y, min(p[1] for p in pts), max(p[1] for p in pts))
+        elif isinstance(c, r.Compare) and c.op not in (ir.CmpOp.NE,):
+            for side, other, flip in ((c.left, c.right, False), (c.right, c.left, True)):
+                if isinstance(side, r.Attr) and _is_ball(side.value) and isinstance(
+                        other, r.Const) and isinstance(other.value, Fraction):
+                    v = other.value
+                    op = c.op
+                    upper = op in (ir.CmpOp.LT, ir.CmpOp.LE)
+                    if flip:
+                        upper = op in (ir.CmpOp.GT, ir.CmpOp.GE)
+                    lo, hi = (None, v) if upper else (v, None)
+                    if op == ir.CmpOp.EQ:
+                        lo, hi = v, v
+                    if side.attr == "x":
+                        lo_x, hi_x = tighten(lo_x, hi_x, lo, hi)
+                    else:
+                        lo_y, hi_y = tighten(lo_y, hi_y, lo, hi)
+    return lo_x, hi_x, lo_y, hi_y
+
+
+def _is_ball(e: Any) -> bool:
+    return isinstance(e, r.StateVar) and e.binding == "ball.pos"
+
+
+def _disjoint(a: Box, b: Box) -> bool:
+    def apart(lo1: Any, hi1: Any, lo2: Any, hi2: Any) -> bool:
+        return (hi1 is not None and lo2 is not None and hi1 < lo2) or (
+            hi2 is not None and lo1 is not None and hi2 < lo1)
+
+    return apart(a[0], a[1], b[0], b[1]) or apart(a[2], a[3], b[2], b[3])
+
+
 def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
-              weights: dict[str, Fraction]) -> list[Finding]:
+              weights: dict[str, Fraction], found: dict[str, list[str]]) -> list[Finding]:
     abstract = {p.name: an.guarded("applicability", p.span, (p.name,),
                                    functools.partial(_abstract, an, p)) or {} for p in plays}
+    boxes = {p.name: _ball_box(p.precondition) for p in plays}
     pairs: dict[str, list[tuple[r.Play, Any]]] = {}
     for j, b in enumerate(plays):
         for a in plays[:j]:
@@ -204,19 +274,32 @@ def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
             aa, ab = abstract[a.name], abstract[b.name]
             if any(k in ab and not (aa[k] & ab[k]) for k in aa):
                 continue
+            if _disjoint(boxes[a.name], boxes[b.name]):
+                continue
             ans = an.guarded(f"the overlap of `{a.name}` and `{b.name}`", b.span,
-                             (a.name, b.name),
-                             functools.partial(
-                                 an.solver.find, z3.And(an.applies(a), an.applies(b)),
-                                 z3.And(an.applies_robust(a), an.applies_robust(b))))
-            if ans is not None and ans.sat:
-                pairs.setdefault(b.name, []).append((a, ans.witness))
+                             (a.name, b.name), functools.partial(_overlap, an, a, b,
+                                                                 bool(pairs.get(b.name))))
+            if ans is not None and ans[0]:
+                pairs.setdefault(b.name, []).append((a, ans[1]))
+                found.setdefault(b.name, []).append(a.name)
+            elif ans is None:
+                found.setdefault(b.name, []).append(a.name)
     out: list[Finding] = []
     byname = {p.name: p for p in plays}
     for bname, lst in pairs.items():
         b = byname[bname]
-        real = [(a, w) for a, w in lst if not w.boundary_only]
-        edge = [(a, w) for a, w in lst if w.boundary_only]
+        real = [(a, w) for a, w in lst if w != "edge"]
+        edge = [(a, w) for a, w in lst if w == "edge"]
+        if real and not isinstance(real[0][1], Witness):
+            a0 = real[0][0]
+            ans = an.solver.find(z3.And(an.applies(a0), an.applies(b)),
+                                 z3.And(an.applies_robust(a0), an.applies_robust(b)))
+            real[0] = (a0, ans.witness)
+        if edge:
+            a0 = edge[0][0]
+            ans = an.solver.find(z3.And(an.applies(a0), an.applies(b)), None)
+            assert ans.witness is not None
+            edge[0] = (a0, replace(ans.witness, boundary_only=True))
         for group, check in ((real, "precondition-overlap"), (edge, "boundary-only")):
             if not group:
                 continue
@@ -247,12 +330,26 @@ def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
     return out
 
 
-def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play]) -> list[Finding]:
+def _overlap(an: Analysis, a: r.Play, b: r.Play, have: bool) -> tuple[bool, Any]:
+    """Whether ``a`` and ``b`` overlap: ``(False, None)``, ``(True, "edge")`` (only on a
+    boundary), ``(True, "real")``. Two assumption checks; the witness is found later,
+    for the first overlapping play only."""
+    s = an.solver
+    if not s.sat(an.applies(a), an.applies(b)):
+        return False, None
+    real = s.sat(an.applies_robust(a), an.applies_robust(b), *s._robust_domain())
+    return True, ("real" if real else "edge")
+
+
+def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
+              overlapping: dict[str, list[str]]) -> list[Finding]:
     out: list[Finding] = []
     for j, b in enumerate(plays):
         if b not in live or j == 0:
             continue
-        higher = [a for a in plays[:j] if a in live]
+        # only the earlier plays that overlap it can take it
+        names = set(overlapping.get(b.name, ()))
+        higher = [a for a in plays[:j] if a in live and a.name in names]
         if not higher:
             continue
         free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])

@@ -114,6 +114,20 @@ class Solver:
         self._sync()
         t0 = time.perf_counter()
         try:
+            if robust is not None:
+                # most queries are unsat: ask the exact question first (one query)
+                self.s.push()
+                try:
+                    self.s.add(exact)
+                    self._sync_inside()
+                    res0 = self.s.check()
+                    self.queries += 1
+                    if res0 == z3.unknown:
+                        raise SolverUnknown(self.s.reason_unknown())
+                    if res0 == z3.unsat:
+                        return Answer(False)
+                finally:
+                    self.s.pop()
             self.s.push()
             try:
                 if robust is not None:
@@ -144,6 +158,32 @@ class Solver:
                 self.s.pop()
         finally:
             self.seconds += time.perf_counter() - t0
+
+    def lit(self, key: Any, term: Any) -> z3.BoolRef:
+        """An assumption literal that implies ``term`` (asserted once per key): queries
+        over many combinations of the same terms then cost one ``check`` each."""
+        if not hasattr(self, "_lits"):
+            self._lits: dict[Any, z3.BoolRef] = {}
+        hit = self._lits.get(key)
+        if hit is None:
+            hit = z3.Bool(f"__lit_{len(self._lits)}_{self.enc.prefix}")
+            self._sync()
+            self.s.add(z3.Implies(hit, term))
+            self._sync()
+            self._lits[key] = hit
+        return hit
+
+    def sat_lits(self, *lits: z3.BoolRef) -> bool:
+        """Whether the domain with these literals' terms is satisfiable."""
+        t0 = time.perf_counter()
+        try:
+            out = self.s.check(*lits)
+        finally:
+            self.queries += 1
+            self.seconds += time.perf_counter() - t0
+        if out == z3.unknown:
+            raise SolverUnknown(self.s.reason_unknown())
+        return out == z3.sat
 
     def _robust_domain(self) -> list[Any]:
         """The domain constraints at the margin (a witness clear of the field's edge)."""

@@ -1,0 +1,91 @@
+"""The checker's figures (``make bench``): ``stp lint playbooks/`` wall time with
+start-up, generated playbooks of 200 and 1,000 plays, and the tactic and
+cross-role analyses of a 5-role play with 10-state tactics, for every team size.
+Targets from the checker's issue; the machine load is printed with them."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "bench"))
+
+from gen_playbook import generate  # noqa: E402
+
+
+def _lint_wall(args: list[str]) -> float:
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "stp.cli", "lint", *args, "--format", "json",
+                    "-o", os.devnull], cwd=ROOT, check=False)
+    return time.perf_counter() - t0
+
+
+def _tactic_text() -> str:
+    lines = ['import "tu"', ""]
+    for t in range(5):
+        lines.append(f"tactic Chain{t} {{")
+        lines.append("  initial s0")
+        for s in range(9):
+            ev = ("pass", "go", "hold")[s % 3]
+            lines.append(f"  state s{s} {{")
+            if s % 3 == 0:
+                lines.append(f"    emit {ev}")
+            lines.append("    do stop()")
+            if s % 3 == 1:
+                lines.append(f"    on {ev} -> s{s + 1}")
+            else:
+                lines.append(f"    on succeeded -> s{s + 1}")
+            lines.append(f"    after 5 -> s{max(0, s - 1)}")
+            lines.append("  }")
+        lines.append("  success state s9")
+        lines.append("}")
+        lines.append("")
+    lines += ["play FiveRoles {", "  pre ourBall", "  inv ourBall", "  robots 1..5"]
+    lines += [f"  role {i} r{i} {{ tactics Chain{i} }}" for i in range(5)]
+    lines += ["}", ""]
+    return "\n".join(lines)
+
+
+def main() -> int:
+    """Print the figures."""
+    from stp.checker import check_resolved
+    from stp.checker.context import Analysis
+    from stp.checker.fsm import check_tactics
+    from stp.lang.loader import compile_file
+
+    print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1, 5 min; 2 cores shared)")
+    w = _lint_wall(["playbooks"])
+    print(f"stp lint playbooks/ (start-up included): {w:.2f} s wall  [target < 1 s]")
+    with tempfile.TemporaryDirectory() as d:
+        for n, target in ((200, 2.0), (1000, 15.0)):
+            p = Path(d) / f"gen{n}.stp"
+            p.write_text(generate(n))
+            cr = compile_file(p)
+            t0 = time.perf_counter()
+            res = check_resolved(cr.resolved, shares=True)
+            dt = time.perf_counter() - t0
+            wall = _lint_wall([str(p)]) if n == 200 else float("nan")
+            print(f"generated {n} plays: check {dt:.2f} s ({res.queries} z3 queries, "
+                  f"{res.solver_s:.2f} s in z3, {len(res.findings)} findings); "
+                  f"stp lint wall {wall:.2f} s  [target < {target:g} s]")
+        p = Path(d) / "tactics.stp"
+        p.write_text(_tactic_text())
+        cr = compile_file(p)
+        assert cr.ok, cr.render_diagnostics()
+        res_ = cr.resolved
+        t0 = time.perf_counter()
+        an = Analysis(res_)
+        fs = check_tactics(an, [res_.plays["FiveRoles"]])
+        dt = time.perf_counter() - t0
+        print(f"tactic + cross-role analyses, 5 roles x 10 states, 3 events, team sizes 1..5: "
+              f"{dt:.3f} s ({len(fs)} findings)  [target < 1 s]")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
