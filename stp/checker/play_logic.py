@@ -126,9 +126,13 @@ def _role_count(an: Analysis, play: r.Play) -> list[Finding]:
     team_play = len([i for i in range(res.team.own) if i not in outside])
     pre = enc.expr(play.precondition)
     n = enc.n_play_robots()
-    feasible = [k for k in range(0, team_play + 1) if s.sat(pre, n == k)]
-    in_range = [k for k in feasible if play.min_robots <= k <= play.max_robots]
     out: list[Finding] = []
+    if s.sat(pre, n >= play.min_robots, n <= play.max_robots):
+        feasible: list[int] = []  # the common case: one query, the range is fine
+        in_range = [play.min_robots]
+    else:
+        feasible = [k for k in range(0, team_play + 1) if s.sat(pre, n == k)]
+        in_range = []
     if not in_range:
         out.append(make(
             "role-count", play.span,
@@ -136,12 +140,13 @@ def _role_count(an: Analysis, play: r.Play) -> list[Finding]:
             f"its precondition's robot counts (possible: {_ks(feasible)} play robots) and the team "
             f"({team_play} play robots) have nothing in common",
             plays=(play.name,), data={"feasible": feasible, "team": team_play}, key="none"))
-    elif play.max_robots > team_play:
+        return out
+    if play.max_robots > team_play:
         out.append(make(
             "role-count", play.span,
             f"`{play.name}` allows up to {play.max_robots} robots but the team has only "
             f"{team_play} play robots", plays=(play.name,), severity=Severity.WARNING,
-            data={"feasible": feasible, "team": team_play}, key="max"))
+            data={"team": team_play}, key="max"))
     return out
 
 
