@@ -537,8 +537,8 @@ class GameStatesDecl:
 @dataclass(frozen=True, slots=True)
 class OutsideRobot:
     """``outside robot 0: Goalie``: robot id ``robot`` is kept outside plays and runs
-    the tactic ``tactic`` (the cmd02 goalie). If that robot is not active, nobody is
-    kept outside (``docs/semantics.md``, "Play robots")."""
+    the tactic ``tactic`` (the cmd02 goalie). It stays outside plays when it is not
+    active: nobody takes its place (``docs/semantics.md``, "Play robots")."""
 
     robot: int
     tactic: str

@@ -33,9 +33,10 @@ def outside_robots(res: Resolved, world: WorldState) -> tuple[int, ...]:
 
 def play_robots(res: Resolved, world: WorldState) -> tuple[int, ...]:
     """The robots plays are run with: the active robots of the declared team (the
-    first ``team.own`` of the world model, in id order) minus those kept outside
-    plays. ``n_own_active`` still counts everyone."""
-    out = set(outside_robots(res, world))
+    first ``team.own`` of the world model, in id order) minus the robots the
+    vocabulary keeps outside plays (whether those are active or not: a missing
+    goalie is not replaced by a field player). ``n_own_active`` counts everyone."""
+    out = {o.robot for o in res.team.outside}
     return tuple(x.id for x in world.own[: res.team.own] if x.active and x.id not in out)
 
 
