@@ -46,7 +46,7 @@ __all__ = ["CompileResult", "compile_file", "compile_text", "parse_source", "PRE
 PRELUDE_DIR = Path(__file__).resolve().parent / "prelude"
 """Where the shipped vocabularies live (package data)."""
 
-PRELUDES = ("msl", "msl18", "tu", "cmd", "cmd02")
+PRELUDES = ("msl", "msl18", "msl11", "tu", "cmd", "cmd02")
 """Import names that refer to shipped vocabularies rather than files."""
 
 _PRELUDE_DISPLAY = "<stp>/prelude/"
