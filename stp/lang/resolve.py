@@ -33,7 +33,8 @@ from stp.lang._types import BOOL, INT, POINT, REAL, ROBOT, ZONE, Ty, from_ir
 from stp.lang.check import DEFAULT_PLAY_SETTING
 from stp.lang.program import GAME_STATE_ENUM, GAME_STATE_VAR, Program
 
-__all__ = ["Resolved", "resolve", "ResolveError", "DEFAULT_PLAY_SETTING", "ACTIVE_BINDINGS"]
+__all__ = ["Resolved", "resolve", "resolve_expr", "ResolveError", "DEFAULT_PLAY_SETTING",
+           "ACTIVE_BINDINGS"]
 
 
 
@@ -580,6 +581,12 @@ def resolve(prog: Program, root: ir.Module | None = None) -> Resolved:
             name, tuple((p.name, p.weight) for p in own), selection, default, None, implied=True))
     return Resolved(_team(res), state, enums, preds, zones, constraints, tactics, plays,
                     playbooks, default, skills)
+
+
+def resolve_expr(prog: Program, e: ir.Expr) -> r.Expr:
+    """Resolve one expression of the vocabulary's global scope (a condition typed
+    against ``prog``; for tools and tests that build conditions of their own)."""
+    return _Resolver(prog).expr(e, {})
 
 
 def _implied_name(path: str) -> str:

@@ -1,4 +1,6 @@
-"""Test helpers shipped for users: Hypothesis strategies over the IR.
+"""Test helpers shipped for users: Hypothesis strategies over the IR (syntactic,
+:mod:`stp.testing.ir_strategies`) and over a vocabulary's meaning (type-correct
+world states and conditions, :mod:`stp.testing.world_strategies`).
 
 >>> from stp.testing import modules
 >>> m = modules().example()  # doctest: +SKIP
@@ -18,8 +20,10 @@ from stp.testing.ir_strategies import (
     tactics,
     types,
 )
+from stp.testing.world_strategies import condition_irs, conditions, field_box, world_states
 
 __all__ = [
+    "world_states", "conditions", "condition_irs", "field_box",
     "names", "numbers", "exprs", "types", "shapes", "params", "items", "tactics", "plays",
     "playbooks", "modules", "comments",
 ]
