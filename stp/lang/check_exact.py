@@ -26,7 +26,20 @@ from stp.lang.program import Program
 
 __all__ = ["check_exactness"]
 
-_SKIP = (str, int, bool, Fraction, type(None), enum.Enum, Span)
+_LEAVES = frozenset({str, int, bool, Fraction, type(None), Span, ir.Name, ir.NumLit, ir.BoolLit,
+                     ir.Symbol, ir.OnTimeout, ir.OnSkill, ir.OnEvent, ir.Import, ir.EnumDecl,
+                     ir.GameStatesDecl, ir.BoolType, ir.IntType, ir.RealType, ir.EnumType,
+                     ir.PointType, ir.ZoneType, ir.RoleRefType, ir.RobotType, ir.OpponentRole,
+                     ir.TeamDecl, ir.OutsideRobot})
+_FIELDS: dict[type, tuple[str, ...]] = {}
+
+
+def _fields(cls: type) -> tuple[str, ...]:
+    names = _FIELDS.get(cls)
+    if names is None:
+        names = tuple(f.name for f in dataclasses.fields(cls) if f.name not in ("span", "comments"))
+        _FIELDS[cls] = names
+    return names
 
 
 def _is_dist(e: Any, prog: Program) -> bool:
@@ -54,13 +67,14 @@ def check_exactness(prog: Program) -> list[Diagnostic]:
         diags.append(Diagnostic(code, Severity.ERROR, span, msg, check="types", notes=notes))
 
     def walk(node: Any, span: Span | None) -> None:
-        if isinstance(node, _SKIP):
+        cls = type(node)
+        if cls in _LEAVES:
             return
-        if isinstance(node, tuple):
+        if cls is tuple:
             for x in node:
                 walk(x, span)
             return
-        if not dataclasses.is_dataclass(node) or isinstance(node, type):
+        if isinstance(node, enum.Enum) or not dataclasses.is_dataclass(node):
             return
         here = getattr(node, "span", None) or span
         if isinstance(node, ir.Compare):
@@ -84,9 +98,8 @@ def check_exactness(prog: Program) -> list[Diagnostic]:
                 else here, "the angle of a rotated rectangle must be a constant",
                 "help: use a literal or a `const`; its corners are rounded once, at compile "
                 "time, to rationals (1 µm)")
-        for f in dataclasses.fields(node):
-            if f.name not in ("span", "comments"):
-                walk(getattr(node, f.name), here)
+        for name in _fields(cls):
+            walk(getattr(node, name), here)
 
     items: list[Any] = [*prog.vocabulary.values(), *prog.role_types.values(), *prog.tactics.values(),
                         *prog.plays.values(), *prog.playbooks.values(), *prog.constraints.values()]
