@@ -54,7 +54,7 @@ __all__ = [
 
 _T = TypeVar("_T")
 
-IR_VERSION = 1
+IR_VERSION = 2
 """Bumped on any incompatible change of the IR or its JSON form."""
 
 

@@ -3,7 +3,7 @@
 The schema is documented in ``docs/ir-schema.md`` and ``docs/ir.schema.json``.
 In short:
 
-- the top level is ``{"ir_version": 1, "source": {...}, "plays": [...],
+- the top level is ``{"ir_version": 2, "source": {...}, "plays": [...],
   "tactics": [...], "playbooks": [...], "vocabulary": {...}}``; ``plays`` are the
   plays of the compiled files, and the shipped vocabularies' own plays (``MSLDefault``)
   are in ``vocabulary.plays``;
