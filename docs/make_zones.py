@@ -2,8 +2,10 @@
 
     .venv/bin/python docs/make_zones.py
 
-The numbers are those of ``stp/lang/prelude/tu.stp`` on the 22 x 14 m field of
-``msl.stp`` (MSL axes: x across, +y towards the opponent goal, drawn upwards).
+The zones and points are read from the compiled ``tu`` vocabulary: the lowered,
+exact shapes of ``stp/lang/prelude/tu.stp`` (docs/semantics.md, "Zones"), on the
+22 x 14 m field of ``msl`` (MSL axes: x across, +y towards the opponent goal,
+drawn upwards). Nothing is restated here.
 """
 
 from __future__ import annotations
@@ -16,23 +18,56 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
-FIELD_LENGTH, FIELD_WIDTH = 22.0, 14.0
-PENALTY_AREA_WIDTH, PENALTY_AREA_DEPTH = 6.5, 2.25
-GOAL_AREA_WIDTH, GOAL_AREA_DEPTH = 3.5, 0.75
-CIRCLERADIUS = 2.0
+from stp.lang import ir  # noqa: E402
+from stp.lang import resolved as rv  # noqa: E402
+from stp.lang.loader import compile_file, prelude_path  # noqa: E402
+from stp.lang.resolve import resolve_expr  # noqa: E402
+
+_RESULT = compile_file(prelude_path("tu"))
+_TU = _RESULT.resolved
+
+
+def _num(name: str) -> float:
+    v = resolve_expr(_RESULT.program, ir.Name(name))
+    assert isinstance(v, rv.Const)
+    return float(v.value)  # type: ignore[arg-type]
+
+
+FIELD_LENGTH, FIELD_WIDTH = _num("FIELD_LENGTH"), _num("FIELD_WIDTH")
+PENALTY_AREA_WIDTH, PENALTY_AREA_DEPTH = _num("PENALTY_AREA_WIDTH"), _num("PENALTY_AREA_DEPTH")
+GOAL_AREA_WIDTH, GOAL_AREA_DEPTH = _num("GOAL_AREA_WIDTH"), _num("GOAL_AREA_DEPTH")
+CIRCLERADIUS = _num("CIRCLERADIUS")
 HL, HW = FIELD_LENGTH / 2, FIELD_WIDTH / 2
 
-ZONES = {  # name: (x1, y1, x2, y2, colour)
-    "ballZone1": (-7, -8, 7, -3, "tab:orange"),
-    "ballZone2": (-7, -2, 7, 4, "tab:purple"),
-    "ZONE_A": (-HW + 0.5, 4.5, -2, HL - PENALTY_AREA_DEPTH, "tab:blue"),
-    "ZONE_B": (2, 4.5, HW - 0.5, HL - PENALTY_AREA_DEPTH, "tab:cyan"),
+
+def _box(zone: str) -> tuple[float, float, float, float]:
+    z = _TU.zones[zone]
+    assert isinstance(z, rv.Polygon) and z.constant
+    xs = [float(v.value[0]) for v in z.vertices]  # type: ignore[union-attr,index]
+    ys = [float(v.value[1]) for v in z.vertices]  # type: ignore[union-attr,index]
+    return min(xs), min(ys), max(xs), max(ys)
+
+
+ZONES = {  # name: (x1, y1, x2, y2, colour), the lowered shapes of the tu vocabulary
+    "ballZone1": (*_box("BALL_ZONE_1"), "tab:orange"),
+    "ballZone2": (*_box("BALL_ZONE_2"), "tab:purple"),
+    "ZONE_A": (*_box("ZONE_A"), "tab:blue"),
+    "ZONE_B": (*_box("ZONE_B"), "tab:cyan"),
 }
-TARGETS = {  # Table 2's role targets
-    "Goalkeeper target (own goal)": (0, -HL),
-    "PENALTYAREA_\nCORNER_LEFT": (-PENALTY_AREA_WIDTH / 2, HL - PENALTY_AREA_DEPTH),
-    "PENALTYAREA_\nCORNER_RIGHT": (PENALTY_AREA_WIDTH / 2, HL - PENALTY_AREA_DEPTH),
-    "{0, -CIRCLERADIUS}": (0, -CIRCLERADIUS),
+
+
+def _point(expr: object) -> tuple[float, float]:
+    assert isinstance(expr, rv.Const) and isinstance(expr.value, tuple)
+    return float(expr.value[0]), float(expr.value[1])
+
+
+_ROLES = compile_file(Path(__file__).resolve().parents[1] / "playbooks" / "paper" / "table2.tu"
+                      ).resolved.plays["AttackWithThree"].roles
+TARGETS = {  # Table 2's role targets, resolved
+    "Goalkeeper target (own goal)": _point(_ROLES[0].target),
+    "PENALTYAREA_\nCORNER_LEFT": _point(_ROLES[2].target),
+    "PENALTYAREA_\nCORNER_RIGHT": _point(_ROLES[3].target),
+    "{0, -CIRCLERADIUS}": _point(_ROLES[4].target),
 }
 
 
