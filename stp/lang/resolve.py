@@ -391,8 +391,7 @@ class _Resolver:
     def _argument(self, p: ir.Param, value: ir.Expr, scope: Scope, when: Any,
                   span: Any) -> r.Argument:
         if when == "tactic":
-            when = (r.EvalTime.TICK if isinstance(value, ir.Call) and value.func == "dynamic"
-                    else r.EvalTime.TACTIC_START)
+            when = r.EvalTime.TICK if _has_dynamic(value) else r.EvalTime.TACTIC_START
         if from_ir(p.type) == ZONE:
             return r.Argument(p.name, r.ZoneValue(self.zone(value, scope)), when, span=span)
         return r.Argument(p.name, self.expr(value, scope), when, span=span)
@@ -460,6 +459,26 @@ class _Resolver:
 
 _FLIP = {ir.CmpOp.LT: ir.CmpOp.GT, ir.CmpOp.GT: ir.CmpOp.LT, ir.CmpOp.LE: ir.CmpOp.GE,
          ir.CmpOp.GE: ir.CmpOp.LE, ir.CmpOp.EQ: ir.CmpOp.EQ, ir.CmpOp.NE: ir.CmpOp.NE}
+
+
+DYNAMIC = "dynamic"
+"""The cmd02 decision that marks a coordinate recomputed every tick (``{... d}``)."""
+
+
+def _has_dynamic(e: Any) -> bool:
+    if isinstance(e, ir.Call):
+        return e.func == DYNAMIC or any(_has_dynamic(a) for a in e.args)
+    if isinstance(e, ir.Arith | ir.Compare):
+        return _has_dynamic(e.left) or _has_dynamic(e.right)
+    if isinstance(e, ir.Neg | ir.Not):
+        return _has_dynamic(e.operand)
+    if isinstance(e, ir.PointLit):
+        return _has_dynamic(e.x) or _has_dynamic(e.y)
+    if isinstance(e, ir.Attr):
+        return _has_dynamic(e.value)
+    if isinstance(e, ir.BoolOp):
+        return any(_has_dynamic(o) for o in e.operands)
+    return False
 
 
 def _is_dist(e: ir.Expr, prog: Program) -> bool:

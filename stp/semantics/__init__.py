@@ -20,9 +20,13 @@ from stp.semantics.plays import (
     TickStep,
     applicable,
     applicable_plays,
+    effective_pin,
     filled_roles,
+    fixed_orders,
     outside_robots,
     play_robots,
+    tick_outcome,
+    timed_out,
 )
 from stp.semantics.reference import evaluate, evaluate_with_margin, zone_shape
 
@@ -31,5 +35,6 @@ __all__ = [
     "evaluate", "evaluate_with_margin", "zone_shape",
     "compile_expr", "compile_zone", "BOUNDARY_TOLERANCE",
     "play_robots", "outside_robots", "applicable", "applicable_plays", "filled_roles",
+    "effective_pin", "fixed_orders", "timed_out", "tick_outcome",
     "TickStep", "TICK_ORDER",
 ]

@@ -14,6 +14,7 @@ from __future__ import annotations
 import enum
 from collections.abc import Sequence
 
+from stp.lang import ir
 from stp.lang import resolved as r
 from stp.lang.resolve import Resolved
 from stp.semantics.context import Context
@@ -22,7 +23,8 @@ from stp.semantics.reference import evaluate
 from stp.world import WorldState
 
 __all__ = ["play_robots", "outside_robots", "applicable", "applicable_plays", "filled_roles",
-           "TickStep", "TICK_ORDER", "OUTCOME_PRIORITY"]
+           "effective_pin", "fixed_orders", "timed_out", "tick_outcome", "TickStep", "TICK_ORDER",
+           "OUTCOME_PRIORITY"]
 
 
 def outside_robots(res: Resolved, world: WorldState) -> tuple[int, ...]:
@@ -89,3 +91,55 @@ OUTCOME_PRIORITY = ("aborted", "done", "completed")
 """Which outcome wins when several happen in one tick: the earliest step of
 :data:`TICK_ORDER` (a broken invariant, aborted, beats a DONE condition, which beats
 the timeout's completed)."""
+
+
+def effective_pin(role: r.Role, play_robot_ids: Sequence[int]) -> int | None:
+    """The robot a role is pinned to, if that robot is a play robot; a role pinned to
+    a robot that is not (inactive, or kept outside plays) is filled as if unpinned."""
+    pin = role.pinned_robot
+    return pin if pin is not None and pin in play_robot_ids else None
+
+
+def fixed_orders(play: r.Play, play_robot_ids: Sequence[int]) -> list[dict[int, int]]:
+    """The role assignments a cmd02 ``FIXEDROLES`` allows: for each listed order
+    ``p0 p1 ...``, the play robots in increasing id order take roles ``p0, p1, ...``
+    (roles beyond the filled ones are skipped). Empty when the play has none."""
+    robots = sorted(play_robot_ids)
+    n = min(len(robots), len(play.roles))
+    out = []
+    for perm in play.fixed_roles:
+        roles = [i for i in perm if i < n]
+        out.append({role: robot for role, robot in zip(roles, robots, strict=False)})
+    return out
+
+
+def timed_out(play: r.Play, elapsed_s: float, game_running: bool) -> bool:
+    """Whether the play's timeout has run out: ``elapsed_s`` since it started reached
+    ``timeout``; ``timeout 0`` ends the play as soon as the game is running (a set
+    play ends at the kick)."""
+    if play.timeout_s is None:
+        return False
+    if play.timeout_s == 0:
+        return game_running
+    return elapsed_s >= float(play.timeout_s)
+
+
+def tick_outcome(invariant: bool, done: ir.Outcome | None, timeout: bool,
+                 roles_done: bool) -> ir.Outcome | None:
+    """How the running play ends in this tick, by :data:`TICK_ORDER` (``None``: it
+    goes on, and the roles' transitions fire). The earliest step wins.
+
+    >>> tick_outcome(False, ir.Outcome.SUCCEEDED, True, False).value
+    'aborted'
+    >>> tick_outcome(True, None, True, True).value
+    'completed'
+    >>> tick_outcome(True, None, False, False) is None
+    True
+    """
+    if not invariant:
+        return ir.Outcome.ABORTED
+    if done is not None:
+        return done
+    if timeout or roles_done:
+        return ir.Outcome.COMPLETED
+    return None
