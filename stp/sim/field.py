@@ -5,11 +5,35 @@ opponent goal (the goal *we* attack), x across the field. The field's length run
 along y and its width along x, so the 22 x 14 m field spans
 ``x in [-7, 7]``, ``y in [-11, 11]``.
 
-The default numbers are the MSL rules' field table (22 x 14 m field, penalty
-area 6.5 x 2.25 m, goal area 3.5 x 0.75 m, goals 2 m wide, centre circle radius
-2 m, at least 1 m of run-off area, here 1.5 m as at recent RoboCups). The
-vocabulary (``stp/lang/prelude/msl.stp``) states the same numbers as constants;
-:meth:`FieldGeometry.from_constants` builds a geometry from them.
+Where the numbers come from (every one is listed with its source in
+``docs/simulator.md``, "Field", and ``tests/sim/test_field.py`` checks the presets
+against those cited values):
+
+- The MSL rulebook's field table (Law 1; "Middle Size Robot League Rules and
+  Regulations", MSL Technical Committee, e.g. version 19.1 of 2017-12-31, and the
+  later editions on https://msl.robocup.org/rules) names the dimensions with
+  letters A (length) to L. Its text could not be read through the project's
+  search tool beyond the title page, so each number is taken from a public MSL
+  team's configuration that quotes those letters:
+- the Falcons' open code, ``config/cEnvironment14x22.yaml`` (repository
+  Falcons-Robocup/code, commits 073b99f5 and dca3ffdf): length 22 (A), width 14
+  (B), goal area 0.75 (F) and penalty area 2.25 (E) beyond the posts, penalty spot
+  3.0 (I), centre circle radius 2.0 (H/2), goal posts 1.2 m from the goal's
+  centre line (a 2.4 m goal between the posts), posts 0.125 m wide, goal 0.6 m
+  deep; so the penalty area is 2 x (1.2 + 2.25) = 6.9 m and the goal area
+  2 x (1.2 + 0.75) = 3.9 m wide;
+- ``config/cEnvironment12x18.yaml`` (commit 073b99f5) for the 18 x 12 m field:
+  the same offsets with posts 1.0 m from the centre line (a 2 m goal, areas 6.5 m
+  and 3.5 m wide) and a 1.5 m safety boundary;
+- the run-off area of 1.5 m: "a green zone with a width of at least 1.5 meters"
+  (R. Soetens, B. Cunha, J. L. Azevedo, "Tutorial: Requirements for RoboCup MSL",
+  April 2016), the Falcons' 22 x 14 m file (073b99f5) agreeing; the line width
+  12.5 cm from the same tutorial.
+
+The vocabularies (``stp/lang/prelude/msl.stp``, ``msl18.stp``) state the same
+numbers as constants, and a test checks that they equal these presets (one
+source: this module; :meth:`FieldGeometry.from_constants` builds a geometry from
+a vocabulary's constants).
 """
 
 from __future__ import annotations
@@ -34,23 +58,24 @@ class FieldGeometry:
     """Touch-line length, along y (goal line to goal line)."""
     width_m: float = 14.0
     """Goal-line length, along x."""
-    penalty_area_width_m: float = 6.5
-    """Penalty area extent along x."""
+    penalty_area_width_m: float = 6.9
+    """Penalty area extent along x (2.25 m beyond each post of a 2.4 m goal)."""
     penalty_area_depth_m: float = 2.25
     """Penalty area extent from the goal line into the field (along y)."""
-    goal_area_width_m: float = 3.5
-    """Goal area extent along x."""
+    goal_area_width_m: float = 3.9
+    """Goal area extent along x (0.75 m beyond each post)."""
     goal_area_depth_m: float = 0.75
     """Goal area extent from the goal line into the field."""
     centre_circle_radius_m: float = 2.0
     """Radius of the centre circle."""
-    goal_width_m: float = 2.0
-    """Inner width of a goal, between the posts."""
+    goal_width_m: float = 2.4
+    """Inner width of a goal, between the posts (the Falcons' ``goalPostOffset``
+    1.2 m on each side of the centre line)."""
     goal_depth_m: float = 0.6
     """Depth of a goal behind the goal line (where the net back stands)."""
     post_radius_m: float = 0.0625
     """Goal posts are modelled as discs of this radius (0.125 m posts)."""
-    penalty_mark_distance_m: float = 3.5
+    penalty_mark_distance_m: float = 3.0
     """Distance of the penalty mark from the goal line."""
     runoff_m: float = 1.5
     """Width of the run-off area between the field lines and the wall."""
@@ -256,7 +281,9 @@ def _side(side: int) -> int:
 
 
 MSL_22x14 = FieldGeometry()
-"""The current MSL field: 22 x 14 m."""
+"""The current MSL field: 22 x 14 m, a 2.4 m goal, areas 6.9 x 2.25 m and 3.9 x 0.75 m."""
 
-MSL_18x12 = FieldGeometry(length_m=18.0, width_m=12.0, penalty_mark_distance_m=3.0, runoff_m=1.0)
-"""The smaller MSL field: 18 x 12 m (same areas and goals)."""
+MSL_18x12 = FieldGeometry(length_m=18.0, width_m=12.0, goal_width_m=2.0, penalty_area_width_m=6.5,
+                          goal_area_width_m=3.5)
+"""The smaller MSL field: 18 x 12 m, a 2 m goal, areas 6.5 x 2.25 m and 3.5 x 0.75 m (the
+same offsets from the posts as on the large field)."""

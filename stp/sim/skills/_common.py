@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 from stp.robot import Command, SkillStatus, Value
+from stp.sim.field import MSL_22x14
 from stp.world import RobotState, Vec, WorldState
 
 __all__ = [
@@ -48,16 +49,16 @@ __all__ = [
 
 @dataclass(frozen=True, slots=True)
 class Pitch:
-    """The field facts the skills need, in metres (MSL 22 x 14 m defaults, from the MSL
-    rules: goal 2 m wide, penalty area 6.5 x 2.25 m, goal area 3.5 x 0.75 m)."""
+    """The field facts the skills need, in metres. Defaults: the simulator's
+    ``MSL_22x14`` field (one source: :mod:`stp.sim.field`, which cites its numbers)."""
 
-    half_length_m: float = 11.0
-    half_width_m: float = 7.0
-    goal_half_width_m: float = 1.0
-    penalty_area_half_width_m: float = 3.25
-    penalty_area_depth_m: float = 2.25
-    goal_area_half_width_m: float = 1.75
-    goal_area_depth_m: float = 0.75
+    half_length_m: float = MSL_22x14.length_m / 2
+    half_width_m: float = MSL_22x14.width_m / 2
+    goal_half_width_m: float = MSL_22x14.goal_width_m / 2
+    penalty_area_half_width_m: float = MSL_22x14.penalty_area_width_m / 2
+    penalty_area_depth_m: float = MSL_22x14.penalty_area_depth_m
+    goal_area_half_width_m: float = MSL_22x14.goal_area_width_m / 2
+    goal_area_depth_m: float = MSL_22x14.goal_area_depth_m
 
     @property
     def our_goal(self) -> Vec:
