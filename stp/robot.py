@@ -51,12 +51,15 @@ class SkillStatus(enum.Enum):
 @dataclass(frozen=True, slots=True)
 class Command:
     """A low-level command for one control period. Velocities are in the world
-    frame; ``kick_speed_mps`` > 0 fires the kicker along the robot's heading."""
+    frame; ``kick_speed_mps`` > 0 fires the kicker along the robot's heading;
+    ``dribble`` turns the ball handler's dribbler on (off by default: a skill turns it
+    on only while it receives or holds the ball, and a robot whose dribbler is off
+    does not catch the ball, which bounces off it)."""
 
     vel: Vec = (0.0, 0.0)
     omega: float = 0.0
     kick_speed_mps: float = 0.0
-    dribble: bool = True
+    dribble: bool = False
 
 
 @runtime_checkable

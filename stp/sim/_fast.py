@@ -111,7 +111,7 @@ robot_state: Callable[[int, Vec, float, Vec, float, bool, bool], RobotState] = (
 command: Callable[[Vec, float, float, bool], Command] = (
     _CommandTwin if _cm_ok else Command)  # type: ignore[assignment]
 """``command(vel, omega, kick_speed_mps, dribble)``: a Command (all fields positional;
-``Command()``'s defaults are ``(0.0, 0.0), 0.0, 0.0, True``)."""
+``Command()``'s defaults are ``(0.0, 0.0), 0.0, 0.0, False``)."""
 ball_state: Callable[[Vec, Vec], BallState] = (
     _BallTwin if _bs_ok else BallState)  # type: ignore[assignment]
 """``ball_state(pos, vel)``: a BallState."""

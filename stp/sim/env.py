@@ -113,7 +113,8 @@ class SimEnv:
         self._mirror = [t is Team.THEIRS for t, _ in self.robots]
         self.physics: Physics | None = None
         self.referee = Referee(self.field, self.robots, self.config.physics.ball.radius_m,
-                               self.config.physics.ball.rolling_decel_mps2, self.config.referee)
+                               self.config.physics.ball.rolling_decel_mps2, self.config.referee,
+                               reach=self.config.physics.ball.reach_m)
         self.sensing: Sensing | None = None
         self.seed: int | None = None
         self.placement: Placement | None = None

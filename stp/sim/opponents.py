@@ -187,10 +187,10 @@ class ScriptedOpponents:
         if kind == "keep":
             target = keeper_point(view, sc)
             return _command(drive_velocity(view, r, target, sc.motion, avoid=False),
-                            face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, True)
+                            face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, False)
         target = self._cover_target(view, arg)
         return _command(drive_velocity(view, r, target, sc.motion),
-                        face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, True)
+                        face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, False)
 
     def target(self, view: WorldState, robot_id: int, task: tuple[str, int]) -> Vec | None:
         """Where ``task`` takes the robot on its own ``view`` (its team's frame): the
@@ -258,7 +258,7 @@ class ScriptedOpponents:
         lim = self.cfg.skills.handling.dribble_omega_radps
         omega = max(-lim, min(lim, face_omega(r, heading, self.cfg.skills.motion)))
         if abs(wrap_angle(heading - r.heading)) <= self.cfg.clear_aim_tolerance_rad:
-            return Command(kick_speed_mps=self.cfg.clear_speed_mps)
+            return Command(kick_speed_mps=self.cfg.clear_speed_mps, dribble=True)
         return _command((0.0, 0.0), omega, 0.0, True)
 
     def _chaser(self, view: WorldState, free: list[RobotState]) -> RobotState | None:
@@ -314,7 +314,7 @@ class ScriptedOpponents:
         if target is None:
             return approach_ball(view, r, sc)
         return _command(drive_velocity(view, r, target, sc.motion),
-                        face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, True)
+                        face_omega(r, angle_to(r.pos, view.ball.pos), sc.motion), 0.0, False)
 
     def _cover_target(self, view: WorldState, arg: int) -> Vec:
         """A lane blocker's spot: part-way from the ball to the attacker ``arg``, or on

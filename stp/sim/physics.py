@@ -11,7 +11,10 @@ Design for speed: every per-physics-step effect runs inside Chipmunk, in C.
   and walls. Python only writes the command, at the control rate.
 - **Rolling resistance** is a pivot joint between the ball and the static body
   with ``max_bias = 0`` and ``max_force = m a``: exactly a constant deceleration
-  ``a`` that stops at rest (no Python per step).
+  ``a`` that stops at rest. After a kick the same joint's force is the sliding
+  friction ``m mu g`` until the ball has slowed to ``rolling_fraction`` of its
+  kick speed (one speed check per physics step while it slides), then the
+  rolling resistance again (:class:`~stp.sim.specs.BallSpec`).
 - **Ball handler**: a pre-solve callback runs only while the ball touches a
   robot. A ball meeting the front (the mouth) slower than ``catch_speed_mps`` is
   absorbed (restitution 0) and, once slow relative to the robot, held by a
@@ -21,7 +24,8 @@ Design for speed: every per-physics-step effect runs inside Chipmunk, in C.
   ``max_kick_speed_mps``.
 - **Sub-steps**: a physics step of ``dt_s`` is split so that the ball moves at
   most ``max_ball_travel_m`` (relative to a robot at full speed) per sub-step;
-  a 10 m/s shot at ``dt_s = 10 ms`` therefore takes two 5 ms sub-steps and never
+  a 10 m/s shot at ``dt_s = 10 ms`` therefore takes three sub-steps
+  (``ceil((10 + 2.5) * 0.01 / 0.06)``) and never
   tunnels through a post (radius 0.0625 m), a wall or a robot.
 
 Default numbers and where they come from are given on each field below.
@@ -84,8 +88,15 @@ class Physics:
         roll.max_bias = 0.0
         roll.max_force = b.mass_kg * b.rolling_decel_mps2
         space.add(roll)
+        self._roll = roll
+        self._roll_force = b.mass_kg * b.rolling_decel_mps2
+        self._slide_force = b.mass_kg * b.sliding_decel_mps2
+        self._slide_until2 = 0.0
+        """While > 0 the ball slides (after a kick) until its speed squared falls to this."""
         self.bodies: list[pymunk.Body] = []
         self._ctrl: list[pymunk.Body] = []
+        self._pivots: list[pymunk.PivotJoint] = []
+        self._gears: list[pymunk.GearJoint] = []
         self._front: list[float] = []
         self._shape_index: dict[pymunk.Shape, int] = {}
         for i, s in enumerate(self.setups):
@@ -104,10 +115,12 @@ class Physics:
             space.add(body, shape, ctrl, pivot, gear)
             self.bodies.append(body)
             self._ctrl.append(ctrl)
+            self._pivots.append(pivot)
+            self._gears.append(gear)
             self._front.append(sp.size_m / 2)
             self._shape_index[shape] = i
         n = len(self.setups)
-        self.dribble = [True] * n
+        self.dribble = [False] * n
         self.holder = -1
         """Index of the robot holding the ball, or -1."""
         self._hold_joint: pymunk.PivotJoint | None = None
@@ -135,9 +148,22 @@ class Physics:
         self._ctrl_ptr = [c._body for c in self._ctrl]
         self._robot_offsets = [6 * o for o in self._batch_order[1:]] if self._batch_order else []
         self._raw_batch = self._raw_batch_reader()
-        self._limits = [(lim.max_speed_mps, lim.holding_speed_mps, lim.max_turn_rate_radps,
-                         lim.max_kick_speed_mps) for lim in (st.spec.limits for st in self.setups)]
-        """Per robot: (speed, speed while holding, turn rate, kick speed) limits."""
+        self._limits: list[tuple[tuple[float, ...], tuple[float, ...]]] = []
+        """Per robot, (without the ball, holding it): forward, backward and sideways
+        speed, turn rate; the forces of the forward, backward, sideways,
+        forward-braking and sideways-braking accelerations; the turn and
+        turn-braking torques; the kick speed."""
+        for st, body in zip(self.setups, self.bodies, strict=True):
+            lim, m = st.spec.limits, st.spec.mass_kg
+            pair = tuple(
+                (*lim.speeds(h), lim.holding_turn_rate_radps if h else lim.max_turn_rate_radps,
+                 *(m * a for a in lim.accels(h)), body.moment * lim.max_turn_accel_radps2,
+                 body.moment * lim.turn_brake_radps2, lim.max_kick_speed_mps)
+                for h in (False, True))
+            self._limits.append((pair[0], pair[1]))
+        self._body_ptr = [b._body for b in self.bodies]
+        self._pivot_ptr = [j._constraint for j in self._pivots]
+        self._gear_ptr = [j._constraint for j in self._gears]
 
     def _raw_batch_reader(self) -> tuple[Any, Any, Any, Any] | None:
         """The cffi pieces of ``pymunk.batch.get_space_bodies`` (made once), or None."""
@@ -218,28 +244,65 @@ class Physics:
     # ------------------------------------------------------------------ commands
 
     def set_command(self, i: int, vx: float, vy: float, omega: float,
-                    kick_mps: float = 0.0, dribble: bool = True) -> None:
-        """Command robot ``i``: world-frame velocity (capped by its speed limit, lower
-        while it holds the ball), turn rate, kick and dribbler. The physics reaches
-        the velocity with the robot's acceleration limits."""
-        top, holding, max_w, max_kick = self._limits[i]
-        cap = holding if self.holder == i else top
-        sp2 = vx * vx + vy * vy
-        if sp2 > cap * cap:
-            k = cap / math.sqrt(sp2)
-            vx, vy = vx * k, vy * k
+                    kick_mps: float = 0.0, dribble: bool = False) -> None:
+        """Command robot ``i``: world-frame velocity, turn rate, kick and dribbler.
+
+        The velocity is clipped, keeping its direction, to the robot's forward,
+        backward and sideways limits (lower while it holds the ball), and the turn
+        rate to its turn limit. The physics then reaches them with the acceleration
+        of the direction of the change, in the robot's frame: along the heading the
+        forward or backward acceleration, or the braking one when the change opposes
+        the motion along that axis; across it the sideways acceleration or braking
+        (:class:`~stp.sim.specs.RobotLimits`). The forces are set here, at the
+        control rate, from the robot's velocity now."""
+        (fwd, bwd, side, max_w, f_acc, b_acc, s_acc, f_brk, s_brk, t_acc, t_brk,
+         max_kick) = self._limits[i][self.holder == i]
+        if _cp is not None:
+            bp = self._body_ptr[i]
+            ang = _cp.cpBodyGetAngle(bp)
+            rv = _cp.cpBodyGetVelocity(bp)
+            rvx, rvy = rv.x, rv.y
+            w0 = _cp.cpBodyGetAngularVelocity(bp)
+        else:  # pragma: no cover
+            b = self.bodies[i]
+            ang, (rvx, rvy), w0 = b.angle, b.velocity, b.angular_velocity
+        c, s = math.cos(ang), math.sin(ang)
+        f, lat = vx * c + vy * s, vy * c - vx * s
+        k = 1.0
+        fl = fwd if f >= 0.0 else bwd
+        if f > fl or -f > fl:
+            k = fl / abs(f)
+        if abs(lat) * k > side:
+            k = side / abs(lat)
+        if k < 1.0:
+            vx, vy, f, lat = vx * k, vy * k, f * k, lat * k
         if omega > max_w:
             omega = max_w
         elif omega < -max_w:
             omega = -max_w
+        rf, rl = rvx * c + rvy * s, rvy * c - rvx * s
+        df, dl = f - rf, lat - rl
+        af = f_brk if df * rf < 0.0 else (f_acc if df > 0.0 else b_acc)
+        al = s_brk if dl * rl < 0.0 else s_acc
+        adf, adl = abs(df), abs(dl)
+        if adf > 1e-12 and adl > 1e-12:
+            n = math.hypot(df, dl)
+            force = min(af * n / adf, al * n / adl)
+        else:
+            force = af if adf >= adl else al
+        torque = t_brk if (omega - w0) * w0 < 0.0 else t_acc
         if _cp is not None:
             ptr = self._ctrl_ptr[i]
             _cp.cpBodySetVelocity(ptr, (vx, vy))
             _cp.cpBodySetAngularVelocity(ptr, omega)
+            _cp.cpConstraintSetMaxForce(self._pivot_ptr[i], force)
+            _cp.cpConstraintSetMaxForce(self._gear_ptr[i], torque)
         else:  # pragma: no cover
             ctrl = self._ctrl[i]
             ctrl.velocity = (vx, vy)
             ctrl.angular_velocity = omega
+            self._pivots[i].max_force = force
+            self._gears[i].max_force = torque
         self.dribble[i] = dribble
         if not dribble and self.holder == i:
             self._release("dribbler off")
@@ -257,9 +320,26 @@ class Physics:
         x, y = body.position
         self.ball.position = (x + c * d, y + s * d)
         self.ball.velocity = (c * speed, s * speed)
+        self._start_slide(speed)
         self.last_touch = i
         self.events.append(PhysicsEvent("kick", i, speed))
         self._update_substeps()
+
+    def _start_slide(self, speed: float) -> None:
+        f = self.config.ball.rolling_fraction
+        if f < 1.0 and self._slide_force > 0.0:
+            self._slide_until2 = (f * speed) ** 2
+            self._roll.max_force = self._slide_force
+
+    def _end_slide(self) -> None:
+        if self._slide_until2 > 0.0:
+            self._slide_until2 = 0.0
+            self._roll.max_force = self._roll_force
+
+    @property
+    def sliding(self) -> bool:
+        """True while the kicked ball still slides."""
+        return self._slide_until2 > 0.0
 
     # ------------------------------------------------------------------ the handler
 
@@ -278,6 +358,7 @@ class Physics:
         j = pymunk.PivotJoint(body, self.ball, (d, 0.0), (0.0, 0.0))
         j.max_force = self.config.handler.grip_force_n
         self.space.add(j)
+        self._end_slide()
         self._hold_joint = j
         self.holder = i
         self.last_touch = i
@@ -370,6 +451,22 @@ class Physics:
             self.time_s += sub
             if self._touch:
                 self._after_substep()
+        if self._slide_until2 > 0.0:
+            if _cp is not None:
+                v = _cp.cpBodyGetVelocity(self._ball_ptr)
+                vx, vy = v.x, v.y
+            else:  # pragma: no cover
+                vx, vy = self.ball.velocity
+            v2 = vx * vx + vy * vy
+            if v2 <= self._slide_until2:
+                # it reached the rolling speed during this step: start rolling from
+                # exactly that speed (unless something else slowed it: a bounce)
+                vr = math.sqrt(self._slide_until2)
+                low = vr - self._slide_force / self.config.ball.mass_kg * self.config.dt_s
+                if v2 > 0.0 and v2 >= low * low:
+                    k = vr / math.sqrt(v2)
+                    self.ball.velocity = (vx * k, vy * k)
+                self._end_slide()
 
     def ball_xy(self) -> tuple[float, float]:
         """The ball's position (fast path)."""
@@ -409,6 +506,7 @@ class Physics:
         """Put the ball somewhere (releases it if held)."""
         if self.holder >= 0:
             self._release("placed")
+        self._end_slide()
         self.ball.position, self.ball.velocity = pos, vel
         self._update_substeps()
 
@@ -420,6 +518,7 @@ class Physics:
         d = self._front[i] + self.config.ball.radius_m + self.config.handler.hold_gap_m
         self.ball.position = body.local_to_world((d, 0.0))
         self.ball.velocity = body.velocity
+        self.dribble[i] = True
         self._grab(i)
 
     def place_robot(self, i: int, pos: Vec, heading: float) -> None:

@@ -44,7 +44,7 @@ class TeamPolicy(Protocol):
 
 
 class Idle:
-    """Every robot stands still with its dribbler on."""
+    """Every robot stands still with its dribbler off."""
 
     def reset(self, env: SimEnv, team: Team, rng: np.random.Generator) -> None:
         """Nothing to prepare."""

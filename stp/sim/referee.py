@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from stp.sim.field import FieldGeometry
@@ -92,13 +92,17 @@ class Referee:
 
     def __init__(self, geometry: FieldGeometry, robots: Sequence[tuple[Team, int]],
                  ball_radius_m: float, rolling_decel_mps2: float,
-                 config: RefereeConfig | None = None) -> None:
+                 config: RefereeConfig | None = None, *,
+                 reach: Callable[[float], float] | None = None) -> None:
         self.geometry = geometry
         self.robots = tuple(robots)
         self.config = config if config is not None else RefereeConfig()
         self.possession = PossessionTracker(self.config.possession)
         self._r = ball_radius_m
         self._decel = rolling_decel_mps2
+        self._reach = reach if reach is not None else (
+            lambda v: v * v / (2 * rolling_decel_mps2))
+        """How far a ball kicked at a speed travels (the physics' ball model)."""
         self._hw, self._hl = geometry.half_width_m, geometry.half_length_m
         self.log: list[Event] = []
         self.ball_in_play = True
@@ -172,7 +176,7 @@ class Referee:
         self._emit(t, EventKind.KICK, team, (rid,), speed_mps=round(speed, 3))
         if speed <= 0.0:
             return "kick"
-        reach = speed * speed / (2 * self._decel) + self.config.reach_margin_m
+        reach = self._reach(speed) + self.config.reach_margin_m
         ux, uy = vx / speed, vy / speed
         best, best_perp, best_along = -1, self.config.pass_lane_m, math.inf
         for j, (tm, _) in enumerate(self.robots):

@@ -280,7 +280,9 @@ def skill_config_for(env: Any) -> SkillConfig:
                    shoot_speed_mps=min(base.kick.shoot_speed_mps, float(lim.max_kick_speed_mps)))
     return replace(base, pitch=Pitch.from_field(env.field), motion=motion, handling=handling,
                    kick=kick, ball=BallModel(rolling_decel_mps2=float(ball.rolling_decel_mps2),
-                                             radius_m=float(ball.radius_m)))
+                                             radius_m=float(ball.radius_m),
+                                             sliding_decel_mps2=float(ball.sliding_decel_mps2),
+                                             rolling_fraction=float(ball.rolling_fraction)))
 
 
 SkillPlan = Callable[[SimRobot, WorldState], tuple[str, Mapping[str, Value]]]

@@ -21,15 +21,16 @@ def world(robots: list[tuple[Team, int, Vec, float]] | None = None,
 
 
 def run(ph: Physics, seconds: float, command: dict[int, tuple[float, float, float]] | None = None,
-        every: int = 5) -> None:
-    """Step ``ph`` for ``seconds``, re-sending ``command`` (vx, vy, omega by index) every
-    ``every`` steps and doing the control-rate checks."""
+        every: int = 5, dribble: bool = True) -> None:
+    """Step ``ph`` for ``seconds``, re-sending ``command`` (vx, vy, omega by index, with
+    the dribbler on unless ``dribble`` is False) every ``every`` steps and doing the
+    control-rate checks."""
     n = int(round(seconds / ph.config.dt_s))
     for k in range(n):
         if k % every == 0:
             ph.control_tick()
             for i, (vx, vy, w) in (command or {}).items():
-                ph.set_command(i, vx, vy, w)
+                ph.set_command(i, vx, vy, w, dribble=dribble)
         ph.step()
 
 

@@ -17,15 +17,15 @@ G = MSL_22x14
 
 
 def test_ball_rolls_with_constant_deceleration_and_stops() -> None:
-    ph = world(ball=(0.0, -8.0), ball_vel=(0.0, 3.0))
+    ph = world(ball=(0.0, -8.0), ball_vel=(0.0, 3.0))  # placed, not kicked: it rolls
     run(ph, 2.0)
     x, y, vx, vy = ph.ball_state()
-    assert vy == pytest.approx(3.0 - 0.4 * 2.0, abs=0.01)
-    assert y == pytest.approx(-8.0 + 3.0 * 2.0 - 0.2 * 4.0, abs=0.02)
+    assert vy == pytest.approx(3.0 - 0.6 * 2.0, abs=0.01)
+    assert y == pytest.approx(-8.0 + 3.0 * 2.0 - 0.3 * 4.0, abs=0.02)
     run(ph, 6.0)
     x, y, vx, vy = ph.ball_state()
     assert speed((vx, vy)) < 1e-6
-    assert y == pytest.approx(-8.0 + 3.0**2 / (2 * 0.4), abs=0.03)
+    assert y == pytest.approx(-8.0 + 3.0**2 / (2 * 0.6), abs=0.03)
     assert x == 0.0
 
 
@@ -103,19 +103,19 @@ def test_ball_bounces_off_a_robot_side() -> None:
 
 
 def test_robot_speed_and_acceleration_limits() -> None:
-    ph = world([(US, 1, (0.0, -5.0), 0.0)])
+    ph = world([(US, 1, (0.0, -5.0), math.pi / 2)])  # facing +y: driving forwards
     ph.set_command(0, 0.0, 5.0, 0.0)
     for _ in range(20):
         ph.step()
     assert ph.robot_state(0)[4] == pytest.approx(3.0 * 0.2, abs=0.02)
     run(ph, 2.0, {0: (0.0, 5.0, 0.0)})
-    assert speed(ph.robot_state(0)[3:5]) == pytest.approx(2.0, abs=1e-6)
+    assert speed(ph.robot_state(0)[3:5]) == pytest.approx(1.8, abs=1e-6)
 
 
 def test_robot_turn_rate_limit() -> None:
     ph = world([(US, 1, (0.0, 0.0), 0.0)])
-    run(ph, 1.0, {0: (0.0, 0.0, 50.0)})
-    assert ph.robot_state(0)[5] == pytest.approx(6.0, abs=1e-6)
+    run(ph, 1.5, {0: (0.0, 0.0, 50.0)})
+    assert ph.robot_state(0)[5] == pytest.approx(2.0, abs=1e-6)
 
 
 def test_robot_stops_at_the_wall() -> None:
@@ -131,9 +131,9 @@ def _robot_drives_into_ball() -> tuple:
         if k % 5 == 0:
             ph.control_tick()
             if ph.holder < 0:
-                ph.set_command(0, 0.0, 0.8, 0.0)
+                ph.set_command(0, 0.0, 0.8, 0.0, dribble=True)
             else:
-                ph.set_command(0, 0.0, 0.0, 0.0)
+                ph.set_command(0, 0.0, 0.0, 0.0, dribble=True)
         ph.step()
     return ph
 
@@ -146,22 +146,28 @@ def test_ball_handler_takes_a_slow_ball_in_the_mouth() -> None:
 
 def test_held_ball_moves_with_the_robot_and_limits_its_speed() -> None:
     ph = _robot_drives_into_ball()
-    run(ph, 2.0, {0: (2.0, 0.0, 0.0)})
+    run(ph, 2.0, {0: (0.0, 2.0, 0.0)})
     assert ph.holder == 0
     x, y, h, vx, vy, w = ph.robot_state(0)
-    assert speed((vx, vy)) == pytest.approx(1.5, abs=1e-6), "holding caps the speed"
+    assert speed((vx, vy)) == pytest.approx(1.2, abs=1e-6), "holding caps the forward speed"
     bx, by = ph.ball_state()[:2]
     assert math.hypot(bx - x, by - (y + 0.37)) < 0.05, "ball stays in the mouth"
     run(ph, 1.0, {0: (0.0, 0.0, 2.0)})
     assert ph.holder == 0, "the ball turns with the robot"
+    run(ph, 2.0, {0: (0.0, 0.0, 0.0)})
+    run(ph, 3.0, {0: (2.0, 0.0, 0.0)})
+    h = ph.robot_state(0)[2]
+    vx, vy = ph.robot_state(0)[3:5]
+    side = abs(-vx * math.sin(h) + vy * math.cos(h))
+    assert ph.holder == 0 and side <= 0.5 + 1e-6, "sideways with the ball: at most 0.5 m/s"
 
 
 def test_robot_catches_a_pass_but_not_a_hard_shot() -> None:
     ph = world([(US, 1, (0.0, 3.0), -math.pi / 2)], ball=(0.0, -2.0), ball_vel=(0.0, 4.0))
-    run(ph, 2.0)
+    run(ph, 2.0, {0: (0.0, 0.0, 0.0)})  # dribbler on: receiving
     assert ph.holder == 0
     ph = world([(US, 1, (0.0, 3.0), -math.pi / 2)], ball=(0.0, 1.0), ball_vel=(0.0, 9.5))
-    run(ph, 1.0)
+    run(ph, 1.0, {0: (0.0, 0.0, 0.0)})
     assert ph.holder == -1
     assert ph.ball_state()[3] < 0, "a 9.5 m/s ball bounces off the handler"
 
@@ -177,7 +183,7 @@ def test_dribbler_off_releases_the_ball() -> None:
 def test_kicker_sets_ball_speed_along_the_heading() -> None:
     ph = world([(US, 1, (0.0, 0.0), 0.3)])
     ph.give_ball(0)
-    ph.set_command(0, 0.0, 0.0, 0.0, kick_mps=6.0)
+    ph.set_command(0, 0.0, 0.0, 0.0, kick_mps=6.0, dribble=True)
     x, y, vx, vy = ph.ball_state()
     assert ph.holder == -1
     assert vx == pytest.approx(6.0 * math.cos(0.3))
@@ -197,10 +203,10 @@ def test_kick_speed_is_capped_and_needs_the_ball() -> None:
 def test_carry_limit_is_tracked_and_reported() -> None:
     ph = world([(US, 1, (0.0, -5.0), math.pi / 2)])
     ph.give_ball(0)
-    run(ph, 1.5, {0: (0.0, 1.5, 0.0)})
+    run(ph, 1.5, {0: (0.0, 1.2, 0.0)})
     assert ph.carry_distance_m() < 3.0
     assert not any(e.kind == "carry_limit" for e in ph.events)
-    run(ph, 2.0, {0: (0.0, 1.5, 0.0)})
+    run(ph, 2.5, {0: (0.0, 1.2, 0.0)})
     lim = [e for e in ph.events if e.kind == "carry_limit"]
     assert len(lim) == 1 and lim[0].value > 3.0
     assert ph.carry_distance_m() > 3.0

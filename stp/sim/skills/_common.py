@@ -93,13 +93,14 @@ class Pitch:
 
 @dataclass(frozen=True, slots=True)
 class MotionConfig:
-    """Driving. Speeds and accelerations match the simulator's default robot (about
-    2 m/s and 3 m/s^2, published MSL team figures); the physics enforces the real
-    limits, the controller uses them to brake in time."""
+    """Driving. Speeds and accelerations match the simulator's default robot's
+    forward limits (:class:`stp.sim.specs.RobotLimits`, from a published MSL team
+    configuration); the physics enforces the real, direction-dependent limits, the
+    controller uses these to brake in time."""
 
-    max_speed_mps: float = 2.0
+    max_speed_mps: float = 1.8
     max_accel_mps2: float = 3.0
-    max_omega_radps: float = 6.0
+    max_omega_radps: float = 2.0
     heading_gain_per_s: float = 10.0
     """Proportional gain of the heading controller (rad/s per rad of error)."""
     arrive_tolerance_m: float = 0.1
@@ -120,9 +121,13 @@ class BallModel:
     """What the skills assume about the ball (must match the physics for good
     predictions)."""
 
-    rolling_decel_mps2: float = 0.4
+    rolling_decel_mps2: float = 0.6
     """Constant rolling deceleration (the simulator's default)."""
     radius_m: float = 0.11
+    sliding_decel_mps2: float = 0.4 * 9.81
+    """Deceleration while a kicked ball slides (the simulator's default)."""
+    rolling_fraction: float = 0.6
+    """A kicked ball slides until it has slowed to this fraction of its kick speed."""
 
 
 @dataclass(frozen=True, slots=True)

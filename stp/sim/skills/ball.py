@@ -152,7 +152,7 @@ class InterceptBall(SkillController):
     def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
         if me.has_ball:
-            return Command(omega=0.0), SkillStatus.SUCCEEDED
+            return Command(omega=0.0, dribble=True), SkillStatus.SUCCEEDED
         if any(r.has_ball and r.id != me.id for r in world.own):
             # A teammate has it: do not tackle our own robot; wait facing the ball.
             return _command((0.0, 0.0), face_omega(me, angle_to(me.pos, world.ball.pos), self.cfg.motion),
@@ -173,7 +173,7 @@ class ReceivePass(SkillController):
     def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
         if me.has_ball:
-            return Command(omega=0.0), SkillStatus.SUCCEEDED
+            return Command(omega=0.0, dribble=True), SkillStatus.SUCCEEDED
         if world.possession is Possession.THEIRS:
             return Command(), SkillStatus.FAILED
         bh, m = self.cfg.handling, self.cfg.motion
@@ -224,7 +224,7 @@ class DribbleTo(SkillController):
         bp = world.ball.pos
         if math.hypot(bp[0] - target[0], bp[1] - target[1]) <= bh.dribble_tolerance_m and (
                 me.has_ball or math.hypot(bp[0] - me.pos[0], bp[1] - me.pos[1]) < m.mouth_offset_m + 0.1):
-            return Command(), SkillStatus.SUCCEEDED
+            return Command(dribble=True), SkillStatus.SUCCEEDED
         if not me.has_ball:
             if math.hypot(bp[0] - me.pos[0], bp[1] - me.pos[1]) <= self.cfg.kick.regain_radius_m:
                 return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
@@ -232,7 +232,7 @@ class DribbleTo(SkillController):
         start = mem.carry_start if mem.carry_start is not None else me.pos
         carried = math.hypot(me.pos[0] - start[0], me.pos[1] - start[1])
         if carried >= self.cfg.carry_limit_m:
-            return Command(), SkillStatus.FAILED
+            return Command(dribble=True), SkillStatus.FAILED  # still holding it
         dx, dy = target[0] - me.pos[0], target[1] - me.pos[1]
         dist = math.hypot(dx, dy)
         heading = math.atan2(dy, dx) if dist > m.mouth_offset_m else me.heading

@@ -80,7 +80,7 @@ class Block(SkillController):
         m = self.cfg.motion
         target = block_point(world.ball.pos, self.cfg)
         vel = drive_velocity(world, me, target, m)
-        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, True), \
+        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, False), \
             SkillStatus.RUNNING
 
 
@@ -113,7 +113,7 @@ class KeepGoal(SkillController):
             return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
         target = keeper_point(world, self.cfg)
         vel = drive_velocity(world, me, target, m, avoid=False)
-        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, True), \
+        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, False), \
             SkillStatus.RUNNING
 
 
@@ -135,5 +135,5 @@ class Mark(SkillController):
         m = self.cfg.motion
         target = mark_point(world.opponents[i].pos, world.ball.pos, self.cfg)
         vel = drive_velocity(world, me, target, m)
-        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, True), \
+        return _command(vel, face_omega(me, angle_to(me.pos, world.ball.pos), m), 0.0, False), \
             SkillStatus.RUNNING

@@ -22,17 +22,19 @@ from stp.sim.skills._common import (
     wrap_angle,
 )
 from stp.sim.skills.ball import approach_ball
+from stp.sim.specs import kick_speed_for
 from stp.world import RobotState, Vec, WorldState
 
 __all__ = ["PassTo", "PassToPoint", "ShootAtTarget", "pass_speed", "lead_point"]
 
 
 def pass_speed(distance_m: float, cfg: SkillConfig) -> float:
-    """Kick speed for a pass over ``distance_m``: the ball should still roll at
-    ``kick.pass_arrival_speed_mps`` there under the rolling deceleration,
-    ``v0 = sqrt(v_arrive^2 + 2 a d)``, clamped to the pass speed range."""
-    k = cfg.kick
-    v0 = math.sqrt(k.pass_arrival_speed_mps ** 2 + 2.0 * cfg.ball.rolling_decel_mps2 * distance_m)
+    """Kick speed for a pass over ``distance_m``: the ball should still move at
+    ``kick.pass_arrival_speed_mps`` there under the ball model (sliding, then
+    rolling: :func:`stp.sim.specs.kick_speed_for`), clamped to the pass speed range."""
+    k, b = cfg.kick, cfg.ball
+    v0 = kick_speed_for(distance_m, k.pass_arrival_speed_mps, b.sliding_decel_mps2,
+                        b.rolling_fraction, b.rolling_decel_mps2)
     return max(k.min_pass_speed_mps, min(k.max_pass_speed_mps, v0))
 
 
@@ -106,9 +108,9 @@ class _Kick(SkillController):
         omega = max(-lim, min(lim, omega))
         if abs(wrap_angle(heading - me.heading)) <= tol:
             self._kicked = True
-            return Command(kick_speed_mps=min(speed, self.cfg.kick.max_kick_speed_mps)), \
+            return Command(kick_speed_mps=min(speed, self.cfg.kick.max_kick_speed_mps), dribble=True), \
                 SkillStatus.SUCCEEDED
-        return Command(omega=omega), SkillStatus.RUNNING
+        return Command(omega=omega, dribble=True), SkillStatus.RUNNING
 
 
 class PassTo(_Kick):

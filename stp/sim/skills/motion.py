@@ -43,9 +43,9 @@ class GoToTarget(SkillController):
         m = self.cfg.motion
         omega = face_omega(me, angle_to(me.pos, world.ball.pos), m)
         if math.hypot(target[0] - me.pos[0], target[1] - me.pos[1]) <= m.arrive_tolerance_m:
-            return _command((0.0, 0.0), omega, 0.0, True), SkillStatus.SUCCEEDED
+            return _command((0.0, 0.0), omega, 0.0, False), SkillStatus.SUCCEEDED
         vel = drive_velocity(world, me, target, m)
-        return _command(vel, omega, 0.0, True), SkillStatus.RUNNING
+        return _command(vel, omega, 0.0, False), SkillStatus.RUNNING
 
 
 class PositionInZone(SkillController):
@@ -83,8 +83,8 @@ class PositionInZone(SkillController):
         m = self.cfg.motion
         omega = face_omega(me, angle_to(me.pos, world.ball.pos), m)
         if math.hypot(self._spot[0] - me.pos[0], self._spot[1] - me.pos[1]) <= m.arrive_tolerance_m:
-            return _command((0.0, 0.0), omega, 0.0, True), SkillStatus.RUNNING
-        return _command(drive_velocity(world, me, self._spot, m), omega, 0.0, True), SkillStatus.RUNNING
+            return _command((0.0, 0.0), omega, 0.0, False), SkillStatus.RUNNING
+        return _command(drive_velocity(world, me, self._spot, m), omega, 0.0, False), SkillStatus.RUNNING
 
 
 class Stop(SkillController):
