@@ -85,10 +85,13 @@ class RobotState:
 
 @dataclass(frozen=True, slots=True)
 class BallState:
-    """The ball: position and velocity."""
+    """The ball: position and velocity, and how old that estimate is (``age_s``: 0
+    when the robot saw the ball at this observation; a robot that does not see it
+    keeps its last estimate, and ``age_s`` grows)."""
 
     pos: Vec
     vel: Vec = (0.0, 0.0)
+    age_s: float = 0.0
 
 
 @dataclass(frozen=True, slots=True)

@@ -46,11 +46,12 @@ class _RobotTwin:
 
 
 class _BallTwin:
-    __slots__ = ("pos", "vel")
+    __slots__ = ("pos", "vel", "age_s")
 
-    def __init__(self, pos: Vec, vel: Vec) -> None:
+    def __init__(self, pos: Vec, vel: Vec, age_s: float = 0.0) -> None:
         self.pos = pos
         self.vel = vel
+        self.age_s = age_s
         self.__class__ = BallState  # type: ignore[assignment]
 
 

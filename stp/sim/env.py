@@ -8,8 +8,10 @@ commands. Commands passed to :meth:`SimEnv.step` are applied at once and stay in
 force until replaced (a robot keeps its last command).
 
 Randomness: one seed per run. ``numpy.random.SeedSequence(seed).spawn`` gives
-independent streams for, in this order: placement, sensing (one child per robot),
-our policy, the opponents' policy, and a spare for the network. The same seed and
+independent streams for, in this order: placement, sensing noise (one child per
+robot), our policy, the opponents' policy, a spare for the network, and ball
+detection (one child per robot; appended after the others, so that they did not
+shift when it was added). The same seed and
 the same calls give the same trajectory bit for bit (:mod:`stp.sim.check`).
 
 Frames: our commands and world models are in the field frame; the opponents' are
@@ -31,7 +33,7 @@ from stp.errors import ConfigError
 from stp.robot import Command
 from stp.sim.physics import Physics, PhysicsConfig, RobotSetup, RobotSpec
 from stp.sim.policy import TeamPolicy, make_policy
-from stp.sim.referee import Event, EventKind, Referee, RefereeConfig
+from stp.sim.referee import Event, EventKind, Referee, RefereeConfig, restart_after
 from stp.sim.scenarios import Attack, Placement, Scenario
 from stp.sim.sensing import Sensing, SensingConfig, Snapshot, world_from_snapshot
 from stp.sim.teams import Team
@@ -121,7 +123,7 @@ class SimEnv:
         self._step = 0
         self._outcome: str | None = None
         self._terminated = False
-        self._restart: tuple[int, tuple[float, float]] | None = None
+        self._restart: tuple[int, tuple[float, float], GameState] | None = None
         r = self.config.physics.ball.radius_m
         self._ball_box = (self.field.half_width_m + r, self.field.half_length_m + r)
         """Beyond these |x|, |y| the ball is wholly over a line (the referee's check)."""
@@ -143,7 +145,8 @@ class SimEnv:
             seed = secrets.randbits(63)  # a fresh seed, recorded in self.seed
         self.seed = int(seed)
         root = np.random.SeedSequence(self.seed)
-        s_place, s_sense, s_own, s_opp, _s_net = root.spawn(5)
+        # the first five are today's streams, in today's order; new effects append
+        s_place, s_sense, s_own, s_opp, _s_net, s_detect = root.spawn(6)
         self.rng_placement = np.random.default_rng(s_place)
         placement = opts.get("placement")
         if placement is None:
@@ -172,7 +175,9 @@ class SimEnv:
         self._restart = None
         self.referee.reset(holder)
         sense_rngs = [np.random.default_rng(s) for s in s_sense.spawn(len(self.robots))]
-        self.sensing = Sensing(self.config.sensing, self.robots, self.dt_s, sense_rngs)
+        detect_rngs = [np.random.default_rng(s) for s in s_detect.spawn(len(self.robots))]
+        self.sensing = Sensing(self.config.sensing, self.robots, self.dt_s, sense_rngs, detect_rngs,
+                               body_radius_m=self.config.robot.size_m / 2)
         self.sensing.reset(0, self._snapshot())
         self._snap_phase = (-self.sensing.latency_steps) % self.control_every
         self.policy_rngs = {Team.OURS: np.random.default_rng(s_own),
@@ -193,15 +198,16 @@ class SimEnv:
         log = self.referee.log
         n_log = len(log)
         if self._restart is not None and n >= self._restart[0]:
-            pos = self._restart[1]
+            _, pos, game = self._restart
             self._restart = None
             ph.place_ball(pos)
-            self.referee.on_restart(n * self.dt_s, pos)
+            ph.last_touch = -1
+            self.referee.on_restart(n * self.dt_s, pos, game)
         phase = n % self.control_every
         if phase == self._snap_phase:
             sensing.push(n, self._snapshot())
         if phase == 0:
-            self._control_tick(n)
+            self._control_tick(n, commands, opponent_commands)
         if commands:
             for rid, c in commands.items():
                 self._apply(self._key(Team.OURS, rid), c)
@@ -218,7 +224,7 @@ class SimEnv:
         x, y = ph.ball_xy()
         bx, by = self._ball_box
         if not (-bx <= x <= bx and -by <= y <= by and self.referee.ball_in_play):
-            self.referee.check_ball(t, x, y)
+            self.referee.check_ball(t, x, y, ph.last_touch)
         if len(log) == n_log:
             if not with_state and not observe:
                 # StepResult(...) without its Python-level __new__ (the same tuple)
@@ -231,7 +237,8 @@ class SimEnv:
                 if e.kind is EventKind.GOAL or e.kind is EventKind.OUT:
                     r = self.scenario.restart(e)
                     if r is not None:
-                        self._restart = (n + max(1, int(round(r[0] / self.dt_s))), r[1])
+                        self._restart = (n + max(1, int(round(r[0] / self.dt_s))), r[1],
+                                         restart_after(self.field, e)[0])
             if self._outcome is None:
                 self._outcome = self.scenario.outcome(log)
                 if self._outcome is not None:
@@ -260,7 +267,8 @@ class SimEnv:
             vx, vy = -vx, -vy
         ph.set_command(i, vx, vy, omega, kick, c.dribble)
 
-    def _control_tick(self, n: int) -> None:
+    def _control_tick(self, n: int, own: Mapping[int, Command] | None = None,
+                      opp: Mapping[int, Command] | None = None) -> None:
         ph, sensing = self.physics, self.sensing
         assert ph is not None and sensing is not None
         t = n * self.dt_s
@@ -270,13 +278,18 @@ class SimEnv:
         if self.referee.possession.in_flight:
             vx, vy = ph.ball.velocity
             self.referee.on_tick(t, math.hypot(vx, vy))
+        if self.referee.in_set_piece:
+            self.referee.set_piece_tick(t, ph.ball_xy(), ph.last_touch >= 0)
         sensing.tick(n)
         index, apply = self.index, self._apply
         for team, pol in self._policies.items():
+            given = own if team is Team.OURS else opp
             for rid, c in pol.act(self, team).items():
                 i = index.get((team, rid))
                 if i is None:
                     raise ConfigError(f"no robot {rid} in team {team.value}")
+                if given and rid in given:
+                    continue  # the step's explicit command replaces the policy's
                 apply(i, c)
         if ph.events:
             self._drain(t)
@@ -296,7 +309,7 @@ class SimEnv:
         ball, robots = ph.read_all()
         ref = self.referee
         return Snapshot(self._step * self.dt_s, ball, robots, ph.holder, ref.possession.team,
-                        GameState.RUNNING if ref.ball_in_play else GameState.STOPPED)
+                        ref.game)
 
     # ------------------------------------------------------------------ views
 

@@ -133,6 +133,7 @@ class Physics:
         self._touch: list[int] = []
         self._contest: dict[int, float] = {}
         self.substeps = 1
+        self._want_substeps = 1
         self._sub_dt = cfg.dt_s
         self.time_s = 0.0
         """Physics time since construction."""
@@ -303,11 +304,11 @@ class Physics:
             ctrl.angular_velocity = omega
             self._pivots[i].max_force = force
             self._gears[i].max_force = torque
+        if kick_mps > 0.0:  # the kick first: it releases the ball whatever the dribbler
+            self._kick(i, min(kick_mps, max_kick))
         self.dribble[i] = dribble
         if not dribble and self.holder == i:
             self._release("dribbler off")
-        if kick_mps > 0.0:
-            self._kick(i, min(kick_mps, max_kick))
 
     def _kick(self, i: int, speed: float) -> None:
         body = self.bodies[i]
@@ -426,7 +427,7 @@ class Physics:
                     self.events.append(PhysicsEvent("carry_limit", i, dist))
         self._update_substeps()
 
-    def _update_substeps(self) -> None:
+    def _update_substeps(self, reset: bool = False) -> None:
         if _cp is not None:
             v = _cp.cpBodyGetVelocity(self._ball_ptr)
             vx, vy = v.x, v.y
@@ -434,8 +435,15 @@ class Physics:
             vx, vy = self.ball.velocity
         rel = math.hypot(vx, vy) + 2.5
         n = max(1, math.ceil(rel * self.config.dt_s / self.config.max_ball_travel_m - 1e-9))
-        self.substeps = n
-        self._sub_dt = self.config.dt_s / n
+        # Fewer sub-steps only once the ball has been slow for a whole control period:
+        # Chipmunk warm-starts a contact with its cached impulse scaled by the ratio
+        # of the new and old time steps, so lengthening the step right after a bounce
+        # would push the ball away again (a 4.7 m/s ball bounced off the net at 5.6).
+        if reset:  # the ball was put somewhere: no contact to keep
+            self.substeps = self._want_substeps = n
+        else:
+            self.substeps, self._want_substeps = max(n, min(self._want_substeps, self.substeps)), n
+        self._sub_dt = self.config.dt_s / self.substeps
 
     # ------------------------------------------------------------------ stepping and state
 
@@ -508,7 +516,7 @@ class Physics:
             self._release("placed")
         self._end_slide()
         self.ball.position, self.ball.velocity = pos, vel
-        self._update_substeps()
+        self._update_substeps(reset=True)
 
     def give_ball(self, i: int) -> None:
         """Put the ball in robot ``i``'s mouth, held."""

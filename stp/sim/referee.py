@@ -5,8 +5,32 @@ meets the goal mouth within the ball's rolling reach) and passes (a kick towards
 a teammate); completed passes; interceptions (an opponent takes a pass or shot);
 captures, losses and tackles; possession changes; the 3 m carrying limit.
 
-The referee keeps the team possession (:class:`~stp.sim.possession.PossessionTracker`).
-Its per-step work is one bounds check on the ball position.
+The referee keeps the team possession (:class:`~stp.sim.possession.PossessionTracker`)
+and the game state (:class:`stp.world.GameState`, the vocabulary's ``gamestates``, in
+our team's view). Its per-step work is one bounds check on the ball position.
+
+**Restarts** (in scenarios that restart play, such as a match; the MSL rules follow
+FIFA Laws 15-17 and 8): when the ball goes out the game is ``stopped``; after the
+scenario's delay the ball is placed and the game state names the restart and the
+team that takes it, which is the team that did *not* touch the ball last (the last
+touch includes deflections off any part of a robot):
+
+- over a touch line: a throw-in (``throwin_*``), the ball where it crossed,
+  :data:`SET_PIECE_INSET_M` inside the touch line (a robot takes it from the field:
+  a ball on the line goes out again at the first touch);
+- over a goal line, last touched by the attackers: a goal kick (``goalkick_*``) for
+  the defending team, the ball at the front corner of its goal area on the side
+  where it crossed (FIFA Law 16: anywhere in the goal area);
+- over a goal line, last touched by the defenders: a corner kick (``corner_*``),
+  the ball :data:`SET_PIECE_INSET_M` inside both lines at the corner on that side
+  (0.71 m from the corner, inside the rules' 0.75 m corner arc);
+- after a goal: a kick-off (``kickoff_*``) for the team that conceded, at the centre;
+- nobody touched it: a dropped ball where it crossed, moved onto the field.
+
+The set-piece state lasts until a robot touches the ball, the ball has moved
+``set_piece_move_m`` from its spot, or ``set_piece_timeout_s`` passed; then the
+game is ``running``. A ball that comes back onto the field after going out (off
+the wall) is not in play again until a restart.
 """
 
 from __future__ import annotations
@@ -17,11 +41,15 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from stp.sim.field import FieldGeometry
-from stp.sim.physics import PhysicsEvent
 from stp.sim.possession import PossessionConfig, PossessionTracker
+from stp.sim.specs import PhysicsEvent
 from stp.sim.teams import Team
+from stp.world import GameState, Vec
 
-__all__ = ["EventKind", "Event", "RefereeConfig", "Referee"]
+__all__ = ["EventKind", "Event", "RefereeConfig", "Referee", "restart_after", "SET_PIECE_INSET_M"]
+
+SET_PIECE_INSET_M = 0.5
+"""Throw-ins and corners are placed this far inside the lines (estimate; see above)."""
 
 Scalar = bool | int | float | str
 
@@ -59,8 +87,11 @@ class EventKind(enum.StrEnum):
     CARRY_LIMIT = "carry_limit"
     """A robot carried the ball further than the rules' 3 m limit."""
     RESTART = "restart"
-    """Play restarted with the ball placed at ``data['x_m'], data['y_m']`` (scenarios
-    with a simplified referee, such as a match)."""
+    """Play restarted with the ball placed at ``data['x_m'], data['y_m']``;
+    ``data['game']`` is the game state (ours), ``team`` the team that takes it
+    (scenarios that restart play, such as a match)."""
+    RUNNING = "running"
+    """A set piece was taken (or timed out): the game is running again."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -85,6 +116,11 @@ class RefereeConfig:
     reach_margin_m: float = 1.0
     """A pass or shot counts if the ball's rolling reach plus this covers the distance."""
     possession: PossessionConfig = field(default_factory=PossessionConfig)
+    set_piece_move_m: float = 0.5
+    """A set piece is taken once the ball has moved this far from its spot (estimate)."""
+    set_piece_timeout_s: float = 7.0
+    """A set piece nobody takes turns into running play after this long (estimate,
+    of the order of the MSL referee's restart timeout)."""
 
 
 class Referee:
@@ -106,14 +142,20 @@ class Referee:
         self._hw, self._hl = geometry.half_width_m, geometry.half_length_m
         self.log: list[Event] = []
         self.ball_in_play = True
+        self.game = GameState.RUNNING
+        """The game state, our team's view."""
         self.goals: dict[Team, int] = {Team.OURS: 0, Team.THEIRS: 0}
         self._pending: tuple[Team, int, str] | None = None  # (team, kicker index, "pass"/"shot"/"kick")
         self._last_touch = -1
+        self._set_piece: tuple[float, Vec] | None = None  # (since, spot)
 
-    def reset(self, holder: int = -1) -> None:
-        """Start a new run (``holder``: the index of a robot holding the ball, or -1)."""
+    def reset(self, holder: int = -1, game: GameState = GameState.RUNNING) -> None:
+        """Start a new run (``holder``: the index of a robot holding the ball, or -1;
+        ``game``: the starting game state, ours)."""
         self.log.clear()
         self.ball_in_play = True
+        self.game = game
+        self._set_piece = None
         self.goals = {Team.OURS: 0, Team.THEIRS: 0}
         self._pending = None
         self._last_touch = holder
@@ -204,17 +246,19 @@ class Referee:
             return "pass"
         return "kick"
 
-    def check_ball(self, t: float, x: float, y: float) -> bool:
-        """Per-step check of the ball position; True if the ball just went out or in."""
+    def check_ball(self, t: float, x: float, y: float, last_touch: int | None = None) -> bool:
+        """Per-step check of the ball position; True if the ball just went out or in.
+        ``last_touch`` is the world index of the robot that touched the ball last
+        (the physics', deflections included); without it, the last handler event's."""
         r = self._r
         if -self._hw - r <= x <= self._hw + r and -self._hl - r <= y <= self._hl + r:
-            if not self.ball_in_play and abs(x) < self._hw and abs(y) < self._hl:
-                self.ball_in_play = True
             return False
         if not self.ball_in_play:
             return False
         self.ball_in_play = False
-        toucher = self._last_touch
+        self.game = GameState.STOPPED
+        self._set_piece = None
+        toucher = self._last_touch if last_touch is None else last_touch
         tteam = self.robots[toucher][0] if toucher >= 0 else None
         trobots = (self.robots[toucher][1],) if toucher >= 0 else ()
         if abs(x) < self.geometry.goal_width_m / 2 and abs(y) > self._hl + r:
@@ -231,16 +275,74 @@ class Referee:
             self._possession_changed(t)
         return True
 
-    def on_restart(self, t: float, pos: tuple[float, float]) -> None:
-        """The ball was put back into play at ``pos`` (nobody's)."""
+    def on_restart(self, t: float, pos: tuple[float, float],
+                   game: GameState = GameState.DROPPED_BALL) -> None:
+        """The ball was put back into play at ``pos`` (nobody's) for the set piece
+        ``game`` (ours)."""
         self._pending = None
         self.ball_in_play = True
-        self._emit(t, EventKind.RESTART, None, (), x_m=round(pos[0], 3), y_m=round(pos[1], 3))
+        self.game = game
+        self._set_piece = (t, pos)
+        self._last_touch = -1
+        v = game.value
+        team = Team.OURS if v.endswith("_ours") else Team.THEIRS if v.endswith("_theirs") else None
+        self._emit(t, EventKind.RESTART, team, (), x_m=round(pos[0], 3), y_m=round(pos[1], 3),
+                   game=v)
         if self.possession.on_out():
             self._possession_changed(t)
+
+    @property
+    def in_set_piece(self) -> bool:
+        """True between a restart and the moment the set piece is taken."""
+        return self._set_piece is not None
+
+    def set_piece_tick(self, t: float, ball: Vec, touched: bool) -> None:
+        """Control-rate check during a set piece: once a robot touched the ball, the
+        ball moved far enough, or the time ran out, the game is running."""
+        sp = self._set_piece
+        if sp is None:
+            return
+        since, (px, py) = sp
+        cfg = self.config
+        if (touched or math.hypot(ball[0] - px, ball[1] - py) >= cfg.set_piece_move_m
+                or t - since >= cfg.set_piece_timeout_s):
+            self._set_piece = None
+            self.game = GameState.RUNNING
+            self._emit(t, EventKind.RUNNING, None, ())
 
     def on_tick(self, t: float, ball_speed_mps: float) -> None:
         """Control-rate check: a pass or shot that has come to rest has ended."""
         if self.possession.in_flight and self.possession.on_ball_speed(ball_speed_mps):
             self._pending = None
             self._possession_changed(t)
+
+
+def restart_after(geometry: FieldGeometry, event: Event) -> tuple[GameState, Vec]:
+    """The restart the MSL rules give after a ``goal`` or ``out`` event: the game
+    state (our view) and where the ball is placed (see the module docstring)."""
+    g = geometry
+    hw, hl = g.half_width_m, g.half_length_m
+    if event.kind is EventKind.GOAL:
+        return (GameState.KICKOFF_THEIRS if event.team == Team.OURS.value
+                else GameState.KICKOFF_OURS, (0.0, 0.0))
+    if event.kind is not EventKind.OUT:
+        raise ValueError(f"no restart after a {event.kind.value!r} event")
+    x, y = float(event.data.get("x_m", 0.0)), float(event.data.get("y_m", 0.0))
+    sx = 1.0 if x >= 0 else -1.0
+    sy = 1.0 if y >= 0 else -1.0
+    toucher = event.team
+    if toucher is None:
+        return GameState.DROPPED_BALL, (max(-hw + 0.5, min(hw - 0.5, x)),
+                                        max(-hl + 0.5, min(hl - 0.5, y)))
+    taker = "theirs" if toucher == Team.OURS.value else "ours"
+    if event.data.get("line") == "touch line":
+        inset = SET_PIECE_INSET_M
+        return GameState(f"throwin_{taker}"), (sx * (hw - inset),
+                                               max(-hl + inset, min(hl - inset, y)))
+    # over a goal line: the end at sy is defended by ours at y < 0, theirs at y > 0
+    defender = "theirs" if sy > 0 else "ours"
+    if taker == defender:
+        return (GameState(f"goalkick_{taker}"),
+                (sx * g.goal_area_width_m / 2, sy * (hl - g.goal_area_depth_m)))
+    return GameState(f"corner_{taker}"), (sx * (hw - SET_PIECE_INSET_M),
+                                          sy * (hl - SET_PIECE_INSET_M))

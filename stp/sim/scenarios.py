@@ -27,7 +27,7 @@ import numpy as np
 from stp.errors import ConfigError
 from stp.geometry import Polygon, rect
 from stp.sim.field import FieldGeometry, MSL_22x14
-from stp.sim.referee import Event, EventKind
+from stp.sim.referee import Event, EventKind, restart_after
 from stp.sim.teams import Team
 from stp.world import Vec
 
@@ -239,15 +239,11 @@ class Match(Scenario):
         return Placement((b[0], b[1]), tuple(robots))
 
     def restart(self, event: Event) -> tuple[float, Vec] | None:
-        """A simplified referee: after a goal the ball goes back to the centre spot;
-        after it went out, to the point 0.5 m inside the field nearest to where it
-        crossed (standing in for throw-ins, corners and goal kicks)."""
-        if event.kind is EventKind.GOAL:
-            return (self.restart_delay_s, (0.0, 0.0))
-        if event.kind is EventKind.OUT:
-            x, y = float(event.data.get("x_m", 0.0)), float(event.data.get("y_m", 0.0))
-            hw, hl = self.field.half_width_m - 0.5, self.field.half_length_m - 0.5
-            return (self.restart_delay_s, (max(-hw, min(hw, x)), max(-hl, min(hl, y))))
+        """Play restarts as the MSL rules say (:func:`stp.sim.referee.restart_after`:
+        throw-in, goal kick or corner to the team that did not touch the ball last,
+        kick-off after a goal), ``restart_delay_s`` after the ball went out."""
+        if event.kind is EventKind.GOAL or event.kind is EventKind.OUT:
+            return (self.restart_delay_s, restart_after(self.field, event)[1])
         return None
 
 

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from stp.robot import Command
 from stp.sim.field import MSL_22x14
-from stp.sim.referee import Event, EventKind, Referee
+from stp.sim.referee import Event, EventKind, Referee, restart_after
 from stp.sim.scenarios import Attack
 from stp.sim.teams import Team
 from stp.world import GameState
@@ -57,7 +59,7 @@ def test_pass_to_the_teammate_in_the_lane_and_its_completion() -> None:
     env = setup_env([(2, (-3.0, -3.0), math.pi / 4), (3, (0.3, 0.4), -3 * math.pi / 4),
                      (4, (3.0, -3.0), 0.0)], holder=(US, 2))
     env.step({2: Command(kick_speed_mps=4.0)})
-    steps(env, 2.0)
+    steps(env, 2.0, {3: Command(dribble=True)})  # the receiver has its dribbler on
     p = [e for e in env.events if e.kind is EventKind.PASS]
     assert len(p) == 1 and p[0].robots == (2, 3)
     c = [e for e in env.events if e.kind is EventKind.PASS_COMPLETED]
@@ -66,7 +68,7 @@ def test_pass_to_the_teammate_in_the_lane_and_its_completion() -> None:
 
 def test_capture_loss_and_carry_limit_events() -> None:
     env = setup_env([(2, (0.0, -5.0), math.pi / 2)], holder=(US, 2))
-    steps(env, 2.5, {2: Command(vel=(0.0, 1.5))})
+    steps(env, 3.2, {2: Command(vel=(0.0, 1.2), dribble=True)})
     assert "carry_limit" in kinds(env)
     lim = [e for e in env.events if e.kind is EventKind.CARRY_LIMIT][0]
     assert lim.robots == (2,) and float(lim.data["distance_m"]) > 3.0
@@ -79,7 +81,7 @@ def test_capture_loss_and_carry_limit_events() -> None:
 def test_possession_events_on_a_loose_ball() -> None:
     env = setup_env([(2, (0.0, -1.0), math.pi / 2)], [(1, (0.0, 3.0), -math.pi / 2)],
                     ball=(0.0, 1.5))
-    steps(env, 3.0, opp={1: Command(vel=(0.0, 0.8))})  # in their frame: towards the ball
+    steps(env, 3.0, opp={1: Command(vel=(0.0, 0.8), dribble=True)})  # their frame: to the ball
     assert env.holder() == (T, 1)
     pos = [e for e in env.events if e.kind is EventKind.POSSESSION]
     assert [e.team for e in pos] == ["theirs"]
@@ -101,21 +103,54 @@ def test_attack_outcomes() -> None:
     assert a.outcome(_log(*[(EventKind.PASS_COMPLETED, "ours")] * 3)) is None
 
 
-def test_ball_back_in_play_after_out() -> None:
+def test_a_ball_back_from_the_wall_is_not_in_play_until_a_restart() -> None:
     r = Referee(MSL_22x14, [(US, 1)], 0.11, 0.4)
     r.reset()
     assert r.check_ball(1.0, 7.2, 0.0)
     assert not r.check_ball(1.1, 7.3, 0.0), "already out: no second event"
     assert not r.check_ball(2.0, 0.0, 0.0)
-    assert r.ball_in_play
+    assert not r.ball_in_play and r.game is GameState.STOPPED
+    assert not r.check_ball(3.0, 0.0, 11.5), "no goal from a dead ball"
     assert [e.kind for e in r.log] == [EventKind.OUT]
+    r.on_restart(4.0, (6.5, 0.0), GameState.THROWIN_OURS)
+    assert r.ball_in_play and r.game is GameState.THROWIN_OURS
+    r.set_piece_tick(4.1, (6.5, 0.0), touched=False)
+    assert r.game is GameState.THROWIN_OURS
+    r.set_piece_tick(4.2, (6.5, 0.0), touched=True)
+    assert r.game is GameState.RUNNING
+
+
+def test_out_is_credited_to_the_last_touch_including_deflections() -> None:
+    r = Referee(MSL_22x14, [(US, 1), (T, 1)], 0.11, 0.4)
+    r.reset()
+    # the last handler event was ours, but the ball last bounced off their robot
+    assert r.check_ball(1.0, 7.2, 0.0, last_touch=1)
+    out = r.log[-1]
+    assert out.kind is EventKind.OUT and out.team == "theirs" and out.robots == (1,)
+
+
+@pytest.mark.parametrize("line, x, y, toucher, game, spot", [
+    ("touch line", 7.2, 3.0, "ours", GameState.THROWIN_THEIRS, (6.5, 3.0)),
+    ("touch line", -7.2, -4.0, "theirs", GameState.THROWIN_OURS, (-6.5, -4.0)),
+    ("goal line", 3.0, 11.2, "ours", GameState.GOALKICK_THEIRS, (1.95, 10.25)),
+    ("goal line", -3.0, 11.2, "theirs", GameState.CORNER_OURS, (-6.5, 10.5)),
+    ("goal line", 3.0, -11.2, "theirs", GameState.GOALKICK_OURS, (1.95, -10.25)),
+    ("goal line", 3.0, -11.2, "ours", GameState.CORNER_THEIRS, (6.5, -10.5)),
+])
+def test_restarts_follow_the_rules(line: str, x: float, y: float, toucher: str,
+                                   game: GameState, spot: tuple[float, float]) -> None:
+    e = Event(1.0, EventKind.OUT, toucher, (1,), {"line": line, "x_m": x, "y_m": y})
+    got, pos = restart_after(MSL_22x14, e)
+    assert got is game and pos == pytest.approx(spot)
+    assert restart_after(MSL_22x14, Event(1.0, EventKind.GOAL, "ours"))[0] is GameState.KICKOFF_THEIRS
+    assert restart_after(MSL_22x14, Event(1.0, EventKind.GOAL, "theirs"))[0] is GameState.KICKOFF_OURS
 
 
 def test_pass_leading_a_running_receiver_is_a_pass() -> None:
     """The receiver runs across; the kick aims where it will be, not where it is."""
-    env = setup_env([(2, (0.0, -4.0), math.pi / 2), (3, (-4.0, 0.0), -math.pi / 2)],
+    env = setup_env([(2, (0.0, -4.0), math.pi / 2), (3, (-4.0, 0.0), 0.0)],
                     holder=(US, 2))
-    steps(env, 1.5, {3: Command(vel=(2.0, 0.0))})  # the receiver reaches full speed
+    steps(env, 1.5, {3: Command(vel=(2.0, 0.0))})  # the receiver runs forwards at full speed
     x3 = env.true_state().robot(3).pos[0]  # type: ignore[union-attr]
     assert x3 < -1.5, "still well off the kick's line"
     env.step({2: Command(kick_speed_mps=4.0)})
@@ -124,18 +159,18 @@ def test_pass_leading_a_running_receiver_is_a_pass() -> None:
 
 
 def test_a_kick_a_teammate_takes_is_a_completed_pass_and_opponents_intercept_kicks() -> None:
-    env = setup_env([(2, (0.0, -4.0), math.pi / 2), (3, (0.0, 1.5), -math.pi / 2)],
+    env = setup_env([(2, (0.0, -4.0), math.pi / 2), (3, (0.0, -1.5), -math.pi / 2)],
                     holder=(US, 2))
-    env.step({2: Command(kick_speed_mps=1.2)})  # rolls 1.8 m: the teammate is out of reach
+    env.step({2: Command(kick_speed_mps=1.2)})  # travels 0.55 m: the teammate is out of reach
     assert "pass" not in kinds(env) and "kick" in [e.kind.value for e in env.events]
-    steps(env, 2.5, {3: Command(vel=(0.0, -1.5))})  # the teammate runs onto it
+    steps(env, 2.0, {3: Command(vel=(0.0, -1.5), dribble=True)})  # the teammate runs onto it
     assert env.holder() == (US, 3)
     c = [e for e in env.events if e.kind is EventKind.PASS_COMPLETED]
     assert len(c) == 1 and c[0].data["announced"] is False and c[0].robots == (2, 3)
     env2 = setup_env([(2, (3.0, -4.0), math.pi / 2)], [(1, (3.0, -1.0), -math.pi / 2)],
                      holder=(US, 2))
     env2.step({2: Command(kick_speed_mps=4.0)})
-    steps(env2, 1.5)
+    steps(env2, 1.5, opp={1: Command(dribble=True)})
     i = [e for e in env2.events if e.kind is EventKind.INTERCEPTION]
     assert len(i) == 1 and i[0].data["of"] == "kick"
 
@@ -158,7 +193,11 @@ def test_match_restarts_after_out_and_goal() -> None:
     rs = [e for e in env.events if e.kind is EventKind.RESTART]
     assert len(rs) == 1 and rs[0].data["x_m"] == 6.5 and abs(float(rs[0].data["y_m"])) < 0.5
     assert env.referee.ball_in_play and MSL_22x14.in_field(env.true_state().ball.pos)
-    assert env.true_state().game is GameState.RUNNING
+    assert rs[0].team == "theirs" and rs[0].data["game"] == "throwin_theirs"
+    assert env.true_state().game is GameState.THROWIN_THEIRS
+    assert env.observe(1, T).game is GameState.THROWIN_OURS, "their view: their throw-in"
+    steps(env, 7.5)
+    assert env.true_state().game is GameState.RUNNING, "nobody took it: running after 7 s"
     env.physics.place_ball((0.5, 9.0), (0.0, 6.0))  # type: ignore[union-attr]
     steps(env, 3.0)
     assert "goal" in kinds(env)

@@ -65,7 +65,9 @@ def test_noise_is_drawn_every_tick_whoever_looks() -> None:
 def test_noise_scales_with_its_configuration() -> None:
     robots = [(US, 1), (US, 2), (T, 1)]
     cfg = SensingConfig(pos_noise_m=0.1, heading_noise_rad=0.0, vel_noise_mps=0.0,
-                        ball_pos_noise_m=0.0, ball_vel_noise_mps=0.0, latency_s=0.0)
+                        ball_pos_noise_m=0.0, ball_vel_noise_mps=0.0, latency_s=0.0,
+                        ball_noise_per_m=0.0, ball_vel_noise_per_m=0.0, occlusion=False,
+                        ball_miss_prob=0.0, ball_miss_per_m=0.0)
     env = setup_env(ROBOTS[:2], OPP, config=SimConfig(sensing=cfg))
     s = Sensing(cfg, robots, 0.01, [np.random.default_rng(k) for k in range(3)])
     s.reset(0, env._snapshot())
