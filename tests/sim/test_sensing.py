@@ -121,3 +121,96 @@ def test_bad_sensing_config_is_a_clear_error() -> None:
     with pytest.raises(ConfigError, match="pos_noise_m"):
         Sensing(SensingConfig(pos_noise_m=-1.0), [(US, 1)], 0.01, [np.random.default_rng(0)])
 
+
+
+def test_observations_are_valid_right_after_reset() -> None:
+    from stp.sim import Attack, SimEnv
+
+    env = SimEnv(Attack(zone=1))
+    env.reset(seed=3)
+    w = env.observe(2)  # before the first step (docs/simulator-skills.md does this)
+    assert w.robot(2) is not None and w.ball.age_s == 0.0
+    env2 = SimEnv(Attack(zone=1))
+    env2.reset(seed=3)
+    env.step()
+    env2.step()
+    assert env.observe(2) == env2.observe(2), "looking early draws nothing extra"
+
+
+def _ball_errors(dist: float, n: int = 400) -> float:
+    cfg = SensingConfig(latency_s=0.0, occlusion=False, ball_miss_prob=0.0, ball_miss_per_m=0.0)
+    robots = [(US, 1)]
+    env = setup_env([(1, (0.0, -9.0), math.pi / 2)], ball=(0.0, -9.0 + dist),
+                    config=SimConfig(sensing=cfg))
+    s = Sensing(cfg, robots, 0.01, [np.random.default_rng(1)])
+    s.reset(0, env._snapshot())
+    errs = []
+    for k in range(1, n):
+        s.tick(k)
+        errs.append(s.view(0).ball.pos[0])
+    return float(np.std(errs))
+
+
+def test_ball_error_grows_with_distance() -> None:
+    d = SensingConfig()
+    near, far = _ball_errors(1.0), _ball_errors(10.0)
+    assert near == pytest.approx(d.ball_pos_noise_m + d.ball_noise_per_m * 1.0, rel=0.2)
+    assert far == pytest.approx(d.ball_pos_noise_m + d.ball_noise_per_m * 10.0, rel=0.2)
+    assert far > 3 * near
+
+
+def test_a_robot_between_hides_the_ball_and_the_estimate_ages() -> None:
+    cfg = SimConfig(sensing=SensingConfig(latency_s=0.0, ball_miss_prob=0.0, ball_miss_per_m=0.0))
+    env = setup_env([(1, (0.0, -6.0), math.pi / 2), (2, (3.0, -3.0), math.pi / 2)],
+                    [(1, (0.0, -3.0), -math.pi / 2)], ball=(0.0, 0.0), config=cfg)
+    first = env.observe(1).ball
+    assert first.age_s == 0.0, "at reset every robot knows where the ball is"
+    steps(env, 1.0)
+    env.step()
+    hidden, seen = env.observe(1).ball, env.observe(2).ball
+    assert hidden.age_s == pytest.approx(env.observe(1).t_s, abs=1e-9), "never seen since reset"
+    assert hidden.pos == first.pos, "it keeps its last estimate"
+    assert seen.age_s == 0.0 and not env.sensing.sees_ball(0) and env.sensing.sees_ball(1)
+    shared = setup_env([(1, (0.0, -6.0), math.pi / 2), (2, (3.0, -3.0), math.pi / 2)],
+                       [(1, (0.0, -3.0), -math.pi / 2)], ball=(0.0, 0.0),
+                       config=SimConfig(sensing=SensingConfig(latency_s=0.0, share_ball=True,
+                                                              ball_miss_prob=0.0,
+                                                              ball_miss_per_m=0.0)))
+    steps(shared, 1.0)
+    shared.step()
+    assert shared.observe(1).ball == shared.observe(2).ball, "shared: the teammate's estimate"
+
+
+def test_missed_detections_follow_their_probability() -> None:
+    cfg = SensingConfig(latency_s=0.0, occlusion=False, ball_miss_prob=0.3, ball_miss_per_m=0.0)
+    env = setup_env([(1, (0.0, -6.0), math.pi / 2)], ball=(0.0, 0.0),
+                    config=SimConfig(sensing=cfg), seed=4)
+    missed = 0
+    for k in range(400):
+        for _ in range(env.control_every):
+            env.step()
+        missed += env.observe(1).ball.age_s > 0
+    assert missed / 400 == pytest.approx(0.3, abs=0.07)
+
+
+def test_switching_an_effect_off_moves_no_other_stream() -> None:
+    on = SimConfig(sensing=SensingConfig(latency_s=0.0, occlusion=False))
+    off = SimConfig(sensing=SensingConfig(latency_s=0.0, occlusion=False, ball_miss_prob=0.0,
+                                          ball_miss_per_m=0.0))
+    a = setup_env(ROBOTS, OPP, ball=(1.0, 2.0), config=on, seed=9)
+    b = setup_env(ROBOTS, OPP, ball=(1.0, 2.0), config=off, seed=9)
+    for _ in range(30):
+        a.step()
+        b.step()
+    assert a.observe(2).own == b.observe(2).own and a.observe(2).opponents == b.observe(2).opponents
+    if a.observe(2).ball.age_s == 0.0:
+        assert a.observe(2).ball == b.observe(2).ball
+
+
+def test_sensing_defaults_are_one_named_constant() -> None:
+    from stp.sim.sensing import SENSING_DEFAULTS
+
+    assert SENSING_DEFAULTS == SensingConfig()
+    assert SensingConfig.ideal() == SensingConfig.exact() and not SensingConfig.ideal().noisy
+    with pytest.raises(Exception, match="ball_miss_prob"):
+        SensingConfig(ball_miss_prob=2.0)
