@@ -11,34 +11,52 @@ Built-in names, resolved lazily so that importing the simulator stays cheap:
 - ``"idle"``: every robot stands still (for free set-ups and tests of the world).
 
 A module providing a named policy exposes ``make_policy(**options) -> TeamPolicy``.
+
+This module does not import the environment (the environment imports it): the
+``env`` a policy receives is a :class:`~stp.sim.env.SimEnv`, typed here by the
+small :class:`PolicyEnv` protocol of what every policy may rely on.
 """
 
 from __future__ import annotations
 
 import importlib
 from collections.abc import Callable, Mapping
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
 from stp.errors import ConfigError
 from stp.robot import Command
 from stp.sim.teams import Team
+from stp.world import WorldState
 
-if TYPE_CHECKING:
-    from stp.sim.env import SimEnv
+__all__ = ["TeamPolicy", "PolicyEnv", "Idle", "POLICY_MODULES", "register_policy", "make_policy",
+           "known_policies"]
 
-__all__ = ["TeamPolicy", "Idle", "POLICY_MODULES", "register_policy", "make_policy", "known_policies"]
+
+class PolicyEnv(Protocol):
+    """What a policy may rely on in the environment that calls it (a
+    :class:`~stp.sim.env.SimEnv` provides it)."""
+
+    def robot_ids(self, team: Team) -> tuple[int, ...]:
+        """The ids of ``team``'s robots."""
+        ...
+
+    def observe(self, robot_id: int, team: Team = ...) -> WorldState:
+        """That robot's world model, in its team's frame."""
+        ...
 
 
 class TeamPolicy(Protocol):
-    """Drives one team at the control rate."""
+    """Drives one team at the control rate. ``env`` is the calling
+    :class:`~stp.sim.env.SimEnv` (typed ``Any`` so that implementations may
+    annotate it as the environment itself; see :class:`PolicyEnv`)."""
 
-    def reset(self, env: SimEnv, team: Team, rng: np.random.Generator) -> None:
+    def reset(self, env: Any, team: Team, rng: np.random.Generator) -> None:
         """A new run starts; ``rng`` is this policy's own random stream."""
         ...
 
-    def act(self, env: SimEnv, team: Team) -> Mapping[int, Command]:
+    def act(self, env: Any, team: Team) -> Mapping[int, Command]:
         """Commands for this control period, in ``team``'s frame, by robot id."""
         ...
 
@@ -46,10 +64,10 @@ class TeamPolicy(Protocol):
 class Idle:
     """Every robot stands still with its dribbler off."""
 
-    def reset(self, env: SimEnv, team: Team, rng: np.random.Generator) -> None:
+    def reset(self, env: PolicyEnv, team: Team, rng: np.random.Generator) -> None:
         """Nothing to prepare."""
 
-    def act(self, env: SimEnv, team: Team) -> Mapping[int, Command]:
+    def act(self, env: PolicyEnv, team: Team) -> Mapping[int, Command]:
         """Zero velocity for everyone."""
         return {rid: _STOP for rid in env.robot_ids(team)}
 

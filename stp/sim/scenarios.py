@@ -19,7 +19,7 @@ runs (same seed, different policies) start identically.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,7 +32,8 @@ from stp.sim.teams import Team
 from stp.world import Vec
 
 __all__ = ["RobotPlacement", "Placement", "Scenario", "Attack", "Match", "FreeSetup",
-           "eleven_v_eleven", "ZONE_1", "ZONE_2", "attack_zone", "make_scenario", "SCENARIO_NAMES"]
+           "eleven_v_eleven", "ZONE_1", "ZONE_2", "attack_zone", "make_scenario", "SCENARIO_NAMES",
+           "register_setup_loader"]
 
 ZONE_1: Polygon = rect(-7.0, -8.0, 7.0, -3.0)
 """Ball zone 1 of the paper's Fig. 4a (the tu vocabulary's ``ballZone1``)."""
@@ -282,6 +283,16 @@ class FreeSetup(Scenario):
 SCENARIO_NAMES = ("attack", "5v5", "11v11", "file")
 """Names accepted by :func:`make_scenario`."""
 
+_SETUP_LOADERS: dict[str, Callable[[str], Scenario]] = {}
+
+
+def register_setup_loader(name: str, loader: Callable[[str], Scenario]) -> None:
+    """Make :func:`make_scenario` build scenario ``name`` from a path with ``loader``
+    (:mod:`stp.sim.setup_file` registers ``"file"`` when it is imported, which the
+    package's ``__init__`` does; a registry, so that this module need not import the
+    set-up file reader, which imports this module)."""
+    _SETUP_LOADERS[name] = loader
+
 
 def make_scenario(name: str, *, zone: int = 1, setup: str | None = None,
                   field: FieldGeometry = MSL_22x14) -> Scenario:
@@ -296,6 +307,8 @@ def make_scenario(name: str, *, zone: int = 1, setup: str | None = None,
     if name == "file":
         if setup is None:
             raise ConfigError("scenario 'file' needs a set-up file")
-        from stp.sim.setup_file import load_setup
-        return load_setup(setup)
+        loader = _SETUP_LOADERS.get("file")
+        if loader is None:  # pragma: no cover - stp.sim's __init__ registers it
+            raise ConfigError("no set-up file loader is registered (import stp.sim)")
+        return loader(setup)
     raise ConfigError(f"unknown scenario {name!r} (known: {', '.join(SCENARIO_NAMES)})")

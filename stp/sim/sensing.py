@@ -401,9 +401,9 @@ class Sensing:
                             est[i] = bb
         out: list[tuple[tuple[float, float, float, float], float]] = []
         for i in range(n):
-            b = est[i]
-            if b is not None:
-                out.append((b, 0.0))
+            now = est[i]
+            if now is not None:
+                out.append((now, 0.0))
                 continue
             prev = last[i]
             if prev is None:  # never seen since reset: the truth at reset

@@ -44,7 +44,7 @@ import pymunk
 from stp.errors import ConfigError
 from stp.sim.field import FieldGeometry, MSL_18x12, MSL_22x14
 from stp.sim.policy import known_policies
-from stp.sim.scenarios import FreeSetup, Placement, RobotPlacement
+from stp.sim.scenarios import FreeSetup, Placement, RobotPlacement, register_setup_loader
 from stp.sim.specs import BallSpec, HandlerSpec, PhysicsConfig, RobotSpec
 from stp.sim.teams import Team
 from stp.world import Vec
@@ -302,3 +302,6 @@ class _Obstacles:
         if hits:
             names = [n for n in dict.fromkeys(self.shapes.values()) if n in hits]
             raise c.fail(key, f"({p[0]}, {p[1]}): {what} would overlap {' and '.join(names)}")
+
+
+register_setup_loader("file", load_setup)

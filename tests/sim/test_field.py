@@ -10,7 +10,6 @@ import pytest
 from stp.errors import ConfigError
 from stp.sim.field import CONSTANT_NAMES, FieldGeometry, MSL_18x12, MSL_22x14
 
-
 # The cited values, written out from the sources (not from the presets or the
 # vocabulary): the Falcons' config/cEnvironment14x22.yaml and cEnvironment12x18.yaml
 # (Falcons-Robocup/code, commit 073b99f5), which quote the MSL rulebook's field

@@ -186,7 +186,7 @@ def test_missed_detections_follow_their_probability() -> None:
     env = setup_env([(1, (0.0, -6.0), math.pi / 2)], ball=(0.0, 0.0),
                     config=SimConfig(sensing=cfg), seed=4)
     missed = 0
-    for k in range(400):
+    for _tick in range(400):
         for _ in range(env.control_every):
             env.step()
         missed += env.observe(1).ball.age_s > 0
@@ -210,7 +210,7 @@ def test_switching_an_effect_off_moves_no_other_stream() -> None:
 def test_sensing_defaults_are_one_named_constant() -> None:
     from stp.sim.sensing import SENSING_DEFAULTS
 
-    assert SENSING_DEFAULTS == SensingConfig()
+    assert SensingConfig() == SENSING_DEFAULTS
     assert SensingConfig.ideal() == SensingConfig.exact() and not SensingConfig.ideal().noisy
     with pytest.raises(Exception, match="ball_miss_prob"):
         SensingConfig(ball_miss_prob=2.0)
