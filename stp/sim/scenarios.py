@@ -130,27 +130,40 @@ class Attack(Scenario):
     time_limit_s: float | None = 60.0
     passes_for_possession: int = 4
     """Completed passes after which the attack counts as ``possession`` (paper: 4)."""
+    touchline_margin_m: float = 1.0
+    """The ball starts at least this far inside the touch lines. A ball nearer the
+    line than about a robot's footprint plus its mouth offset (0.52 + 0.37 m) is
+    pushed out by the first robot that reaches it from the field side, which is no
+    test of a play (before this margin, 21 of 22 attacks whose ball started within
+    1.5 m of a touch line were lost). Estimate: 1 m, about that distance."""
 
     def __post_init__(self) -> None:
         if self.zone not in (1, 2):
             raise ConfigError(f"attack zone must be 1 or 2, got {self.zone!r}")
         if len(self.own_ids) < 1 or len(self.opp_ids) < 1:
             raise ConfigError("an attack needs robots on both teams")
+        m = self.touchline_margin_m
+        if isinstance(m, bool) or not isinstance(m, int | float) or not 0 <= m < 5:
+            raise ConfigError(f"touchline_margin_m must be a number in [0, 5) m, got {m!r}")
 
     def place(self, rng: np.random.Generator) -> Placement:
-        """The ball lies loose, uniform in the zone (the paper's attacks start as
-        the AttackerMain intercepts it). Our keeper (first id) stands on our goal
-        line; the next attacker uniformly 1-2.5 m from the ball on our side of it;
-        the other attackers uniform in the band from our penalty area to 2 m beyond
-        the ball; the defenders uniform 3-7 m goal-side of the ball, within 4 m
-        across (defending between the ball and their goal). Everything keeps 0.8 m
-        from everything else."""
+        """The ball lies loose, uniform in the zone but ``touchline_margin_m`` inside
+        the touch lines (the paper's attacks start as the AttackerMain intercepts it,
+        Fig. 4b). Our keeper (first id) stands 0.5 m in front of our goal line; the
+        next attacker (the AttackerMain) 1-2.5 m from the ball on our side of it
+        (uniform in radius and angle); the other
+        attackers uniform in the band from 0.5 m beyond our penalty area to 2 m
+        beyond the ball (at most 3 m from their goal line), 0.5 m inside the touch
+        lines; the defenders uniform 3-7 m goal-side of the ball (at most 1 m from
+        their goal line), within 4 m across (defending between the ball and their
+        goal). Everything keeps 0.8 m from everything else. The draw uses only the
+        placement stream, so every arm of an experiment starts alike for a seed."""
         g = self.field
         zone = attack_zone(self.zone)
         (x0, y0), (x1, y1) = zone.vertices[0], zone.vertices[2]
         hw, hl = g.half_width_m - 0.5, g.half_length_m
         # the zones are the 22 x 14 m field's; on a smaller field, their part on it
-        bw, bl = g.half_width_m - 0.11, g.half_length_m - 0.11
+        bw, bl = g.half_width_m - max(0.11, self.touchline_margin_m), g.half_length_m - 0.11
         x0, x1, y0, y1 = max(x0, -bw), min(x1, bw), max(y0, -bl), min(y1, bl)
         ball = (float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
         taken: list[Vec] = [ball]

@@ -90,8 +90,10 @@ class SensingConfig:
     ball_noise_per_m: float = 0.02
     """Growth of the ball position error per metre of distance: 0.13 m at 5 m,
     0.23 m at 10 m (estimate: decimetres at MSL distances)."""
-    ball_vel_noise_per_m: float = 0.05
-    """Growth of the ball velocity error per metre (estimate)."""
+    ball_vel_noise_per_m: float = 0.01
+    """Growth of the ball velocity error per metre: 0.2 m/s at 10 m (estimate: the
+    velocity of a filtered estimate, as CAMBADA's regression over several frames
+    gives, not of one frame's difference)."""
     robot_pos_noise_m: float = 0.05
     """Position error of other robots (obstacles) next to the observer (estimate)."""
     robot_noise_per_m: float = 0.03

@@ -11,13 +11,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from stp.sim.env import SimEnv
+from stp.sim.env import SimConfig, SimEnv
 from stp.sim.opponents import DefendersPolicy
 from stp.sim.recording import Frame, Recording, Scalar, load_recording
 from stp.sim.render import render_frame_png
 from stp.sim.runner import run_simulation
 from stp.sim.scenarios import Attack, eleven_v_eleven
 from stp.sim.scripted import DEFAULT_SUPPORT_ZONE_NAMES, ScriptedPolicy
+from stp.sim.sensing import SensingConfig
+from stp.sim.skills._common import dist_point_segment
 from stp.sim.teams import Team
 
 OWN_ROLES = {"Goalkeeper", "AttackerMain", "AttackerAssist", "DefenderMain"}
@@ -28,9 +30,12 @@ OTHER_BLUE = (0x1F, 0x5F, 0xD1)
 
 @pytest.fixture(scope="module")
 def attack(tmp_path_factory: pytest.TempPathFactory) -> Recording:
-    """A recorded 8 s attack from zone 1 (the scripted team against two defenders)."""
+    """A recorded 8 s attack from zone 1 (the scripted team against two defenders),
+    with ideal sensing: these tests compare the annotations, which come from each
+    robot's belief, with the recorded true state."""
     path = tmp_path_factory.mktemp("ann") / "attack.rec"
-    run_simulation(SimEnv(Attack(zone=1)), seed=1, duration_s=8.0, record_path=path)
+    cfg = SimConfig(sensing=SensingConfig.ideal())
+    run_simulation(SimEnv(Attack(zone=1), cfg), seed=1, duration_s=8.0, record_path=path)
     return load_recording(path)
 
 
@@ -94,13 +99,14 @@ def test_attacker_main_target_is_the_ball_it_goes_for(attack: Recording) -> None
     near = 0
     checked = 0
     for f in attack.frames[1:]:
-        b = f.state.ball.pos
+        b, v = f.state.ball.pos, f.state.ball.vel
+        ahead = (b[0] + 20.0 * v[0], b[1] + 20.0 * v[1])
         for a in f.annotations.values():
             if a["skill"] == "intercept_ball":
                 t = _target(a)
                 assert t is not None
                 checked += 1
-                near += math.dist(t, b) < 2.0
+                near += math.dist(t, b) < 2.0 or dist_point_segment(t, b, ahead) < 0.3
     assert checked > 20
     assert near / checked > 0.9  # the interception point lies on the ball's path
 
@@ -121,7 +127,9 @@ def test_defender_labels_tasks_and_targets(attack: Recording) -> None:
                 d = math.dist(t, b)
                 if d < 2.5:
                     press += 1
-                    assert t[1] > b[1] - 0.3, (f.t_s, t, b)
+                    # (the target was set at the last control tick, up to 50 ms before
+                    # the frame: the ball has moved since)
+                    assert t[1] > b[1] - 0.5, (f.t_s, t, b)
     assert press > 10
 
 

@@ -37,7 +37,8 @@ def test_fast_constructors_build_the_real_classes() -> None:
 
 
 def _reference_intercept(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec:
-    """The plain scan (every scan point evaluated), as first written."""
+    """The plain scan (every scan point evaluated), with the path ending where it
+    leaves the field (found here by stepping the path, not by a ray-box formula)."""
     bh = cfg.handling
     (bx, by), (vx, vy) = world.ball.pos, world.ball.vel
     s = math.hypot(vx, vy)
@@ -52,8 +53,16 @@ def _reference_intercept(world: WorldState, me: RobotState, cfg: SkillConfig) ->
     react = bh.reaction_s
     px, py = me.pos
 
+    hw, hl = cfg.pitch.half_width_m, cfg.pitch.half_length_m
+    exits = [e for e in ((hw - bx) / ux if ux > 1e-12 else None,
+                         (-hw - bx) / ux if ux < -1e-12 else None,
+                         (hl - by) / uy if uy > 1e-12 else None,
+                         (-hl - by) / uy if uy < -1e-12 else None) if e is not None]
+    d_max = max(0.0, min(exits)) if exits else math.inf
+
     def slack(t: float) -> tuple[float, float, float]:
         d = s * t - 0.5 * a * t * t if t < t_stop else 0.5 * s * t_stop
+        d = min(d, d_max)
         qx, qy = bx + ux * d, by + uy * d
         return (max(0.0, math.hypot(qx - px, qy - py) - mo) * inv_v + react - t, qx, qy)
 

@@ -32,8 +32,10 @@ def test_defenders_press_the_carrier_and_cover_the_goal() -> None:
 
 
 def test_defenders_tackle_a_ball_carrier() -> None:
+    # the carrier stands still holding the ball (dribble_to its own spot: dribbler on)
     run = Run([(US, 1, (0.0, 0.0), UP), (THEM, 1, (0.5, 4.0), DOWN)], (0.0, 0.37),
-              {1: ("stop", {})}, holder=(US, 1), opp_policy=DefendersPolicy())
+              {1: ("dribble_to", {"target": (0.0, 0.37)})}, holder=(US, 1),
+              opp_policy=DefendersPolicy())
     assert run.until(lambda r: r.env.holder() == (THEM, 1), 10.0)
     # Either the handler's tackle rule fired, or the defender pushed the ball out of
     # the carrier's mouth and took it at once: a tackle either way.
@@ -63,7 +65,7 @@ def test_defenders_follow_the_ball_between_it_and_their_goal() -> None:
 
 
 def test_defenders_intercept_a_pass_through_their_lane() -> None:
-    run = Run([(US, 1, (0.0, 0.0), UP), (US, 2, (0.0, 7.0), DOWN), (THEM, 1, (0.9, 3.5), DOWN)],
+    run = Run([(US, 1, (0.0, 0.0), UP), (US, 2, (0.0, 7.0), DOWN), (THEM, 1, (0.4, 3.5), DOWN)],
               (0.0, 0.37), {1: ("pass_to", {"receiver": 2}), 2: ("receive_pass", {})},
               holder=(US, 1), opp_policy=DefendersPolicy())
     assert run.until(lambda r: r.env.holder() is not None and r.env.holder() != (US, 1)

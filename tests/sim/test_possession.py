@@ -37,7 +37,7 @@ def test_possession_kept_through_a_completed_pass() -> None:
     env.step(KICK4)
     seen = set()
     for _ in range(300):
-        env.step()
+        env.step({3: Command(dribble=True)})  # the receiver has its dribbler on
         seen.add(env.true_state().possession)
     assert seen == {Possession.OURS}
     assert env.holder() == (US, 3)
@@ -52,7 +52,7 @@ def test_possession_lost_on_interception() -> None:
     env = setup_env([(2, (0.0, -4.0), math.pi / 2), (3, (0.0, 3.0), -math.pi / 2)],
                     [(1, (0.0, -1.0), -math.pi / 2)], holder=(US, 2))
     env.step(KICK4)
-    steps(env, 2.0)
+    steps(env, 2.0, opp={1: Command(dribble=True)})
     assert env.holder() == (T, 1)
     assert env.true_state().possession is Possession.THEIRS
     assert env.opponents_view().possession is Possession.OURS

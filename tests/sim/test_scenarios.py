@@ -190,3 +190,16 @@ def test_attack_on_the_small_field_stays_on_it() -> None:
     env.reset(seed=2)
     for _ in range(100):
         env.step()
+
+
+def test_attack_ball_keeps_the_touch_line_margin_and_placements_pair() -> None:
+    for zone in (1, 2):
+        sc = Attack(zone=zone)
+        xs = [sc.place(np.random.default_rng(s)).ball_pos[0] for s in range(200)]
+        assert max(abs(x) for x in xs) <= 7.0 - sc.touchline_margin_m
+        assert max(abs(x) for x in xs) > 7.0 - sc.touchline_margin_m - 0.5, "the zone is used"
+    a = SimEnv(Attack(zone=1))
+    b = SimEnv(Attack(zone=1), own_policy="idle", opp_policy="idle")
+    assert a.reset(seed=11)[1]["placement"] == b.reset(seed=11)[1]["placement"], "paired arms"
+    with pytest.raises(ConfigError, match="touchline_margin_m"):
+        Attack(touchline_margin_m=-1.0)

@@ -17,7 +17,7 @@ from stp.sim.robot_impl import SimRobot
 from stp.sim.skills import RobotMemory, SkillConfig, choose_pass_receiver, find_optimal_position
 from stp.sim.skills._common import dist_point_segment, drive_velocity
 from stp.sim.skills.defence import block_point, keeper_point, mark_point
-from stp.sim.skills.kicking import lead_point, pass_speed
+from stp.sim.skills.kicking import kick_travel_time, lead_point, pass_speed
 from stp.world import BallState, Possession, RobotState, WorldState
 
 CFG = SkillConfig()
@@ -73,10 +73,14 @@ def test_pass_speed_grows_with_distance_and_is_clamped() -> None:
     assert speeds == sorted(speeds)
     assert speeds[0] == 4.0
     assert speeds[-1] == cfg.kick.max_pass_speed_mps
-    # Still rolling at the arrival speed at the receiver (v^2 = v0^2 - 2 a d).
+    # Still moving at the arrival speed at the receiver: slid to 3/5 of the kick
+    # speed at mu g, then rolled (v^2 = (f v0)^2 - 2 a_r (d - d_slide)).
     v0 = pass_speed(5.0, CFG)
-    assert v0 ** 2 - 2 * CFG.ball.rolling_decel_mps2 * 5.0 == pytest.approx(
-        CFG.kick.pass_arrival_speed_mps ** 2)
+    b = CFG.ball
+    d_slide = v0 ** 2 * (1 - b.rolling_fraction ** 2) / (2 * b.sliding_decel_mps2)
+    assert d_slide < 5.0
+    assert (b.rolling_fraction * v0) ** 2 - 2 * b.rolling_decel_mps2 * (5.0 - d_slide) == \
+        pytest.approx(CFG.kick.pass_arrival_speed_mps ** 2)
 
 
 def test_pass_leads_a_moving_receiver() -> None:
@@ -85,7 +89,8 @@ def test_pass_leads_a_moving_receiver() -> None:
     moving = robot(1, 0.0, 5.0, vel=(1.0, 0.0))
     assert lead_point(me, still, CFG)[0] == (0.0, 5.0)
     aim, _ = lead_point(me, moving, CFG)
-    assert aim[0] > 1.0 and aim[1] == pytest.approx(5.0)
+    t = kick_travel_time(5.0, pass_speed(5.0, CFG), CFG)
+    assert aim[0] == pytest.approx(t, rel=0.2) and aim[1] == pytest.approx(5.0)
 
 
 def test_pass_to_turns_then_kicks_once() -> None:

@@ -38,10 +38,10 @@ def test_robot_footprint_and_mass_in_the_world() -> None:
 
 
 def test_default_limits_are_the_documented_ones() -> None:
-    lim = RobotLimits()
-    assert (lim.max_speed_mps, lim.max_accel_mps2) == (2.0, 3.0)
-    assert lim.max_turn_rate_radps == 6.0 and lim.max_turn_accel_radps2 == 20.0
-    assert lim.holding_speed_mps == 1.5 and lim.max_kick_speed_mps == 10.0
+    lim = RobotLimits()  # the Falcons' VelocityControl.yaml, commit 2281a856, NORMAL/WITH_BALL
+    assert (lim.max_speed_mps, lim.max_accel_mps2) == (1.8, 3.0)
+    assert lim.max_turn_rate_radps == 2.0 and lim.max_turn_accel_radps2 == 2.0
+    assert lim.holding_speed_mps == 1.2 and lim.max_kick_speed_mps == 10.0
     assert RobotSpec().limits == lim
 
 
@@ -51,23 +51,26 @@ def test_holonomic_motion_without_turning(direction: tuple[float, float]) -> Non
     and keeps its heading (within 5 mrad: while the force-limited pivot accelerates
     the body, Chipmunk's solver lets it rotate by about 1 mrad, then it holds)."""
     n = math.hypot(*direction)
-    v = (1.5 * direction[0] / n, 1.5 * direction[1] / n)
-    ph = world([(US, 1, (0.0, 0.0), 0.0)])
+    v = (0.6 * direction[0] / n, 0.6 * direction[1] / n)  # within every direction's limit
+    ph = world([(US, 1, (0.0, 0.0), 0.0)], ball=(5.0, 5.0))
     run(ph, 2.0, {0: (v[0], v[1], 0.0)})
     x, y, heading, vx, vy, omega = ph.robot_state(0)
     assert (vx, vy) == pytest.approx(v, abs=1e-3)
     assert abs(heading) < 5e-3 and abs(omega) < 1e-6
-    # displacement along the commanded direction (accelerating at 3 m/s^2 first)
-    assert math.atan2(y, x) == pytest.approx(math.atan2(v[1], v[0]), abs=1e-3)
-    t_acc = 1.5 / 3.0
-    assert math.hypot(x, y) == pytest.approx(1.5 * (2.0 - t_acc) + 0.5 * 3.0 * t_acc**2, abs=0.05)
+    # displacement along the commanded direction, accelerating first at the limit of
+    # that direction (forward 3, backward 2, sideways 1 m/s^2, the box's edge)
+    assert math.atan2(y, x) == pytest.approx(math.atan2(v[1], v[0]), abs=5e-3)
+    uf, ul = direction[0] / n, direction[1] / n
+    a = min((3.0 if uf > 0 else 2.0) / abs(uf) if uf else math.inf, 1.0 / abs(ul) if ul else math.inf)
+    t_acc = 0.6 / a
+    assert math.hypot(x, y) == pytest.approx(0.6 * (2.0 - t_acc) + 0.5 * a * t_acc**2, abs=0.05)
 
 
 def test_commanded_speed_above_the_limit_is_capped_in_any_direction() -> None:
-    ph = world([(US, 1, (0.0, 0.0), 0.0)])
-    run(ph, 2.0, {0: (3.0, 3.0, 0.0)})
+    ph = world([(US, 1, (0.0, 0.0), 0.0)], ball=(5.0, 5.0))
+    run(ph, 3.0, {0: (3.0, 3.0, 0.0)})  # facing +x: 0.7 m/s sideways bounds the diagonal
     st = ph.robot_state(0)
-    assert speed(st[3:5]) == pytest.approx(2.0, abs=1e-6) and abs(st[2]) < 5e-3
+    assert st[3:5] == pytest.approx((0.7, 0.7), abs=1e-6) and abs(st[2]) < 5e-3
 
 
 @pytest.mark.parametrize("make, field", [

@@ -69,6 +69,21 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
     px, py = me.pos
     ha = 0.5 * a
     d_rest = 0.5 * s * t_stop
+    # the path ends where it leaves the field (the ball is out there, and no robot
+    # goes for a point beyond the lines): a ray-box exit along (ux, uy)
+    pitch = cfg.pitch
+    hw, hl = pitch.half_width_m, pitch.half_length_m
+    d_exit = math.inf
+    if ux > 1e-12:
+        d_exit = (hw - bx) / ux
+    elif ux < -1e-12:
+        d_exit = (-hw - bx) / ux
+    if uy > 1e-12:
+        d_exit = min(d_exit, (hl - by) / uy)
+    elif uy < -1e-12:
+        d_exit = min(d_exit, (-hl - by) / uy)
+    if d_exit < d_rest:
+        d_rest = d_exit if d_exit > 0.0 else 0.0
     hypot = math.hypot
     # The slack g(t) = max(0, |ball(t) - me| - mouth) / v_max + reaction - t falls at
     # most at ``rate`` (the ball moves at most at speed s): after a miss by g, every
@@ -87,6 +102,8 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
             lo = t
             continue
         d = s * t - ha * t * t if t < t_stop else d_rest
+        if d > d_rest:
+            d = d_rest
         qx, qy = bx + ux * d, by + uy * d
         r = hypot(qx - px, qy - py) - mo
         gap = (r if r > 0.0 else 0.0) * inv_v + react - t
@@ -95,6 +112,8 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
             for _ in range(4):
                 mid = 0.5 * (lo + hi)
                 d = s * mid - ha * mid * mid if mid < t_stop else d_rest
+                if d > d_rest:
+                    d = d_rest
                 mx, my = bx + ux * d, by + uy * d
                 r = hypot(mx - px, my - py) - mo
                 if (r if r > 0.0 else 0.0) * inv_v + react - mid <= 0.0:
@@ -105,6 +124,8 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
         lo = t
         skip = t + gap / rate * 0.999999 - 1e-9
     d = s * horizon - ha * horizon * horizon if horizon < t_stop else d_rest
+    if d > d_rest:
+        d = d_rest
     return (bx + ux * d, by + uy * d)
 
 

@@ -25,7 +25,7 @@ from stp.sim.skills.ball import approach_ball
 from stp.sim.specs import kick_speed_for
 from stp.world import RobotState, Vec, WorldState
 
-__all__ = ["PassTo", "PassToPoint", "ShootAtTarget", "pass_speed", "lead_point"]
+__all__ = ["PassTo", "PassToPoint", "ShootAtTarget", "pass_speed", "lead_point", "kick_travel_time"]
 
 
 def pass_speed(distance_m: float, cfg: SkillConfig) -> float:
@@ -45,6 +45,20 @@ def _travel_time(d: float, v0: float, a: float) -> float:
     if disc < 0.0:
         return v0 / a
     return (v0 - math.sqrt(disc)) / a
+
+
+def kick_travel_time(d: float, v0: float, cfg: SkillConfig) -> float:
+    """Time a ball kicked at ``v0`` needs to travel ``d`` under the ball model: sliding
+    down to ``rolling_fraction * v0``, then rolling."""
+    b = cfg.ball
+    a_s, f = b.sliding_decel_mps2, b.rolling_fraction
+    if a_s <= 0.0 or f >= 1.0:
+        return _travel_time(d, v0, b.rolling_decel_mps2)
+    vr = f * v0
+    d_s = (v0 * v0 - vr * vr) / (2.0 * a_s)
+    if d <= d_s:
+        return _travel_time(d, v0, a_s)
+    return (v0 - vr) / a_s + _travel_time(d - d_s, vr, b.rolling_decel_mps2)
 
 
 def lead_point(me: RobotState, receiver: RobotState, cfg: SkillConfig) -> tuple[Vec, float]:
@@ -69,7 +83,7 @@ def lead_point(me: RobotState, receiver: RobotState, cfg: SkillConfig) -> tuple[
     for _ in range(cfg.kick.lead_iterations):
         d = math.hypot(aim[0] - me.pos[0], aim[1] - me.pos[1])
         speed = pass_speed(d, cfg)
-        t = _travel_time(d, speed, cfg.ball.rolling_decel_mps2)
+        t = kick_travel_time(d, speed, cfg)
         lx, ly = vx * t, vy * t
         n = math.hypot(lx, ly)
         if n > cfg.kick.max_lead_m:
