@@ -11,7 +11,7 @@ from stp.errors import ConfigError
 from stp.sim.env import SimConfig
 from stp.sim.specs import BallSpec, HandlerSpec, PhysicsConfig, RobotLimits, RobotSpec
 from stp.sim.teams import Team
-from tests.sim._world import run, speed, world
+from tests.sim._world import run, world
 
 US = Team.OURS
 
