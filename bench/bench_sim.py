@@ -5,10 +5,12 @@ Prints, on one core, headless:
 (a) the attack scenario (4 attackers with the scripted skills, 2 scripted
     defenders, the ball; noisy, delayed sensing; control every 5th 10 ms step):
     real-time factor, target >= 200x;
-(b) in the same run, bare pymunk stepping the same bodies (field walls, posts,
-    nets, ball, 6 robots) at the same 10 ms physics step, with a trivial Python
-    velocity command per robot each step (the loop the issue measures): steps per
-    second, and how many times slower the full simulator is, target <= 2.5x;
+(b) in the same run, bare pymunk stepping the same bodies and joints (field
+    walls, posts, nets, ball with its rolling-resistance joint, 6 robots each tied
+    to a kinematic control body by a pivot and a gear joint, as
+    :class:`stp.sim.physics.Physics` builds them) at the same 10 ms physics step,
+    with a trivial Python velocity command per robot each step: steps per second,
+    and how many times slower the full simulator is, target <= 2.5x;
 (c) the 11 v 11 scene: real-time factor (reported, no target).
 
 Times are the process's CPU seconds (one core; other load on a shared machine
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import platform
 import statistics
 import sys
 import time
@@ -65,8 +68,10 @@ def run_env(scenario: Attack | object, seeds: range, sim_seconds: float,
 
 def bare_space(g: FieldGeometry, placement: Placement, cfg: PhysicsConfig,
                ) -> tuple[pymunk.Space, list[pymunk.Body]]:
-    """The same bodies as :class:`stp.sim.physics.Physics` builds, with no joints,
-    no callbacks and no handler: plain pymunk."""
+    """The same bodies and joints as :class:`stp.sim.physics.Physics` builds (the
+    ball's rolling-resistance pivot; per robot a kinematic control body with a pivot
+    and a gear joint), with no callbacks, no handler and no sub-steps: plain pymunk.
+    Returns the space and the robots' control bodies (the command goes to them)."""
     space = pymunk.Space()
     space.iterations = cfg.iterations
     space.collision_slop = cfg.collision_slop_m
@@ -89,14 +94,23 @@ def bare_space(g: FieldGeometry, placement: Placement, cfg: PhysicsConfig,
     bs = pymunk.Circle(ball, cfg.ball.radius_m)
     bs.elasticity = 1.0
     space.add(ball, bs)
+    roll = pymunk.PivotJoint(st, ball, (0.0, 0.0), (0.0, 0.0))
+    roll.max_bias, roll.max_force = 0.0, cfg.ball.mass_kg * cfg.ball.rolling_decel_mps2
+    space.add(roll)
     bodies = []
     for r in placement.robots:
         b = pymunk.Body(35.0, pymunk.moment_for_box(35.0, (0.52, 0.52)))
         b.position, b.angle = r.pos, r.heading
         s = pymunk.Poly.create_box(b, (0.52, 0.52))
         s.elasticity = 0.3
-        space.add(b, s)
-        bodies.append(b)
+        ctrl = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        ctrl.position = r.pos
+        pivot = pymunk.PivotJoint(ctrl, b, (0.0, 0.0), (0.0, 0.0))
+        pivot.max_bias, pivot.max_force = 0.0, 35.0 * 3.0
+        gear = pymunk.GearJoint(ctrl, b, 0.0, 1.0)
+        gear.max_bias, gear.max_force = 0.0, b.moment * 2.0
+        space.add(b, s, ctrl, pivot, gear)
+        bodies.append(ctrl)
     return space, bodies
 
 
@@ -155,8 +169,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--runs", type=int, default=8, help="attack runs (seeds) per repetition")
     ap.add_argument("--seconds", type=float, default=30.0, help="simulated seconds per run")
     args = ap.parse_args(argv if argv is not None else [])
-    print(f"python {sys.version.split()[0]}, pymunk {pymunk.version}; single-threaded, "
-          f"timed in process CPU seconds")
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    print(f"machine {platform.node()} ({platform.machine()}, {os.cpu_count()} CPUs, load "
+          f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f}); python {sys.version.split()[0]}, "
+          f"pymunk {pymunk.version}; single-threaded, timed in process CPU seconds")
     dt = PhysicsConfig().dt_s
 
     def attack() -> float:

@@ -195,6 +195,7 @@ def run_simulation(
         ours, theirs = annotations()
         return Frame(env.true_state(), ours, theirs)
 
+    records = writer is not None or keep_frames
     t0 = time.perf_counter()
     c0 = time.process_time()
     next_progress = t0 + 0.5
@@ -224,9 +225,10 @@ def run_simulation(
                     writer.set_outcome(r.outcome, r.t_s)
             done = duration_s is None and (r.terminated or r.truncated)
             last = done or step >= max_steps
-            sampled = step % sample_every == 0 or last
+            # frames are built only for a reader: the recording, kept frames, the snapshot
+            sampled = records and (step % sample_every == 0 or last)
             snap_here = step == snap_step or (snap_step is None and decided)
-            if sampled or snap_here:
+            if sampled or snap_here or (last and result.snapshot is None):
                 frame = take()
                 if sampled:
                     if writer is not None:
