@@ -163,6 +163,8 @@ class Physics:
                 for h in (False, True))
             self._limits.append((pair[0], pair[1]))
         self._body_ptr = [b._body for b in self.bodies]
+        self._read: tuple[float, tuple[tuple[float, ...], ...]] = (-1.0, ())
+        """(physics time, robot states) of the last batch read (valid until a step)."""
         self._pivot_ptr = [j._constraint for j in self._pivots]
         self._gear_ptr = [j._constraint for j in self._gears]
 
@@ -258,7 +260,10 @@ class Physics:
         control rate, from the robot's velocity now."""
         (fwd, bwd, side, max_w, f_acc, b_acc, s_acc, f_brk, s_brk, t_acc, t_brk,
          max_kick) = self._limits[i][self.holder == i]
-        if _cp is not None:
+        read_t, read = self._read
+        if read_t == self.time_s:  # read_all ran since the last step: the same numbers
+            _x, _y, ang, rvx, rvy, w0 = read[i]
+        elif _cp is not None:
             bp = self._body_ptr[i]
             ang = _cp.cpBodyGetAngle(bp)
             rv = _cp.cpBodyGetVelocity(bp)
@@ -508,6 +513,7 @@ class Physics:
         ball = (v[k + 1], v[k + 2], v[k + 3], v[k + 4])
         robots = tuple([(v[k + 1], v[k + 2], v[k], v[k + 3], v[k + 4], v[k + 5])
                         for k in self._robot_offsets])
+        self._read = (self.time_s, robots)
         return ball, robots
 
     def place_ball(self, pos: Vec, vel: Vec = (0.0, 0.0)) -> None:
@@ -536,6 +542,7 @@ class Physics:
         body.velocity, body.angular_velocity = (0.0, 0.0), 0.0
         ctrl.position, ctrl.velocity, ctrl.angular_velocity = pos, (0.0, 0.0), 0.0
         self.space.reindex_shapes_for_body(body)
+        self._read = (-1.0, ())
 
     def ball_state(self) -> tuple[float, float, float, float]:
         """``(x, y, vx, vy)`` of the ball."""

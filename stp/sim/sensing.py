@@ -380,7 +380,7 @@ class Sensing:
             if seen[i]:
                 if rows is not None:
                     z = rows[i][r]
-                    d = _hyp(bx - m * robots[i][0], by - m * robots[i][1])
+                    d = _hypot(bx - m * robots[i][0], by - m * robots[i][1])
                     e_p, e_v = sbp + kbp * d, sbv + kbv * d
                     b = (bx + e_p * z[qb], by + e_p * z[qb + 1], bvx + e_v * z[qb + 2],
                          bvy + e_v * z[qb + 3])
@@ -394,7 +394,7 @@ class Sensing:
                 best, bb = math.inf, None
                 for j in range(lo, hi):
                     if est[j] is not None:
-                        dj = _hyp(bx - robots[j][0], by - robots[j][1])
+                        dj = _hypot(bx - robots[j][0], by - robots[j][1])
                         if dj < best:
                             best, bb = dj, est[j]
                 if bb is not None:
@@ -472,11 +472,14 @@ class Sensing:
         for i, z in enumerate(noises, off):
             if krp > 0.0:
                 x, y = m * robots[i][0], m * robots[i][1]
-                opp = tuple([rs(rid, (tx + (srp + krp * _hyp(tx - x, ty - y)) * z[q],
-                                      ty + (srp + krp * _hyp(tx - x, ty - y)) * z[q + 1]),
-                                (th + sh * z[q + 2]) % two_pi - pi,
-                                (tvx + sv * z[q + 3], tvy + sv * z[q + 4]), w, True, hb)
-                             for rid, tx, ty, th, tvx, tvy, w, hb, q in others])
+                hyp = _hypot
+                opp_l = []
+                for rid, tx, ty, th, tvx, tvy, w, hb, q in others:
+                    e = srp + krp * hyp(tx - x, ty - y)
+                    opp_l.append(rs(rid, (tx + e * z[q], ty + e * z[q + 1]),
+                                    (th + sh * z[q + 2]) % two_pi - pi,
+                                    (tvx + sv * z[q + 3], tvy + sv * z[q + 4]), w, True, hb))
+                opp = tuple(opp_l)
             else:
                 opp = tuple([rs(rid, (tx + srp * z[q], ty + srp * z[q + 1]),
                                 (th + sh * z[q + 2]) % two_pi - pi,
@@ -488,5 +491,4 @@ class Sensing:
             views[i] = ws(t_s, ball, own_t, opp, pos, game)
 
 
-def _hyp(x: float, y: float) -> float:
-    return math.sqrt(x * x + y * y)
+_hypot = math.hypot
