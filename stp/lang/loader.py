@@ -27,7 +27,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from stp.diagnostics import Diagnostic, Severity, Span, has_errors
 from stp.lang import ir
@@ -37,16 +37,21 @@ from stp.lang.dialects import DIALECTS, FRONT_ENDS, detect, is_playbook_file
 from stp.lang.program import Program, link
 from stp.lang.source import read_source
 
+if TYPE_CHECKING:
+    from stp.lang.resolve import Resolved
+
 __all__ = ["CompileResult", "compile_file", "compile_text", "parse_source", "PRELUDES", "PRELUDE_DIR",
            "prelude_path", "cache_dir"]
 
 PRELUDE_DIR = Path(__file__).resolve().parent / "prelude"
 """Where the shipped vocabularies live (package data)."""
 
-PRELUDES = ("msl", "msl18", "tu", "cmd", "cmd02")
+PRELUDES = ("msl", "msl18", "msl11", "tu", "cmd", "cmd02")
 """Import names that refer to shipped vocabularies rather than files."""
 
 _PRELUDE_DISPLAY = "<stp>/prelude/"
+PRELUDE_DISPLAY = _PRELUDE_DISPLAY
+"""How the shipped vocabularies' paths start in spans and module paths."""
 
 # A literal such as 1e99999999 would take minutes to expand exactly; refuse it before parsing.
 # So would a literal of thousands of digits (Python also refuses to convert those).
@@ -85,6 +90,20 @@ class CompileResult:
     root: ir.Module | None = None
     diagnostics: list[Diagnostic] = field(default_factory=list)
     sources: dict[str, str] = field(default_factory=dict)
+    _resolved: Any = field(default=None, repr=False, compare=False)
+
+    @property
+    def resolved(self) -> Resolved:
+        """The resolved, typed IR (:mod:`stp.lang.resolved`), built on first use.
+        Only for a compilation without errors (``ValueError`` otherwise)."""
+        if self._resolved is None:
+            if not self.ok:
+                raise ValueError(f"{self.path} has errors; it cannot be resolved")
+            from stp.lang.resolve import resolve
+
+            self._resolved = resolve(self.program, self.modules[-1] if self.modules else None)
+        out: Resolved = self._resolved
+        return out
 
     @property
     def ok(self) -> bool:
@@ -93,8 +112,11 @@ class CompileResult:
 
     @property
     def plays(self) -> tuple[ir.Play, ...]:
-        """Every play of the program, in declaration order."""
-        return tuple(self.program.plays.values())
+        """Every play of the program in declaration order, except the shipped
+        vocabularies' own plays (``MSLDefault``; they are in ``program.plays``)."""
+        shipped = {p.name for m in self.modules if m.path.startswith(PRELUDE_DISPLAY)
+                   for p in m.of_type(ir.Play)}
+        return tuple(p for p in self.program.plays.values() if p.name not in shipped)
 
     @property
     def own_plays(self) -> tuple[ir.Play, ...]:

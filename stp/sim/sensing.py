@@ -94,8 +94,9 @@ class SensingConfig:
     """Growth of the ball velocity error per metre: 0.2 m/s at 10 m (estimate: the
     velocity of a filtered estimate, as CAMBADA's regression over several frames
     gives, not of one frame's difference)."""
-    robot_pos_noise_m: float = 0.05
-    """Position error of other robots (obstacles) next to the observer (estimate)."""
+    robot_pos_noise_m: float = 0.02
+    """Position error of other robots (obstacles) next to the observer (estimate:
+    the vocabularies' ``opponents ... sensed 0.02``; the error grows with distance)."""
     robot_noise_per_m: float = 0.03
     """Growth of that error per metre (estimate: obstacles are larger and less
     regular than the ball, so worse)."""
