@@ -203,3 +203,32 @@ def test_match_restarts_after_out_and_goal() -> None:
     assert "goal" in kinds(env)
     assert [e.data["x_m"] for e in env.events if e.kind is EventKind.RESTART][-1] == 0.0
     assert Attack().restart(Event(0.0, EventKind.GOAL, "ours")) is None
+
+
+def test_a_5v5_match_plays_on_through_restarts_with_set_piece_states() -> None:
+    from stp.sim.env import SimEnv
+    from stp.sim.scenarios import Match
+
+    env = SimEnv(Match(name="5v5"))
+    env.reset(seed=3)
+    states: set[GameState] = set()
+    while env.t_s < 100.0:
+        env.step()
+        if env.step_count % 10 == 0:
+            states.add(env.true_state().game)
+    restarts = [e for e in env.events if e.kind is EventKind.RESTART]
+    assert len(restarts) >= 2
+    set_pieces = {GameState(str(e.data["game"])) for e in restarts}
+    assert set_pieces <= {g for g in GameState if g.value.endswith(("_ours", "_theirs"))
+                          or g is GameState.DROPPED_BALL}
+    assert states & set_pieces, "the world models saw a set-piece state"
+    assert GameState.STOPPED in states and GameState.RUNNING in states
+    for r in restarts[:-1]:  # every restart is taken, and play goes on after it
+        later = [e for e in env.events if e.t_s > r.t_s]
+        assert any(e.kind is EventKind.RUNNING for e in later)
+        assert any(e.kind in (EventKind.KICK, EventKind.CAPTURE) for e in later)
+    for r in restarts:  # the team that did not touch the ball last takes it
+        out = [e for e in env.events if e.kind in (EventKind.OUT, EventKind.GOAL)
+               and e.t_s < r.t_s][-1]
+        if out.kind is EventKind.OUT and out.team is not None:
+            assert r.team != out.team
