@@ -22,17 +22,19 @@ from stp.sim.skills._common import (
     wrap_angle,
 )
 from stp.sim.skills.ball import approach_ball
+from stp.sim.specs import kick_speed_for
 from stp.world import RobotState, Vec, WorldState
 
-__all__ = ["PassTo", "PassToPoint", "ShootAtTarget", "pass_speed", "lead_point"]
+__all__ = ["PassTo", "PassToPoint", "ShootAtTarget", "pass_speed", "lead_point", "kick_travel_time"]
 
 
 def pass_speed(distance_m: float, cfg: SkillConfig) -> float:
-    """Kick speed for a pass over ``distance_m``: the ball should still roll at
-    ``kick.pass_arrival_speed_mps`` there under the rolling deceleration,
-    ``v0 = sqrt(v_arrive^2 + 2 a d)``, clamped to the pass speed range."""
-    k = cfg.kick
-    v0 = math.sqrt(k.pass_arrival_speed_mps ** 2 + 2.0 * cfg.ball.rolling_decel_mps2 * distance_m)
+    """Kick speed for a pass over ``distance_m``: the ball should still move at
+    ``kick.pass_arrival_speed_mps`` there under the ball model (sliding, then
+    rolling: :func:`stp.sim.specs.kick_speed_for`), clamped to the pass speed range."""
+    k, b = cfg.kick, cfg.ball
+    v0 = kick_speed_for(distance_m, k.pass_arrival_speed_mps, b.sliding_decel_mps2,
+                        b.rolling_fraction, b.rolling_decel_mps2)
     return max(k.min_pass_speed_mps, min(k.max_pass_speed_mps, v0))
 
 
@@ -43,6 +45,20 @@ def _travel_time(d: float, v0: float, a: float) -> float:
     if disc < 0.0:
         return v0 / a
     return (v0 - math.sqrt(disc)) / a
+
+
+def kick_travel_time(d: float, v0: float, cfg: SkillConfig) -> float:
+    """Time a ball kicked at ``v0`` needs to travel ``d`` under the ball model: sliding
+    down to ``rolling_fraction * v0``, then rolling."""
+    b = cfg.ball
+    a_s, f = b.sliding_decel_mps2, b.rolling_fraction
+    if a_s <= 0.0 or f >= 1.0:
+        return _travel_time(d, v0, b.rolling_decel_mps2)
+    vr = f * v0
+    d_s = (v0 * v0 - vr * vr) / (2.0 * a_s)
+    if d <= d_s:
+        return _travel_time(d, v0, a_s)
+    return (v0 - vr) / a_s + _travel_time(d - d_s, vr, b.rolling_decel_mps2)
 
 
 def lead_point(me: RobotState, receiver: RobotState, cfg: SkillConfig) -> tuple[Vec, float]:
@@ -67,7 +83,7 @@ def lead_point(me: RobotState, receiver: RobotState, cfg: SkillConfig) -> tuple[
     for _ in range(cfg.kick.lead_iterations):
         d = math.hypot(aim[0] - me.pos[0], aim[1] - me.pos[1])
         speed = pass_speed(d, cfg)
-        t = _travel_time(d, speed, cfg.ball.rolling_decel_mps2)
+        t = kick_travel_time(d, speed, cfg)
         lx, ly = vx * t, vy * t
         n = math.hypot(lx, ly)
         if n > cfg.kick.max_lead_m:
@@ -106,9 +122,9 @@ class _Kick(SkillController):
         omega = max(-lim, min(lim, omega))
         if abs(wrap_angle(heading - me.heading)) <= tol:
             self._kicked = True
-            return Command(kick_speed_mps=min(speed, self.cfg.kick.max_kick_speed_mps)), \
+            return Command(kick_speed_mps=min(speed, self.cfg.kick.max_kick_speed_mps), dribble=True), \
                 SkillStatus.SUCCEEDED
-        return Command(omega=omega), SkillStatus.RUNNING
+        return Command(omega=omega, dribble=True), SkillStatus.RUNNING
 
 
 class PassTo(_Kick):
