@@ -13,7 +13,8 @@ import time
 import traceback
 from pathlib import Path
 
-BENCHES = ("bench_compile", "bench_sim", "bench_skills", "bench_recording", "bench_checker")
+BENCHES = ("bench_compile", "bench_eval", "bench_sim", "bench_skills", "bench_recording",
+           "bench_checker")
 
 
 def _load(name: str):  # type: ignore[no-untyped-def]

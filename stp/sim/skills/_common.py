@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 from stp.robot import Command, SkillStatus, Value
+from stp.sim.field import MSL_22x14
 from stp.world import RobotState, Vec, WorldState
 
 __all__ = [
@@ -48,16 +49,16 @@ __all__ = [
 
 @dataclass(frozen=True, slots=True)
 class Pitch:
-    """The field facts the skills need, in metres (MSL 22 x 14 m defaults, from the MSL
-    rules: goal 2 m wide, penalty area 6.5 x 2.25 m, goal area 3.5 x 0.75 m)."""
+    """The field facts the skills need, in metres. Defaults: the simulator's
+    ``MSL_22x14`` field (one source: :mod:`stp.sim.field`, which cites its numbers)."""
 
-    half_length_m: float = 11.0
-    half_width_m: float = 7.0
-    goal_half_width_m: float = 1.0
-    penalty_area_half_width_m: float = 3.25
-    penalty_area_depth_m: float = 2.25
-    goal_area_half_width_m: float = 1.75
-    goal_area_depth_m: float = 0.75
+    half_length_m: float = MSL_22x14.length_m / 2
+    half_width_m: float = MSL_22x14.width_m / 2
+    goal_half_width_m: float = MSL_22x14.goal_width_m / 2
+    penalty_area_half_width_m: float = MSL_22x14.penalty_area_width_m / 2
+    penalty_area_depth_m: float = MSL_22x14.penalty_area_depth_m
+    goal_area_half_width_m: float = MSL_22x14.goal_area_width_m / 2
+    goal_area_depth_m: float = MSL_22x14.goal_area_depth_m
 
     @property
     def our_goal(self) -> Vec:
@@ -92,13 +93,14 @@ class Pitch:
 
 @dataclass(frozen=True, slots=True)
 class MotionConfig:
-    """Driving. Speeds and accelerations match the simulator's default robot (about
-    2 m/s and 3 m/s^2, published MSL team figures); the physics enforces the real
-    limits, the controller uses them to brake in time."""
+    """Driving. Speeds and accelerations match the simulator's default robot's
+    forward limits (:class:`stp.sim.specs.RobotLimits`, from a published MSL team
+    configuration); the physics enforces the real, direction-dependent limits, the
+    controller uses these to brake in time."""
 
-    max_speed_mps: float = 2.0
+    max_speed_mps: float = 1.8
     max_accel_mps2: float = 3.0
-    max_omega_radps: float = 6.0
+    max_omega_radps: float = 2.0
     heading_gain_per_s: float = 10.0
     """Proportional gain of the heading controller (rad/s per rad of error)."""
     arrive_tolerance_m: float = 0.1
@@ -119,9 +121,13 @@ class BallModel:
     """What the skills assume about the ball (must match the physics for good
     predictions)."""
 
-    rolling_decel_mps2: float = 0.4
+    rolling_decel_mps2: float = 0.6
     """Constant rolling deceleration (the simulator's default)."""
     radius_m: float = 0.11
+    sliding_decel_mps2: float = 0.4 * 9.81
+    """Deceleration while a kicked ball slides (the simulator's default)."""
+    rolling_fraction: float = 0.6
+    """A kicked ball slides until it has slowed to this fraction of its kick speed."""
 
 
 @dataclass(frozen=True, slots=True)

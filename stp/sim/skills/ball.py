@@ -69,6 +69,21 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
     px, py = me.pos
     ha = 0.5 * a
     d_rest = 0.5 * s * t_stop
+    # the path ends where it leaves the field (the ball is out there, and no robot
+    # goes for a point beyond the lines): a ray-box exit along (ux, uy)
+    pitch = cfg.pitch
+    hw, hl = pitch.half_width_m, pitch.half_length_m
+    d_exit = math.inf
+    if ux > 1e-12:
+        d_exit = (hw - bx) / ux
+    elif ux < -1e-12:
+        d_exit = (-hw - bx) / ux
+    if uy > 1e-12:
+        d_exit = min(d_exit, (hl - by) / uy)
+    elif uy < -1e-12:
+        d_exit = min(d_exit, (-hl - by) / uy)
+    if d_exit < d_rest:
+        d_rest = d_exit if d_exit > 0.0 else 0.0
     hypot = math.hypot
     # The slack g(t) = max(0, |ball(t) - me| - mouth) / v_max + reaction - t falls at
     # most at ``rate`` (the ball moves at most at speed s): after a miss by g, every
@@ -87,6 +102,8 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
             lo = t
             continue
         d = s * t - ha * t * t if t < t_stop else d_rest
+        if d > d_rest:
+            d = d_rest
         qx, qy = bx + ux * d, by + uy * d
         r = hypot(qx - px, qy - py) - mo
         gap = (r if r > 0.0 else 0.0) * inv_v + react - t
@@ -95,6 +112,8 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
             for _ in range(4):
                 mid = 0.5 * (lo + hi)
                 d = s * mid - ha * mid * mid if mid < t_stop else d_rest
+                if d > d_rest:
+                    d = d_rest
                 mx, my = bx + ux * d, by + uy * d
                 r = hypot(mx - px, my - py) - mo
                 if (r if r > 0.0 else 0.0) * inv_v + react - mid <= 0.0:
@@ -105,6 +124,8 @@ def _intercept_point(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec
         lo = t
         skip = t + gap / rate * 0.999999 - 1e-9
     d = s * horizon - ha * horizon * horizon if horizon < t_stop else d_rest
+    if d > d_rest:
+        d = d_rest
     return (bx + ux * d, by + uy * d)
 
 
@@ -152,7 +173,7 @@ class InterceptBall(SkillController):
     def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
         if me.has_ball:
-            return Command(omega=0.0), SkillStatus.SUCCEEDED
+            return Command(omega=0.0, dribble=True), SkillStatus.SUCCEEDED
         if any(r.has_ball and r.id != me.id for r in world.own):
             # A teammate has it: do not tackle our own robot; wait facing the ball.
             return _command((0.0, 0.0), face_omega(me, angle_to(me.pos, world.ball.pos), self.cfg.motion),
@@ -173,7 +194,7 @@ class ReceivePass(SkillController):
     def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
         if me.has_ball:
-            return Command(omega=0.0), SkillStatus.SUCCEEDED
+            return Command(omega=0.0, dribble=True), SkillStatus.SUCCEEDED
         if world.possession is Possession.THEIRS:
             return Command(), SkillStatus.FAILED
         bh, m = self.cfg.handling, self.cfg.motion
@@ -224,7 +245,7 @@ class DribbleTo(SkillController):
         bp = world.ball.pos
         if math.hypot(bp[0] - target[0], bp[1] - target[1]) <= bh.dribble_tolerance_m and (
                 me.has_ball or math.hypot(bp[0] - me.pos[0], bp[1] - me.pos[1]) < m.mouth_offset_m + 0.1):
-            return Command(), SkillStatus.SUCCEEDED
+            return Command(dribble=True), SkillStatus.SUCCEEDED
         if not me.has_ball:
             if math.hypot(bp[0] - me.pos[0], bp[1] - me.pos[1]) <= self.cfg.kick.regain_radius_m:
                 return approach_ball(world, me, self.cfg), SkillStatus.RUNNING
@@ -232,7 +253,7 @@ class DribbleTo(SkillController):
         start = mem.carry_start if mem.carry_start is not None else me.pos
         carried = math.hypot(me.pos[0] - start[0], me.pos[1] - start[1])
         if carried >= self.cfg.carry_limit_m:
-            return Command(), SkillStatus.FAILED
+            return Command(dribble=True), SkillStatus.FAILED  # still holding it
         dx, dy = target[0] - me.pos[0], target[1] - me.pos[1]
         dist = math.hypot(dx, dy)
         heading = math.atan2(dy, dx) if dist > m.mouth_offset_m else me.heading
