@@ -10,8 +10,9 @@ emits. A non-terminal state with no transitions, or with self-loops only, is a
 The cross-role check ``starved-role`` reads ``docs/semantics.md``, "Events":
 events are latched; an event without argument is addressed to every role; a
 role-valued decision returns a filled role other than the caller (or none); an
-emit to none or to an unfilled role is dropped. ``on e`` takes any ``e`` that
-reaches the role, ``on e to me`` only one addressed to it.
+emit to none or to an unfilled role is dropped. ``on e`` takes an ``e`` addressed
+to the role or broadcast; ``on e to me`` one addressed to it (a broadcast addresses
+every filled role, so both wait for the same sends).
 """
 
 from __future__ import annotations
@@ -283,7 +284,9 @@ def _starved(an: Analysis, play: r.Play, emitted: set[str]) -> list[Finding]:
                         trig = tr.trigger
                         assert isinstance(trig, ir.OnEvent)
                         got = sends.get(trig.event, set())
-                        if role.index in got or (not trig.to_me and got):
+                        # docs/semantics.md, "Events": `on e` and `on e to me` both
+                        # take only an event addressed to the role (or broadcast)
+                        if role.index in got:
                             can = True
                     if not can:
                         starved.setdefault((role.index, t.name, sname), []).append(n)
