@@ -230,8 +230,9 @@ def _ball_box(e: Any, box: Box | None = None) -> Box:
                 pts = [v.value for v in z.vertices if isinstance(v, r.Const)]
             elif isinstance(z, r.Disc) and z.constant:
                 assert isinstance(z.center, r.Const) and isinstance(z.radius, r.Const)
-                (cx, cy), rad = z.center.value, z.radius.value  # type: ignore[misc]
-                pts = [(cx - rad, cy - rad), (cx + rad, cy + rad)]
+                cv, rv = z.center.value, z.radius.value
+                assert isinstance(cv, tuple) and isinstance(rv, Fraction)
+                pts = [(cv[0] - rv, cv[1] - rv), (cv[0] + rv, cv[1] + rv)]
             if pts:
                 lo_x, hi_x = tighten(lo_x, hi_x, min(p[0] for p in pts), max(p[0] for p in pts))
                 lo_y, hi_y = tighten(lo_y, hi_y, min(p[1] for p in pts), max(p[1] for p in pts))
