@@ -19,6 +19,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "compile": ("stp.lang.cli_compile", "compile a playbook and print its IR"),
     "fmt": ("stp.lang.cli_fmt", "rewrite native playbooks in the canonical layout"),
     "lint": ("stp.checker.cli_lint", "check playbooks with z3 (overlaps, gaps, dead tactics...)"),
+    "diff": ("stp.checker.cli_diff", "where the selected play changes between two playbook versions"),
     "sim": ("stp.sim.cli_sim", "run a simulated scenario headless"),
     "replay": ("stp.sim.cli_replay", "turn a recording into a self-contained HTML replay"),
     "demo": ("stp.demo", "the main demo (what `make run` shows)"),

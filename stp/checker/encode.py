@@ -31,6 +31,7 @@ unsat
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Iterator
 from dataclasses import dataclass
 from fractions import Fraction
@@ -279,7 +280,10 @@ class Encoding:
 
     def _free(self, key: Any, ty: Ty, label: str) -> Val:
         if key not in self.free:
-            v = self._var(f"{label}#{len(self.free)}", ty)
+            # named by what it is, not by when it was met: two encodings of two
+            # versions of a playbook name it alike (``stp diff``)
+            digest = hashlib.sha1(repr(key).encode()).hexdigest()[:10]
+            v = self._var(f"{label}#{digest}", ty)
             self.free[key] = v
             if ty.kind == "enum":
                 n = len(self.res.enums.get(ty.enum or "", ()))

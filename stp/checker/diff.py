@@ -1,0 +1,166 @@
+"""``stp diff OLD NEW``: the situations in which the team now selects another play
+(``docs/checker.md``, "stp diff").
+
+Both versions are resolved separately; their state variables have the same names
+(the same vocabulary), so one z3 encoding speaks about both. The selected play of
+a priority playbook is the first applicable one (``None``: none applies, the
+default play runs); of a weighted playbook, the set of applicable plays (the
+weighted choice draws from it). A change is a settled state in which the two
+selections differ; for each change the checker reports ``was``, ``now``, a witness
+(at the margin where one exists) and the region of ball positions (the other
+values as in the witness) in which the same change holds, as boxes over the
+field's cells. Changes are blocked one (was, now) pair at a time, at most
+:data:`MAX_CHANGES`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from fractions import Fraction
+from typing import Any
+
+import z3
+
+from stp.lang import ir
+from stp.lang import resolved as r
+from stp.lang.resolve import Resolved
+from stp.semantics.context import Context
+from stp.semantics.plays import applicable, play_robots
+
+from .context import Analysis
+from .regions import _ball_var, _cuts, _field_bounds, _merge, _with_ball
+from .show import num
+from .witness import Witness, describe_world
+
+__all__ = ["Change", "diff_resolved", "MAX_CHANGES", "selected"]
+
+MAX_CHANGES = 12
+"""At most this many changes are reported (the JSON says when there are more)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Change:
+    """One change: what was selected, what is now, where, and a witness."""
+
+    was: str
+    now: str
+    boxes: tuple[tuple[Fraction, Fraction, Fraction, Fraction], ...]
+    witness: Witness
+
+    def words(self) -> str:
+        """The region in words."""
+        b = " or ".join(f"x {num(x0)}..{num(x1)} m, y {num(y0)}..{num(y1)} m"
+                        for x0, x1, y0, y1 in self.boxes)
+        return f"ball in {b}" if b else "(no ball region)"
+
+    def to_json(self) -> dict[str, Any]:
+        """As JSON."""
+        return {"was": self.was, "now": self.now, "region": {
+            "words": self.words(),
+            "boxes": [{"x": [float(a), float(b)], "y": [float(c), float(d)]}
+                      for a, b, c, d in self.boxes]},
+            "witness": self.witness.to_json(), "witness_words": describe_world(self.witness)}
+
+
+def _playbook(res: Resolved) -> r.Playbook:
+    own = [pb for pb in res.playbooks.values() if pb.implied or (
+        pb.span is not None and not str(pb.span.file).startswith("<stp>"))]
+    return own[-1] if own else res.playbook()
+
+
+def selected(res: Resolved, pb: r.Playbook, ctx: Context) -> str:
+    """The selection on a state, by the reference evaluator: the first applicable
+    play (priority) or the applicable set (weights); ``default`` when none applies."""
+    n = len(play_robots(res, ctx.world))
+    names = [name for name, _w in pb.plays if applicable(res.plays[name], n, ctx, exact=True)]
+    if not names:
+        return f"default ({pb.default_play})" if pb.default_play else "none"
+    if pb.selection == ir.SelectionMode.PRIORITY:
+        return names[0]
+    return " | ".join(names)
+
+
+def _sel_terms(an: Analysis, res: Resolved, pb: r.Playbook) -> dict[str, Any]:
+    """z3 conditions: selection label -> condition (priority: first applicable)."""
+    out: dict[str, Any] = {}
+    none_before: list[Any] = []
+    for name, _w in pb.plays:
+        p = res.plays[name]
+        app = z3.And(an.play_count(p), an.enc.expr(p.precondition))
+        if pb.selection == ir.SelectionMode.PRIORITY:
+            out[name] = z3.And(app, *none_before)
+        else:
+            out[name] = app
+        none_before.append(z3.Not(app))
+    out["__none__"] = z3.And(*none_before) if none_before else z3.BoolVal(True)
+    return out
+
+
+def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple[list[Change], bool]:
+    """The changes from ``old`` to ``new`` and whether there were more than listed."""
+    pa, pb = _playbook(old), _playbook(new)
+    an = Analysis(new, timeout_ms)
+    an_old = Analysis(old, timeout_ms)
+    # an_old's encoding names its variables as an's does (by binding and slot), so
+    # the two versions' conditions speak about the same world state
+    sel_old, sel_new = _sel_terms(an_old, old, pa), _sel_terms(an, new, pb)
+    an.solver.s.add(an_old.enc.domain())
+    blocks: list[Any] = []
+    changes: list[Change] = []
+    ball = _ball_var(new)
+    bounds = _field_bounds(an) if ball is not None else None
+    exprs = [new.plays[n].precondition for n, _ in pb.plays] + [
+        old.plays[n].precondition for n, _ in pa.plays]
+    differ = _differ(pa, pb, sel_old, sel_new)
+    more = False
+    while True:
+        ans = an.solver.find(z3.And(differ, *blocks), None)
+        if not ans.sat or ans.witness is None:
+            break
+        if len(changes) == MAX_CHANGES:
+            more = True
+            break
+        w = ans.witness
+        ctx = w.context()
+        was, now = selected(old, pa, ctx), selected(new, pb, ctx)
+        if was == now:  # cannot happen when z3 and the reference agree
+            raise AssertionError(f"diff witness shows no change: {was}")
+        boxes: list[tuple[Fraction, Fraction, Fraction, Fraction]] = []
+        if bounds is not None:
+            xs, ys, _c = _cuts(exprs, bounds[0], bounds[1])
+            cells = set()
+            for j in range(len(ys) - 1):
+                for i in range(len(xs) - 1):
+                    wc = replace(w, world=_with_ball(w.world, (xs[i] + xs[i + 1]) / 2,
+                                                     (ys[j] + ys[j + 1]) / 2))
+                    c2 = wc.context()
+                    if selected(old, pa, c2) == was and selected(new, pb, c2) == now:
+                        cells.add((i, j))
+            boxes = [(xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1])
+                     for i0, i1, j0, j1 in _merge(frozenset(cells), xs, ys)[:8]]
+        changes.append(Change(was, now, tuple(boxes), w))
+        blocks.append(z3.Not(z3.And(_label_term(pa, sel_old, was), _label_term(pb, sel_new, now))))
+    return changes, more
+
+
+def _label_term(pb: r.Playbook, sel: dict[str, Any], label: str) -> Any:
+    if label.startswith("default") or label == "none":
+        return sel["__none__"]
+    if pb.selection == ir.SelectionMode.PRIORITY:
+        return sel[label]
+    names = set(label.split(" | "))
+    return z3.And(*[sel[n] if n in names else z3.Not(sel[n]) for n, _w in pb.plays])
+
+
+def _differ(pa: r.Playbook, pb: r.Playbook, so: dict[str, Any], sn: dict[str, Any]) -> Any:
+    """Some selection differs: for every label of the old version, the new one is not
+    the same label."""
+    if pa.selection == pb.selection == ir.SelectionMode.PRIORITY:
+        labels = set(so) | set(sn)
+        same = [z3.And(so[k], sn[k]) for k in labels if k in so and k in sn]
+        return z3.Not(z3.Or(same)) if same else z3.BoolVal(True)
+    names = {n for n, _ in pa.plays} | {n for n, _ in pb.plays}
+    diffs = [so[n] != sn[n] for n in names if n in so and n in sn]
+    diffs += [so[n] for n in names if n in so and n not in sn]
+    diffs += [sn[n] for n in names if n in sn and n not in so]
+    return z3.Or(diffs) if diffs else z3.BoolVal(False)
