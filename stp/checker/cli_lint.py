@@ -63,8 +63,9 @@ def _files(paths: list[str]) -> tuple[list[str], list[str]]:
 
 
 def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None
-               ) -> tuple[list[Any], dict[str, str], dict[str, Any], list[str]]:
-    """Compile and check every file; returns (findings, sources, summary, roots)."""
+               ) -> tuple[list[Any], dict[str, str], dict[str, Any], dict[str, Any]]:
+    """Compile and check every file; returns (findings, sources, summary, the spans of
+    the plays by name)."""
     from stp.lang.loader import compile_file
 
     from .findings import Finding
@@ -87,7 +88,8 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
     shares: dict[str, float] = {}
     queries = 0
     solver_s = 0.0
-    compiled = {}
+    spans: dict[str, Any] = {}
+    done: set[tuple[str, str]] = set()
     for f in roots:
         cr = results[f]
         sources.update(cr.sources)
@@ -95,8 +97,8 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
                      if d.code not in _REPLACED]
         if not cr.ok:
             continue
-        res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS)
-        compiled[f] = cr
+        res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done)
+        spans.update({p.name: p.span for p in cr.resolved.plays.values()})
         findings += list(res.findings)
         shares.update(res.shares)
         queries += res.queries
@@ -109,7 +111,7 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
     summary = {"files": [os.path.normpath(f) for f in roots],
                "shares": dict(sorted(shares.items())), "solver_queries": queries,
                "solver_time_s": solver_s}
-    return findings, sources, summary, [*roots]
+    return findings, sources, summary, spans
 
 
 # The compiler's W101 (event awaited but never emitted) is what the checker's
@@ -138,15 +140,8 @@ def run(args: argparse.Namespace) -> int:
         print("stp lint: error: --timeout-ms must be positive", file=sys.stderr)
         return 2
     try:
-        findings, sources, summary, roots = lint_paths(
+        findings, sources, summary, spans = lint_paths(
             args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms)
-        from stp.lang.loader import compile_file
-
-        spans = {}
-        for f in roots:
-            cr = compile_file(f, dialect=args.dialect)
-            if cr.ok:
-                spans.update({p.name: p.span for p in cr.resolved.plays.values()})
         findings = suppress(findings, spans, sources)
         findings = apply_config(findings, cfg)
         findings = sorted(_dedupe(findings), key=_order)

@@ -80,17 +80,33 @@ def _free_preds(plays: list[r.Play]) -> list[str]:
     return list(out)
 
 
+_CACHE: dict[Any, list[Context]] = {}
+
+
 def samples(res: Resolved, plays: list[r.Play], n: int = SAMPLES,
             seed: int = SEED) -> list[Context]:
-    """The seeded sample of settled contexts."""
-    rng = random.Random(seed)
-    x0, x1, y0, y1 = field_box(res)
-    games = list(GameState)
+    """The seeded sample of settled contexts (shared between programs with the same
+    team, field, game states and free predicates: ``stp lint`` draws it once)."""
+    box = field_box(res)
     names = res.enums.get("GameState")
+    free = _free_preds(plays)
+    key = (res.team.own, res.team.opponents, box, tuple(names or ()), tuple(free), n, seed)
+    hit = _CACHE.get(key)
+    if hit is None:
+        hit = _draw(res, box, names, free, n, seed)
+        _CACHE.clear()
+        _CACHE[key] = hit
+    return hit
+
+
+def _draw(res: Resolved, box: tuple[float, float, float, float], names: Any, free: list[str],
+          n: int, seed: int) -> list[Context]:
+    rng = random.Random(seed)
+    x0, x1, y0, y1 = box
+    games = list(GameState)
     if names:
         games = [g for g in GameState if g.value in names]
     poss = list(Possession)
-    free = _free_preds(plays)
     out = []
     for _ in range(n):
         k = rng.randint(1, max(1, res.team.own))

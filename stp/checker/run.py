@@ -47,8 +47,11 @@ def user_plays(res: Resolved) -> list[r.Play]:
 
 
 def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
-                   shares: bool = True) -> CheckResult:
-    """Run every analysis on a resolved program."""
+                   shares: bool = True, done: set[tuple[str, str]] | None = None
+                   ) -> CheckResult:
+    """Run every analysis on a resolved program. ``done`` (shared between the files
+    of one ``stp lint`` run) names the playbooks already checked, by file and name:
+    a playbook that several checked files import is checked once."""
     t0 = time.perf_counter()
     an = Analysis(res, timeout_ms)
     plays = user_plays(res)
@@ -56,6 +59,11 @@ def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
     findings += check_plays(an, plays)
     for pb in res.playbooks.values():
         if pb.implied or _own(pb.span):
+            key = (str(pb.span.file) if pb.span else "", pb.name)
+            if done is not None and pb.span is not None:
+                if key in done:
+                    continue
+                done.add(key)
             findings += check_playbook(an, pb)
     findings += check_tactics(an, plays)
     findings += an.unknown
