@@ -28,6 +28,10 @@ def _load(name: str):  # type: ignore[no-untyped-def]
 
 def main() -> int:
     """Run all benchmarks; exit code 1 if one of them crashed."""
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+    from stp.sim._machine import machine_description
+
+    print(f"measured on {machine_description()}\n", flush=True)
     failed = []
     for name in BENCHES:
         print(f"== {name} ==", flush=True)

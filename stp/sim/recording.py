@@ -32,6 +32,7 @@ from typing import Any
 
 from stp.errors import RecordingError
 from stp.geometry import Polygon, Zone
+from stp.sim._outputs import open_gzip_for_writing, write_error
 from stp.sim._recording_load import load_recording
 from stp.sim._recording_model import (
     DEFAULT_FIELD,
@@ -210,12 +211,11 @@ class RecordingWriter:
         self._theirs = tuple(header.opponent_ids)
         line = _dumps(header_to_json(header), "header")
         self._buf: list[str] = []
-        try:
-            # level 1: ~4x faster than the default for ~10 % more bytes; a recording is
-            # written while the simulation runs
-            self._fh: gzip.GzipFile | None = gzip.GzipFile(self.path, "wb", compresslevel=1)
-        except OSError as exc:
-            raise RecordingError(f"{self.path}: cannot write the recording: {exc.strerror}") from None
+        # level 1: ~4x faster than the default for ~10 % more bytes; a recording is
+        # written while the simulation runs. No file name and mtime 0 in the gzip
+        # header: the same run gives the same bytes under any name, at any time.
+        fh, self._raw = open_gzip_for_writing(self.path, "recording", compresslevel=1)
+        self._fh: gzip.GzipFile | None = fh
         self._write(line)
 
     def _write(self, line: str) -> None:
@@ -230,7 +230,7 @@ class RecordingWriter:
             try:
                 self._fh.write(("\n".join(self._buf) + "\n").encode("utf-8"))
             except OSError as exc:
-                raise RecordingError(f"{self.path}: cannot write the recording: {exc}") from None
+                raise write_error(self.path, "recording", exc) from None
             self._buf.clear()
 
     def offer(self, step: int, frame: Frame) -> bool:
@@ -279,7 +279,11 @@ class RecordingWriter:
         self._write(_dumps(end, "end"))
         self._flush()
         fh, self._fh = self._fh, None
-        fh.close()
+        try:
+            fh.close()
+            self._raw.close()
+        except OSError as exc:
+            raise write_error(self.path, "recording", exc) from None
 
     def __enter__(self) -> RecordingWriter:
         return self

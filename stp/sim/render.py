@@ -28,6 +28,7 @@ from typing import Any
 
 from stp.errors import RecordingError
 from stp.geometry import Polygon, Zone
+from stp.sim._outputs import check_extension, write_error
 from stp.sim.recording import DEFAULT_FIELD, Frame, Recording, Scalar
 
 __all__ = ["ROLE_ABBREVIATIONS", "role_label", "render_frame_png", "render_recording_png"]
@@ -234,10 +235,15 @@ def render_frame_png(
     if title:
         fig.text(0.5, 0.97, title, ha="center", va="center", fontsize=12)
     out = Path(out_path)
+    bad_name = check_extension(out, "snapshot", ".png", "a PNG image")
+    if bad_name is not None:
+        raise bad_name
     try:
-        fig.savefig(out, dpi=dpi, format="png", facecolor=fig.get_facecolor())
+        # fixed metadata (no matplotlib version, no time): the same frame gives the same bytes
+        fig.savefig(out, dpi=dpi, format="png", facecolor=fig.get_facecolor(),
+                    metadata={"Software": None, "Title": title or ""})
     except OSError as exc:
-        raise RecordingError(f"{out}: cannot write the PNG: {exc.strerror or exc}") from None
+        raise write_error(out, "snapshot", exc) from None
     return out
 
 

@@ -25,6 +25,7 @@ from typing import Any
 
 from stp.errors import RecordingError
 from stp.geometry import Polygon, Zone
+from stp.sim._outputs import write_error
 from stp.sim.recording import Recording
 from stp.world import GameState, Possession
 
@@ -134,5 +135,5 @@ def write_replay_html(recording: Recording, out_path: str | os.PathLike[str]) ->
     try:
         out.write_text(text, encoding="utf-8")
     except OSError as exc:
-        raise RecordingError(f"{out}: cannot write the replay page: {exc.strerror or exc}") from None
+        raise write_error(out, "replay page", exc) from None
     return out

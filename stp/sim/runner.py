@@ -159,6 +159,7 @@ def run_simulation(
     cap_s: float = DEFAULT_CAP_S,
     meta: Mapping[str, Scalar] | None = None,
     progress: bool = False,
+    on_progress: Callable[[float, float], None] | None = None,
     annotate: Callable[[SimEnv], tuple[Annotations, Annotations]] | None = None,
 ) -> RunResult:
     """Reset ``env`` with ``seed`` and run it.
@@ -169,7 +170,9 @@ def run_simulation(
     ``record_path`` if given and to ``RunResult.frames`` if ``keep_frames``; the
     frame at ``snapshot_time_s`` is kept as ``snapshot`` (default: the step at which
     the outcome was reached, or the last step if there was none).
-    ``progress`` writes a progress line to stderr (callers pass it only on a TTY).
+    ``progress`` writes a progress line to stderr (callers pass it only on a TTY);
+    ``on_progress(sim_time_s, horizon_s)``, if given, is called every 100 steps
+    (``stp sim`` draws its progress bar with it).
     ``annotate(env) -> (ours, theirs)`` supplies each frame's annotations; by default
     they come from the team policies' ``annotations(env, team)`` hooks, if any.
     """
@@ -236,6 +239,8 @@ def run_simulation(
                     result.frames_recorded += 1
                 if snap_here or (last and result.snapshot is None):
                     result.snapshot = frame
+            if on_progress is not None and step % 100 == 0:
+                on_progress(step * dt, max_steps * dt)
             if progress and step % 200 == 0:
                 now = time.perf_counter()
                 if now >= next_progress:
