@@ -10,7 +10,8 @@ import json
 import math
 import os
 import zlib
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
@@ -24,11 +25,12 @@ from stp.sim._recording_model import (
     RecordedEvent,
     Recording,
     RecordingHeader,
+    RecordingSummary,
     Scalar,
 )
 from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
-__all__ = ["load_recording"]
+__all__ = ["load_recording", "scan_recording"]
 
 _MAX_LINE = 64 * 1024 * 1024
 _MAX_COORD = 10_000.0
@@ -119,6 +121,10 @@ def _open_lines(path: Path) -> Iterator[tuple[int, str]]:
 
 def _reject_constant(name: str) -> Any:
     raise ValueError(f"non-finite number {name}")
+
+
+_DECODER = json.JSONDecoder(parse_constant=_reject_constant)
+"""One decoder for every line (``json.loads`` with an option builds one per call)."""
 
 
 class _V:
@@ -278,10 +284,36 @@ def _parse_header(v: _V, d: dict[str, Any]) -> RecordingHeader:
     )
 
 
+_NUM = (float, int)  # exact types: a bool is not a number here
+
+
+def _fast_robot(row: Any, rid: int) -> RobotState | None:
+    """The robot of a well-formed row, checked with exact type tests (the common case,
+    about 4x faster); ``None`` sends the row to the slow path, which names the fault."""
+    if type(row) is not list or len(row) != _ROBOT_FIELDS or type(row[0]) is not int \
+            or row[0] != rid:
+        return None
+    _, x, y, h, vx, vy, w, active, has_ball = row
+    if type(x) not in _NUM or type(y) not in _NUM or type(h) not in _NUM \
+            or type(vx) not in _NUM or type(vy) not in _NUM or type(w) not in _NUM \
+            or type(active) is not bool or type(has_ball) is not bool:
+        return None
+    if not (abs(x) <= _MAX_COORD and abs(y) <= _MAX_COORD and abs(vx) <= _MAX_COORD
+            and abs(vy) <= _MAX_COORD):
+        return None
+    return RobotState(id=rid, pos=(float(x), float(y)), heading=float(h),
+                      vel=(float(vx), float(vy)), omega=float(w), active=active,
+                      has_ball=has_ball)
+
+
 def _parse_robots(v: _V, lst: Any, team: str, expected: Sequence[int]) -> tuple[RobotState, ...]:
     rows = v.list_(lst, f"robots of {team!r}", len(expected))
     out = []
     for row, rid in zip(rows, expected, strict=True):
+        fast = _fast_robot(row, rid)
+        if fast is not None:
+            out.append(fast)
+            continue
         r = v.list_(row, f"robot of {team!r}", _ROBOT_FIELDS)
         got = v.int_(r[0], f"{team!r} robot id")
         if got != rid:
@@ -362,26 +394,35 @@ def _parse_event(v: _V, d: dict[str, Any]) -> RecordedEvent:
     )
 
 
-def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = False) -> Recording:
-    """Load and validate a recording. Raises :class:`RecordingError` (naming the file,
-    the line and the problem) for a missing, empty, foreign, corrupt, truncated or
-    newer-version file. With ``allow_truncated`` a file that ends early (no end line,
-    or a damaged last line) loads with ``complete=False`` up to its last good line."""
-    p = Path(path)
+@dataclass(slots=True)
+class _Read:
+    """What one pass over a file found (the frames and events went to the callbacks)."""
+
+    header: RecordingHeader
+    frames: int
+    events: int
+    complete: bool
+    outcome: str | None = None
+    outcome_time_s: float | None = None
+    outcome_known: bool = False
+
+
+def _read(p: Path, allow_truncated: bool, on_frame: Callable[[Frame], None],
+          on_event: Callable[[RecordedEvent], None]) -> _Read:
+    """Read and validate ``p`` line by line, handing each frame and event to the
+    callbacks and keeping nothing else: the memory used does not grow with the file."""
     header: RecordingHeader | None = None
-    frames: list[Frame] = []
-    events: list[RecordedEvent] = []
+    n_frames = n_events = 0
     end: dict[str, Any] | None = None
     end_v = _V(str(p))
     last_t = -math.inf
-    lines = _open_lines(p)
     try:
-        for lineno, text in lines:
+        for lineno, text in _open_lines(p):
             v = _V(f"{p}: line {lineno}")
             if end is not None:
                 raise v.fail("data after the end line")
             try:
-                obj = json.loads(text, parse_constant=_reject_constant)
+                obj = _DECODER.decode(text)
             except ValueError as exc:
                 if header is None:
                     raise v.fail(f"not a recording: the first line is not JSON ({exc})") from None
@@ -398,12 +439,14 @@ def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = Fals
                 if f.t_s < last_t:
                     raise v.fail(f"frame time {f.t_s} goes back (previous {last_t})")
                 last_t = f.t_s
-                frames.append(f)
+                n_frames += 1
+                on_frame(f)
             elif kind == "event":
-                events.append(_parse_event(v, d))
+                n_events += 1
+                on_event(_parse_event(v, d))
             elif kind == "end":
                 end, end_v = d, v
-                for what, n in (("frames", len(frames)), ("events", len(events))):
+                for what, n in (("frames", n_frames), ("events", n_events)):
                     want = v.int_(v.key(d, what, "end line"), f"end {what}")
                     if want != n:
                         raise v.fail(f"the end line counts {want} {what} but the file holds {n}")
@@ -414,21 +457,91 @@ def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = Fals
     except RecordingError:
         if not allow_truncated or header is None:
             raise
-        return Recording(header, tuple(frames), tuple(events), complete=False, source=str(p),
-                         outcome_known=False)
+        return _Read(header, n_frames, n_events, complete=False)
     if header is None:
         raise RecordingError(f"{p}: not a recording: no header line")
     if end is None:
         if not allow_truncated:
             raise RecordingError(
-                f"{p}: truncated: the file ends after {len(frames)} frames without its end line"
+                f"{p}: truncated: the file ends after {n_frames} frames without its end line"
             )
-        return Recording(header, tuple(frames), tuple(events), complete=False, source=str(p),
-                         outcome_known=False)
-    aborted = end.get("aborted")
+        return _Read(header, n_frames, n_events, complete=False)
     outcome, outcome_t, known = _parse_outcome(end_v, end, header.version)
-    return Recording(header, tuple(frames), tuple(events), complete=aborted is None, source=str(p),
-                     outcome=outcome, outcome_time_s=outcome_t, outcome_known=known)
+    return _Read(header, n_frames, n_events, complete=end.get("aborted") is None,
+                 outcome=outcome, outcome_time_s=outcome_t, outcome_known=known)
+
+
+class _TooMany(Exception):
+    pass
+
+
+def load_recording(path: str | os.PathLike[str], *, allow_truncated: bool = False,
+                   max_frames: int | None = None) -> Recording:
+    """Load and validate a recording. Raises :class:`RecordingError` (naming the file,
+    the line and the problem) for a missing, empty, foreign, corrupt, truncated or
+    newer-version file. With ``allow_truncated`` a file that ends early (no end line,
+    or a damaged last line) loads with ``complete=False`` up to its last good line.
+    With ``max_frames`` a file of more frames is refused as soon as it is seen to be
+    (a clean error instead of exhausting the memory); :func:`scan_recording` reads
+    any length in bounded memory."""
+    p = Path(path)
+    frames: list[Frame] = []
+    events: list[RecordedEvent] = []
+
+    def keep(f: Frame) -> None:
+        if max_frames is not None and len(frames) >= max_frames:
+            raise _TooMany
+        frames.append(f)
+
+    try:
+        r = _read(p, allow_truncated, keep, events.append)
+    except _TooMany:
+        raise RecordingError(
+            f"{p}: the recording holds more than {max_frames} frames, too many to load whole; "
+            f"`stp replay --info` and `--png` read a recording of any length"
+        ) from None
+    except MemoryError:
+        raise RecordingError(
+            f"{p}: the recording is too large to load whole ({len(frames)} frames read when "
+            f"the memory ran out); `stp replay --info` and `--png` read it in bounded memory"
+        ) from None
+    return Recording(r.header, tuple(frames), tuple(events), complete=r.complete, source=str(p),
+                     outcome=r.outcome, outcome_time_s=r.outcome_time_s,
+                     outcome_known=r.outcome_known)
+
+
+def scan_recording(path: str | os.PathLike[str], *, allow_truncated: bool = False,
+                   time_s: float | None = None) -> RecordingSummary:
+    """Read a recording of any length in one pass and bounded memory (one frame at a
+    time): what it holds, and the one frame at ``time_s`` (the last frame at or before
+    it, the first if it is earlier; default the last frame). Validates every line as
+    :func:`load_recording` does and raises the same errors."""
+    p = Path(path)
+    first: list[Frame] = []
+    chosen: list[Frame] = []
+    last_t: list[float] = []
+    kinds: dict[str, int] = {}
+
+    def frame(f: Frame) -> None:
+        if not first:
+            first.append(f)
+        if last_t:
+            last_t[0] = f.t_s
+        else:
+            last_t.append(f.t_s)
+        if time_s is None or f.t_s <= time_s or not chosen:
+            chosen[:] = [f]
+
+    def event(e: RecordedEvent) -> None:
+        kinds[e.kind] = kinds.get(e.kind, 0) + 1
+
+    r = _read(p, allow_truncated, frame, event)
+    return RecordingSummary(
+        header=r.header, frames=r.frames, events=r.events, event_counts=dict(sorted(kinds.items())),
+        first_t_s=first[0].t_s if first else None, last_t_s=last_t[0] if last_t else None,
+        frame=chosen[0] if chosen else None, complete=r.complete, source=str(p),
+        outcome=r.outcome, outcome_time_s=r.outcome_time_s, outcome_known=r.outcome_known,
+    )
 
 
 def _parse_outcome(v: _V, end: dict[str, Any], version: int) -> tuple[str | None, float | None, bool]:

@@ -23,6 +23,7 @@ __all__ = [
     "RecordedEvent",
     "Frame",
     "Recording",
+    "RecordingSummary",
 ]
 
 FORMAT_NAME = "stp-recording"
@@ -149,3 +150,30 @@ class Recording:
             else:
                 hi = mid - 1
         return self.frames[lo]
+
+
+@dataclass(frozen=True, slots=True)
+class RecordingSummary:
+    """What :func:`~stp.sim.recording.scan_recording` found in one pass over a file
+    of any length: the header, counts, the time span, the events per kind, the
+    outcome, and the one frame it was asked for (``frame``)."""
+
+    header: RecordingHeader
+    frames: int
+    events: int
+    event_counts: Mapping[str, int]
+    first_t_s: float | None
+    last_t_s: float | None
+    frame: Frame | None
+    complete: bool = True
+    source: str = "<memory>"
+    outcome: str | None = None
+    outcome_time_s: float | None = None
+    outcome_known: bool = True
+
+    def snapshot(self) -> Recording:
+        """A recording of the one chosen frame, with the header and the outcome (what
+        the renderer needs to draw it)."""
+        return Recording(self.header, () if self.frame is None else (self.frame,), (),
+                         complete=self.complete, source=self.source, outcome=self.outcome,
+                         outcome_time_s=self.outcome_time_s, outcome_known=self.outcome_known)

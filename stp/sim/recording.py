@@ -33,7 +33,7 @@ from typing import Any
 from stp.errors import RecordingError
 from stp.geometry import Polygon, Zone
 from stp.sim._outputs import open_gzip_for_writing, write_error
-from stp.sim._recording_load import load_recording
+from stp.sim._recording_load import load_recording, scan_recording
 from stp.sim._recording_model import (
     DEFAULT_FIELD,
     FIELD_KEYS,
@@ -44,6 +44,7 @@ from stp.sim._recording_model import (
     RecordedEvent,
     Recording,
     RecordingHeader,
+    RecordingSummary,
     Scalar,
 )
 from stp.world import RobotState
@@ -59,8 +60,10 @@ __all__ = [
     "RecordedEvent",
     "Frame",
     "Recording",
+    "RecordingSummary",
     "RecordingWriter",
     "load_recording",
+    "scan_recording",
     "save_recording",
     "header_to_json",
     "frame_to_json",
