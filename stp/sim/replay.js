@@ -3,9 +3,10 @@
 // script loads nothing over the network. URL hash options (joined by '&'):
 //   autoplay    start playing at once       speed=N   playback speed factor
 //   loop        restart at the end          robot=o3  select our robot 3 (t7: their robot 7)
-//   t=SECONDS   start at this time
+//   t=SECONDS   start at this time          probe     show the test probe line
 // Probe elements (#status, #frame, #draws, #distinct, #checksum, #ballpx, #colours)
-// let a headless browser test check that the page plays and draws.
+// let a headless browser test check that the page plays and draws; they are kept
+// up to date always but shown only with the "probe" option (users do not need them).
 (function () {
   "use strict";
   var D = JSON.parse(document.getElementById("stp-data").textContent);
@@ -429,6 +430,7 @@
     if (!found) { var o = document.createElement("option"); o.value = String(speed); o.textContent = speed + "x"; sel.appendChild(o); sel.value = String(speed); }
   }
   loop = !!opts.loop;
+  if (opts.probe) el("probe").hidden = false;
   if (typeof opts.robot === "string") selected = opts.robot;
   else {
     // default: our robot holding the AttackerMain role, if any

@@ -10,7 +10,8 @@ slider and a speed selector, and shows the annotations of the selected robot
 
 Positions are rounded to millimetres and headings to milliradians in the page
 (a replay needs no more), and annotations are stored only when they change.
-URL hash options: ``#autoplay``, ``speed=N``, ``loop``, ``robot=o3``, ``t=SECONDS``.
+URL hash options: ``#autoplay``, ``speed=N``, ``loop``, ``robot=o3``, ``t=SECONDS``,
+``probe`` (show the line of counters a headless browser test reads; hidden otherwise).
 """
 
 from __future__ import annotations

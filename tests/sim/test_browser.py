@@ -91,3 +91,13 @@ def test_the_issue_replay_plays(tmp_path: Path) -> None:
     assert p["frames"] == "1501" and p["status"] == "playing", p
     assert 300 <= int(p["frame"]) < 1500 and int(p["distinct"]) >= 30, p
     assert int(p["ballpx"]) > 10 and int(p["colours"]) > 8, p
+
+
+def test_probe_is_hidden_unless_asked_for(page: Path) -> None:
+    # issue 11, point 17: users never see the test counters
+    plain = dump_dom(page, "autoplay", budget_ms=500)
+    assert re.search(r'<div id="probe"[^>]*\bhidden\b', plain), "the probe shows by default"
+    asked = dump_dom(page, "autoplay&probe", budget_ms=500)
+    probe_tag = re.search(r'<div id="probe"[^>]*>', asked)
+    assert probe_tag and "hidden" not in probe_tag.group(0)
+    assert probe_values(plain)["status"] in ("playing", "ended")  # still kept up to date
