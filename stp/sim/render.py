@@ -31,7 +31,8 @@ from stp.geometry import Polygon, Zone
 from stp.sim._outputs import check_extension, write_error
 from stp.sim.recording import DEFAULT_FIELD, Frame, Recording, Scalar
 
-__all__ = ["ROLE_ABBREVIATIONS", "role_label", "render_frame_png", "render_recording_png"]
+__all__ = ["ROLE_ABBREVIATIONS", "ROBOT_ID_FONT_PT", "role_label", "zone_label_anchor",
+           "clamp_to_view", "snapshot_title", "render_frame_png", "render_recording_png"]
 
 ROLE_ABBREVIATIONS: dict[str, str] = {
     "Goalkeeper": "GK",
@@ -45,6 +46,9 @@ ROLE_ABBREVIATIONS: dict[str, str] = {
 
 ROBOT_SIZE_M = 0.52
 BALL_DIAMETER_M = 0.22
+ROBOT_ID_FONT_PT = 9
+"""The robot id inside its square: 9 pt bold is about 12 px at 100 dpi, readable in a
+square of 0.52 m (some 23 px in the default 1200 x 800 picture)."""
 
 _FIELD_GREEN = "#3c9a3c"
 _RUNOFF_GREEN = "#348a34"
@@ -122,7 +126,57 @@ def _draw_field(ax: Any, fld: Mapping[str, float]) -> None:
                              edgecolor="white", linewidth=1.4, zorder=2))
 
 
-def _draw_zone(ax: Any, zone: Zone, color: str, alpha: float, name: str | None) -> None:
+_LABEL_CLEARANCE_M = 0.45
+"""How far (screen metres) a zone's name keeps from the centre of a robot or the
+ball: a robot's half diagonal (0.37 m) plus a little."""
+
+
+def _label_box(x: float, y: float, ha: str, va: str, text: str) -> tuple[float, float, float,
+                                                                             float]:
+    """The approximate extent of an 8 pt bold label in screen metres (0.17 m a
+    character and 0.42 m high in the default picture)."""
+    w, h = 0.17 * len(text) + 0.1, 0.42
+    x0 = x if ha == "left" else (x - w if ha == "right" else x - w / 2)
+    y0 = y - h if va == "top" else y
+    return x0, x0 + w, y0, y0 + h
+
+
+def zone_label_anchor(zone: Zone, obstacles: list[tuple[float, float]],
+                      name: str = "") -> tuple[float, float, str, str, bool]:
+    """Where a zone's name goes, in screen coordinates: ``(x, y, ha, va, clear)``.
+    The candidates are inside the zone's corners and the middles of its top and
+    bottom edges (of the bounding box, for a disc), in that order; the first whose
+    label box keeps :data:`_LABEL_CLEARANCE_M` from every robot and the ball
+    (``obstacles``, screen coordinates) wins with ``clear`` True. If none does, the
+    one farthest from them is returned with ``clear`` False (the caller then draws
+    the name under the robots, so that no robot is hidden)."""
+    if isinstance(zone, Polygon):
+        pts = [_scr(v) for v in zone.vertices]
+        x0, x1 = min(p[0] for p in pts), max(p[0] for p in pts)
+        y0, y1 = min(p[1] for p in pts), max(p[1] for p in pts)
+    else:
+        centre = _scr(zone.center)
+        r = zone.radius * 0.7
+        x0, x1, y0, y1 = centre[0] - r, centre[0] + r, centre[1] - r, centre[1] + r
+    m = 0.15
+    xm = (x0 + x1) / 2
+    cands: list[tuple[float, float, str, str]] = [(x0 + m, y1 - m, "left", "top"), (x1 - m, y1 - m, "right", "top"),
+             (x0 + m, y0 + m, "left", "bottom"), (x1 - m, y0 + m, "right", "bottom"),
+             (xm, y1 - m, "center", "top"), (xm, y0 + m, "center", "bottom")]
+
+    def clearance(c: tuple[float, float, str, str]) -> float:
+        bx0, bx1, by0, by1 = _label_box(*c, name)
+        return min((math.hypot(max(bx0 - ox, 0.0, ox - bx1), max(by0 - oy, 0.0, oy - by1))
+                    for ox, oy in obstacles), default=math.inf)
+
+    for cand in cands:
+        if clearance(cand) >= _LABEL_CLEARANCE_M:
+            return (*cand, True)
+    return (*max(cands, key=clearance), False)
+
+
+def _draw_zone(ax: Any, zone: Zone, color: str, alpha: float, name: str | None,
+               obstacles: list[tuple[float, float]]) -> None:
     from matplotlib.patches import Circle
     from matplotlib.patches import Polygon as MplPolygon
 
@@ -130,14 +184,15 @@ def _draw_zone(ax: Any, zone: Zone, color: str, alpha: float, name: str | None) 
         pts = [_scr(v) for v in zone.vertices]
         ax.add_patch(MplPolygon(pts, closed=True, facecolor=color, alpha=alpha, edgecolor=color,
                                 linewidth=1.2, zorder=1))
-        corner = (min(p[0] for p in pts) + 0.15, max(p[1] for p in pts) - 0.15)
     else:
         c = _scr(zone.center)
         ax.add_patch(Circle(c, zone.radius, facecolor=color, alpha=alpha, edgecolor=color, zorder=1))
-        corner = (c[0] - zone.radius * 0.7, c[1] + zone.radius * 0.7)
-    if name:  # the name in the zone's top-left corner, out of the robots' way
-        ax.text(corner[0], corner[1], name, color="white", fontsize=8, ha="left", va="top",
-                alpha=0.9, zorder=1.2, fontweight="bold")
+    if name:  # in a corner clear of the robots, on a dark backing; never over a robot
+        x, y, ha, va, clear = zone_label_anchor(zone, obstacles, name)
+        ax.text(x, y, name, color="white", fontsize=8, ha=ha, va=va, zorder=8.5 if clear else 1.2,
+                fontweight="bold", gid=f"zone-label:{name}",
+                bbox={"boxstyle": "round,pad=0.12", "facecolor": "#1d4d1d", "alpha": 0.55,
+                      "edgecolor": "none"})
 
 
 def _draw_robot(ax: Any, pos: tuple[float, float], heading: float, color: str,
@@ -153,14 +208,60 @@ def _draw_robot(ax: Any, pos: tuple[float, float], heading: float, color: str,
     rect.set_transform(Affine2D().rotate_around(sx, sy, screen_heading) + ax.transData)
     ax.add_patch(rect)
     hx, hy = math.cos(screen_heading), math.sin(screen_heading)
-    ax.plot([sx, sx + hx * s * 0.75], [sy, sy + hy * s * 0.75], color="white" if not has_ball
-            else _BALL, linewidth=1.6, zorder=6)
-    ax.text(sx, sy, str(rid), color="white", fontsize=6, ha="center", va="center", zorder=7)
+    # the heading as a tick from the front edge outwards, so it never crosses the id
+    ax.plot([sx + hx * s * 0.5, sx + hx * s * 0.95], [sy + hy * s * 0.5, sy + hy * s * 0.95],
+            color="white" if not has_ball else _BALL, linewidth=2.0, zorder=6,
+            solid_capstyle="butt")
+    ax.text(sx, sy, str(rid), color="white", fontsize=ROBOT_ID_FONT_PT, fontweight="bold",
+            ha="center", va="center", zorder=7, gid=f"robot-id:{rid}")
     if label:
         ax.text(sx + 0.35, sy + 0.35, label, color=color, fontsize=10, fontweight="bold",
                 ha="left", va="bottom", zorder=8,
                 bbox={"boxstyle": "round,pad=0.15", "facecolor": "white", "alpha": 0.8,
                       "edgecolor": "none"})
+
+
+def clamp_to_view(p: tuple[float, float], view: tuple[float, float, float, float]) -> tuple[
+        tuple[float, float], str | None]:
+    """``p`` (screen coordinates) moved onto the rectangle ``view = (x0, x1, y0, y1)``
+    if it lies outside, with the edge it was moved to (``left``, ``right``,
+    ``bottom``, ``top``; the farther overshoot wins at a corner), else ``None``."""
+    x0, x1, y0, y1 = view
+    x, y = p
+    over = {"left": x0 - x, "right": x - x1, "bottom": y0 - y, "top": y - y1}
+    edge, amount = max(over.items(), key=lambda kv: kv[1])
+    if amount <= 0:
+        return p, None
+    return (min(max(x, x0), x1), min(max(y, y0), y1)), edge
+
+
+def _draw_goal_notes(ax: Any, fld: Mapping[str, float]) -> None:
+    """Say which goal is whose, in the run-off beside each goal, and the direction
+    of play (towards +y, the opponent goal, to the right)."""
+    half_l = fld["length_m"] / 2
+    run = fld["runoff_m"]
+    for side, text in ((-1, "our goal"), (1, "their goal")):
+        x = side * (half_l + fld["goal_depth_m"] + (run - fld["goal_depth_m"]) / 2)
+        ax.text(x, 0, text, color="white", fontsize=9, fontweight="bold", rotation=90,
+                ha="center", va="center", zorder=3, gid=f"goal-note:{text}")
+    y = fld["width_m"] / 2 + run / 2  # the run-off above the field
+    ax.annotate("", xy=(2.2, y), xytext=(-2.2, y), zorder=3,
+                arrowprops={"arrowstyle": "->", "color": "white", "linewidth": 1.4})
+    ax.text(0, y + 0.05, "we attack", color="white", fontsize=8, ha="center", va="bottom",
+            zorder=3, gid="direction-note")
+
+
+def snapshot_title(recording: Recording, frame: Frame) -> str:
+    """The picture's title: scenario, seed, the frame's time and the run's outcome."""
+    h = recording.header
+    seed = "" if h.seed is None else f", seed {h.seed}"
+    if not recording.outcome_known:
+        outcome = "outcome unknown"
+    elif recording.outcome is None:
+        outcome = "no outcome reached"
+    else:
+        outcome = f"outcome: {recording.outcome} at t = {recording.outcome_time_s:.2f} s"
+    return f"{h.scenario}{seed}, t = {frame.t_s:.2f} s; {outcome}"
 
 
 def render_frame_png(
@@ -200,17 +301,28 @@ def render_frame_png(
 
     state = frame.state
     bound = {v for a in frame.annotations.values() if isinstance(v := a.get("zone"), str)}
+    obstacles = [_scr(r.pos) for r in (*state.own, *state.opponents) if r.active]
+    obstacles.append(_scr(state.ball.pos))
+    obstacles += [_scr(t) for a in frame.annotations.values() if (t := _target(a)) is not None]
     for name, zone in zones.items():
         strong = name in bound
-        _draw_zone(ax, zone, _OTHER_TARGET if strong else "#f2f2a0", 0.35 if strong else 0.22, name)
+        _draw_zone(ax, zone, _OTHER_TARGET if strong else "#f2f2a0", 0.35 if strong else 0.22, name,
+                   obstacles)
+    _draw_goal_notes(ax, fld)
+    view = (-half_l + 0.4, half_l - 0.4, -half_w + 0.4, half_w - 0.4)  # a marker stays whole
     for rid, ann in frame.annotations.items():
         t = _target(ann)
         if t is None:
             continue
         main = ann.get("role") == "AttackerMain"
-        tx, ty = _scr(t)
-        ax.plot([tx], [ty], marker="x", markersize=12, markeredgewidth=3,
-                color=_MAIN_TARGET if main else _OTHER_TARGET, zorder=4)
+        (tx, ty), edge = clamp_to_view(_scr(t), view)
+        # a target off the picture: its line ends at the edge, under an arrowhead
+        marker = "x" if edge is None else {"left": "<", "right": ">", "bottom": "v",
+                                           "top": "^"}[edge]
+        ax.plot([tx], [ty], marker=marker, markersize=12 if edge is None else 10,
+                markeredgewidth=3 if edge is None else 1,
+                color=_MAIN_TARGET if main else _OTHER_TARGET, zorder=4,
+                gid=f"target:{rid}" + ("" if edge is None else ":off-picture"))
         r = state.robot(rid)
         if r is not None:
             sx, sy = _scr(r.pos)
@@ -261,7 +373,5 @@ def render_recording_png(
         raise RecordingError(f"{recording.source}: the recording has no frames to draw")
     frame = recording.frames[-1] if time_s is None else recording.frame_at(time_s)
     h = recording.header
-    seed = "" if h.seed is None else f", seed {h.seed}"
-    title = f"{h.scenario}{seed}, t = {frame.t_s:.2f} s"
-    return render_frame_png(frame, out_path, field=h.field, zones=h.zones, title=title,
-                            size_px=size_px, dpi=dpi)
+    return render_frame_png(frame, out_path, field=h.field, zones=h.zones,
+                            title=snapshot_title(recording, frame), size_px=size_px, dpi=dpi)
