@@ -1,7 +1,9 @@
 """The main demo (``make run`` / ``stp demo``).
 
-1. Compile every shipped playbook under ``playbooks/`` (every dialect) and print a
-   short summary of each play: its precondition, robot range and roles.
+1. Compile every shipped playbook (every dialect; found by :mod:`stp.shipped`, so
+   from any folder and after a non-editable install) and print a short summary of
+   each file (its own plays and tactics, not those of the vocabularies it imports)
+   and of each play: its precondition, robot range and roles.
 2. Run the paper's attack scenario from zone 1 in the simulator and write a
    recording, a Fig. 4 style snapshot and a self-contained HTML replay to ``out/``.
 """
@@ -14,21 +16,28 @@ from pathlib import Path
 
 __all__ = ["add_arguments", "run", "summarise_play", "shipped_playbooks"]
 
-_EXTENSIONS = (".stp", ".tu", ".cmd", ".ply", ".plb")
-
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``stp demo``."""
-    parser.add_argument("--playbooks", default="playbooks", help="folder of shipped playbooks")
+    parser.add_argument("--playbooks", default=None, metavar="FOLDER",
+                        help="compile the playbooks in FOLDER instead of the shipped ones")
     parser.add_argument("--out", default="out", help="folder for the simulation's files")
     parser.add_argument("--no-sim", action="store_true", help="only compile, do not simulate")
     parser.add_argument("--seed", type=int, default=1, help="seed of the simulated attack")
 
 
-def shipped_playbooks(folder: Path) -> list[Path]:
-    """Every playbook file under ``folder``, sorted; a ``.ply`` that a ``.plb`` in the
-    same folder lists is still compiled on its own."""
-    return sorted(p for p in folder.rglob("*") if p.suffix in _EXTENSIONS and p.is_file())
+def shipped_playbooks(folder: Path | None = None) -> list[Path]:
+    """Every playbook file under ``folder`` (default: the shipped playbooks), sorted;
+    a ``.ply`` that a ``.plb`` in the same folder lists is still compiled on its own."""
+    from stp.shipped import shipped_playbook_files
+
+    return shipped_playbook_files(folder)
+
+
+def _own(items: tuple[object, ...], path: Path) -> list[object]:
+    """The items (plays, tactics) written in ``path`` itself, not in its imports."""
+    return [x for x in items if getattr(x, "span", None) is not None
+            and Path(x.span.file) == path]  # type: ignore[attr-defined]
 
 
 def summarise_play(play: object) -> str:
@@ -52,23 +61,34 @@ def summarise_play(play: object) -> str:
     )
 
 
-def _compile_all(folder: Path) -> int:
+def _compile_all(folder: Path | None) -> int:
+    from stp.errors import ConfigError
     from stp.lang.loader import compile_file
+    from stp.shipped import shipped_playbooks_dir
 
-    files = shipped_playbooks(folder)
+    try:
+        root = shipped_playbooks_dir() if folder is None else folder
+    except ConfigError as exc:
+        print(f"stp demo: error: {exc}", file=sys.stderr)
+        return 1
+    if not root.is_dir():
+        print(f"stp demo: error: {root}: no such folder", file=sys.stderr)
+        return 1
+    files = shipped_playbooks(root)
     if not files:
-        print(f"no playbooks found under {folder}/", file=sys.stderr)
+        print(f"stp demo: error: no playbooks found under {root}/", file=sys.stderr)
         return 1
     failures = 0
     n_plays = 0
     for path in files:
         result = compile_file(path)
-        own = [p for p in result.plays if p.span is None or p.span.file == str(path)] or list(
-            result.plays
-        )
+        # a .plb lists plays of other files: then its plays are those it lists
+        own = _own(result.plays, path) or list(result.plays)
+        own_tactics = _own(result.tactics, path)
         status = "ok" if result.ok else "FAILED"
-        print(f"{path} [{result.dialect}] {status}: {len(own)} play(s), "
-              f"{len(result.tactics)} tactic(s)")
+        shown = path.relative_to(root.parent) if folder is None else path
+        print(f"{shown} [{result.dialect}] {status}: {len(own)} play(s), "
+              f"{len(own_tactics)} tactic(s) of its own")
         if not result.ok:
             failures += 1
             print(result.render_diagnostics(), file=sys.stderr)
@@ -83,7 +103,9 @@ def _compile_all(folder: Path) -> int:
 def run(args: argparse.Namespace) -> int:
     """Run the demo; exit code 0 when everything compiled and simulated."""
     print("== 1. Compiling the shipped playbooks ==\n")
-    rc = _compile_all(Path(args.playbooks))
+    rc = _compile_all(None if args.playbooks is None else Path(args.playbooks))
+    if rc and args.playbooks is None:  # the shipped playbooks must compile; say so, run on
+        print("stp demo: error: a shipped playbook failed to compile", file=sys.stderr)
     if args.no_sim:
         return rc
     print("\n== 2. Simulating the paper's attack from zone 1 ==\n")
