@@ -242,3 +242,20 @@ def test_summary_names_the_machine_and_explains_the_benchmark(
     assert f"host {platform.node()}" in speed and "cores" in speed and "load" in speed
     assert "why `make bench` prints more" in speed and "writing the recording" in speed
     assert "env.step() alone" in speed
+
+
+# ----------------------------------------------------------------------------- the README
+
+
+def test_the_readme_sim_and_replay_commands_run(in_tmp: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import shlex
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    block = readme.split("## The command line", 1)[1].split("```sh", 1)[1].split("```", 1)[0]
+    commands = [line.split("#", 1)[0].replace("[PLAYBOOK]", "").split()
+                for line in block.splitlines() if line.startswith(("stp sim", "stp replay"))]
+    assert len(commands) >= 3
+    for argv in commands:
+        code, out, err = _stp(capsys, *argv[1:])
+        assert code == 0, f"{shlex.join(argv)}: {err}"
+    assert (in_tmp / "t5.png").read_bytes()[:4] == b"\x89PNG"
