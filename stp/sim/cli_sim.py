@@ -41,10 +41,12 @@ _PROG = "stp sim"
 
 MAX_DURATION_S = 3600.0
 """The longest ``--duration`` / ``--max-time`` accepted without ``--force``: one
-simulated hour, six times a 600 s match. Estimate of what stays safe: the 5 v 5
-match records about 0.2 MB per simulated second at the default 50 frames/s, so
-an hour is some 0.7 GB on disk and tens of minutes of wall clock (the match runs
-at about 40-90x real time on the development VM)."""
+simulated hour, six 600 s matches. An estimate of what stays safe, from measured
+sizes at the default 50 frames/s: a recording takes about 17 KB per simulated
+second for the attack, 31 KB for the 5 v 5 match and 72 KB for 11 v 11, so an
+hour is 60 to 260 MB on disk; the 11 v 11 scene (about 20x real time by CPU time
+on the development VM) needs some 3 minutes of CPU for it. A mistyped duration
+(``1e12``) is refused instead of filling the disk."""
 
 MAX_HTML_FRAMES = 60_000
 """The most frames an HTML replay holds (20 minutes at 50 frames/s): the page
