@@ -259,3 +259,35 @@ def test_the_readme_sim_and_replay_commands_run(in_tmp: Path, capsys: pytest.Cap
         code, out, err = _stp(capsys, *argv[1:])
         assert code == 0, f"{shlex.join(argv)}: {err}"
     assert (in_tmp / "t5.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_an_interrupted_run_says_so_and_its_recording_is_marked(
+        in_tmp: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    from stp.sim.env import SimEnv
+
+    real_step = SimEnv.step
+    calls = [0]
+
+    def step(self: SimEnv, *a: object, **k: object) -> object:
+        calls[0] += 1
+        if calls[0] == 150:
+            raise KeyboardInterrupt
+        return real_step(self, *a, **k)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(SimEnv, "step", step)
+    code, out, err = _stp(capsys, "sim", "--duration", "5", "--record", "i.rec")
+    assert code == 130 and "interrupted" in err and "Traceback" not in err and out == ""
+    rec = load_recording(in_tmp / "i.rec")
+    assert not rec.complete and len(rec.frames) > 50
+
+
+def test_running_out_of_memory_in_a_run_is_a_clean_error(
+        in_tmp: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    from stp.sim.env import SimEnv
+
+    def step(self: SimEnv, *a: object, **k: object) -> object:
+        raise MemoryError
+
+    monkeypatch.setattr(SimEnv, "step", step)
+    code, _, err = _stp(capsys, "sim", "--duration", "5")
+    assert code == 1 and "out of memory" in err and "Traceback" not in err
