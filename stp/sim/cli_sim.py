@@ -32,6 +32,7 @@ import math
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from stp.errors import STPError
 
@@ -241,32 +242,13 @@ def run(args: argparse.Namespace) -> int:
             if bar is not None:
                 bar.close()
         written: list[str] = []
-        if args.record is not None:
-            written.append(f"recording {args.record} ({result.frames_recorded} frames)")
-        if args.png is not None or args.html is not None:
-            from stp.sim.recording import Recording
-            from stp.sim.runner import header_for
-
-            header = header_for(env, seed=args.seed, sample_every=args.record_every, meta=meta)
-            if args.png is not None:
-                from stp.sim.render import render_recording_png
-
-                snap = result.snapshot
-                assert snap is not None
-                if args.png_time is not None and args.png_time > result.sim_time_s and not args.quiet:
-                    print(f"{_PROG}: note: --png-time {args.png_time:g} is past the end of the run "
-                          f"(t = {result.sim_time_s:.2f} s); drawing its last moment, "
-                          f"t = {snap.t_s:.2f} s", file=sys.stderr)
-                render_recording_png(Recording(header, (snap,), (), outcome=result.outcome,
-                                               outcome_time_s=result.outcome_time_s), args.png)
-                written.append(f"snapshot {args.png} (t = {snap.t_s:.2f} s)")
-            if args.html is not None:
-                from stp.sim.replay_html import write_replay_html
-
-                rec = Recording(header, tuple(result.frames), tuple(result.events),
-                                outcome=result.outcome, outcome_time_s=result.outcome_time_s)
-                write_replay_html(rec, args.html)
-                written.append(f"replay {args.html}")
+        try:
+            _write_outputs(args, env, result, meta, written)
+        except STPError as exc:  # the run is done: keep its summary, then say what failed
+            if not args.quiet:
+                _summary(args, result, written)
+            print(f"{_PROG}: error: {exc}", file=sys.stderr)
+            return 1
     except STPError as exc:
         print(f"{_PROG}: error: {exc}", file=sys.stderr)
         return 1
@@ -282,6 +264,38 @@ def run(args: argparse.Namespace) -> int:
     if not args.quiet:
         _summary(args, result, written)
     return 0
+
+
+def _write_outputs(args: argparse.Namespace, env: Any, result: Any,
+                   meta: dict[str, str | int | float | bool | None], written: list[str]) -> None:
+    """Write the snapshot and the replay page of a finished run (the recording was
+    streamed during it), appending what was written to ``written``."""
+    if args.record is not None:
+        written.append(f"recording {args.record} ({result.frames_recorded} frames)")
+    if args.png is not None or args.html is not None:
+        from stp.sim.recording import Recording
+        from stp.sim.runner import header_for
+
+        header = header_for(env, seed=args.seed, sample_every=args.record_every, meta=meta)
+        if args.png is not None:
+            from stp.sim.render import render_recording_png
+
+            snap = result.snapshot
+            assert snap is not None
+            if args.png_time is not None and args.png_time > result.sim_time_s and not args.quiet:
+                print(f"{_PROG}: note: --png-time {args.png_time:g} is past the end of the run "
+                      f"(t = {result.sim_time_s:.2f} s); drawing its last moment, "
+                      f"t = {snap.t_s:.2f} s", file=sys.stderr)
+            render_recording_png(Recording(header, (snap,), (), outcome=result.outcome,
+                                           outcome_time_s=result.outcome_time_s), args.png)
+            written.append(f"snapshot {args.png} (t = {snap.t_s:.2f} s)")
+        if args.html is not None:
+            from stp.sim.replay_html import write_replay_html
+
+            rec = Recording(header, tuple(result.frames), tuple(result.events),
+                            outcome=result.outcome, outcome_time_s=result.outcome_time_s)
+            write_replay_html(rec, args.html)
+            written.append(f"replay {args.html}")
 
 
 def _summary(args: argparse.Namespace, result: object, written: list[str]) -> None:

@@ -291,3 +291,19 @@ def test_running_out_of_memory_in_a_run_is_a_clean_error(
     monkeypatch.setattr(SimEnv, "step", step)
     code, _, err = _stp(capsys, "sim", "--duration", "5")
     assert code == 1 and "out of memory" in err and "Traceback" not in err
+
+
+def test_a_write_failing_after_the_run_keeps_the_summary(
+        in_tmp: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> None:
+    # the disk fills up after the check: the summary of the finished run still shows
+    import stp.sim.render
+    from stp.sim._outputs import write_error
+
+    def full(_rec: object, path: object, **_k: object) -> None:
+        raise write_error(path, "snapshot", OSError(28, "No space left on device"))
+
+    monkeypatch.setattr(stp.sim.render, "render_recording_png", full)
+    code, out, err = _stp(capsys, "sim", "--duration", "1", "--record", "r.rec", "--png", "x.png")
+    assert code == 1
+    assert "outcome" in out and "wrote     recording r.rec" in out
+    assert "stp sim: error: x.png: cannot write the snapshot: No space left on device" in err
