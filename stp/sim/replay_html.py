@@ -10,7 +10,8 @@ slider and a speed selector, and shows the annotations of the selected robot
 
 Positions are rounded to millimetres and headings to milliradians in the page
 (a replay needs no more), and annotations are stored only when they change.
-URL hash options: ``#autoplay``, ``speed=N``, ``loop``, ``robot=o3``, ``t=SECONDS``.
+URL hash options: ``#autoplay``, ``speed=N``, ``loop``, ``robot=o3``, ``t=SECONDS``,
+``probe`` (show the line of counters a headless browser test reads; hidden otherwise).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from typing import Any
 
 from stp.errors import RecordingError
 from stp.geometry import Polygon, Zone
+from stp.sim._outputs import write_error
 from stp.sim.recording import Recording
 from stp.world import GameState, Possession
 
@@ -134,5 +136,5 @@ def write_replay_html(recording: Recording, out_path: str | os.PathLike[str]) ->
     try:
         out.write_text(text, encoding="utf-8")
     except OSError as exc:
-        raise RecordingError(f"{out}: cannot write the replay page: {exc.strerror or exc}") from None
+        raise write_error(out, "replay page", exc) from None
     return out
