@@ -14,7 +14,6 @@ from stp.lang.resolve import Resolved
 from stp.semantics.fast import compile_expr
 from stp.semantics.plays import applicable, play_robots
 from stp.semantics.reference import evaluate
-from stp.world import BallState
 
 from .findings import Finding
 from .witness import Witness
@@ -80,8 +79,8 @@ def _holds(res: Resolved, f: Finding, w: Witness, stmt: str, exact: bool) -> boo
 def nudged(w: Witness, dx: float, dy: float) -> Witness:
     """The witness with its ball moved by ``(dx, dy)``."""
     b = w.world.ball
-    return replace(w, world=replace(w.world, ball=BallState((b.pos[0] + dx, b.pos[1] + dy),
-                                                            b.vel)))
+    return replace(w, world=replace(w.world, ball=replace(b, pos=(b.pos[0] + dx,
+                                                                  b.pos[1] + dy))))
 
 
 def confirm(res: Resolved, f: Finding, nudge_m: float = 0.0) -> list[str]:

@@ -33,7 +33,7 @@ from stp.lang import resolved as r
 from stp.semantics.context import Context, EvalError
 from stp.semantics.fast import compile_expr
 from stp.semantics.plays import play_robots
-from stp.world import BallState, GameState, Possession, RobotState, WorldState
+from stp.world import GameState, Possession, RobotState, WorldState
 
 from .context import Analysis
 from .encode import q
@@ -207,7 +207,7 @@ class _Gap:
 
 
 def _with_ball(world: WorldState, x: Fraction, y: Fraction) -> WorldState:
-    return replace(world, ball=BallState((float(x), float(y)), world.ball.vel))
+    return replace(world, ball=replace(world.ball, pos=(float(x), float(y))))
 
 
 def _with_active(world: WorldState, n: int) -> WorldState:

@@ -183,6 +183,13 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
             possession = Possession(res.enums[sv.ty.enum or ""][int(v)])
         elif sv.binding == "game":
             game = GameState(res.enums[sv.ty.enum or ""][int(v)])
+    extra: list[tuple[str, Any]] = []
+    for sv in res.state.values():
+        if isinstance(sv, r.StateVar) and sv.binding not in (
+                "ball.pos", "ball.vel", "possession", "game"):
+            v = _val(model, enc.state_var(sv))
+            if v is not None:
+                extra.append((sv.binding, v))
     own = tuple(_robot(model, s, _OWN_SPOTS[i % len(_OWN_SPOTS)], i)
                 for i, s in enumerate(enc.own))
     opp = tuple(_robot(model, s, _OPP_SPOTS[i % len(_OPP_SPOTS)], i)
@@ -190,6 +197,8 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
     world = WorldState(0.0, BallState((float(ball[0]), float(ball[1])),
                                       (float(vel[0]), float(vel[1]))),
                        own, opp, possession, game)
+    for binding, v in extra:
+        world = _set(world, binding.split("."), v)
     facts: dict[str, bool] = {}
     locals_: dict[str, Any] = {}
     decisions: dict[tuple[str, tuple[Any, ...]], Any] = {}
@@ -223,6 +232,29 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
                                              if inside else GeoDisc((1000.0, 1000.0), 0.5))
     return Witness(world, facts, locals_, decisions, boundary_only,
                    holds if enc.transient else None)
+
+
+def _set(obj: Any, path: list[str], v: Any) -> Any:
+    """``obj`` with the field at ``path`` set to ``v`` (numbers as floats); a path the
+    world state does not have is left alone (the evaluators then report it)."""
+    import dataclasses
+
+    if not path or not dataclasses.is_dataclass(obj) or isinstance(obj, type) or \
+            not hasattr(obj, path[0]):
+        return obj
+    inst: Any = obj
+    if len(path) == 1:
+        cur = getattr(obj, path[0])
+        if isinstance(cur, bool):
+            val: Any = bool(v)
+        elif isinstance(cur, int | float) and isinstance(v, Fraction):
+            val = float(v)
+        elif isinstance(cur, tuple) and isinstance(v, tuple):
+            val = (float(v[0]), float(v[1]))
+        else:
+            return obj
+        return dataclasses.replace(inst, **{path[0]: val})
+    return dataclasses.replace(inst, **{path[0]: _set(getattr(obj, path[0]), path[1:], v)})
 
 
 def _py(v: Any, _kind: Any) -> Any:

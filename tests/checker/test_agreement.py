@@ -4,6 +4,7 @@ evaluator's, boundaries included (exact rationals on both sides)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from fractions import Fraction
 from functools import cache
 from typing import Any
@@ -16,7 +17,7 @@ from stp.checker.encode import Encoding, q
 from stp.lang import resolved as r
 from stp.lang.loader import compile_file
 from stp.semantics.context import Context
-from stp.semantics.reference import evaluate
+from stp.semantics.reference import evaluate, read_binding
 from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
 from .conftest import ROOT
@@ -49,6 +50,12 @@ def _fix(enc: Encoding, w: WorldState) -> list[Any]:
             out.append(v == enc.enum_index[sv.ty.enum or ""][w.possession.value])
         elif sv.binding == "game":
             out.append(v == enc.enum_index[sv.ty.enum or ""][w.game.value])
+        else:  # any other world-model field (ball.age_s...), read as the evaluator reads it
+            val = read_binding(w, sv.binding)
+            if isinstance(val, bool):
+                out.append(v == val)
+            elif isinstance(val, int | float):
+                out.append(v == q(Fraction(val)))
     for slots, robots in ((enc.own, w.own), (enc.opponents, w.opponents)):
         for s, rb in zip(slots, robots, strict=True):
             out += [s.x == q(Fraction(rb.pos[0])), s.y == q(Fraction(rb.pos[1])),
@@ -68,7 +75,10 @@ def worlds(draw: Any, own: int, opp: int) -> WorldState:
         return RobotState(i, (draw(_COORD), draw(_COORD_Y)), 0.0, active=draw(st.booleans()),
                           has_ball=draw(st.booleans()))
 
-    return WorldState(0.0, BallState((draw(_COORD), draw(_COORD_Y))),
+    ball = BallState((draw(_COORD), draw(_COORD_Y)))
+    if "age_s" in BallState.__dataclass_fields__:
+        ball = replace(ball, age_s=draw(st.sampled_from([0.0, 0.1, 0.05, 0.5, 2.0])))
+    return WorldState(0.0, ball,
                       tuple(robot(i) for i in range(own)), tuple(robot(i) for i in range(opp)),
                       draw(st.sampled_from(list(Possession))),
                       draw(st.sampled_from(list(GameState))))

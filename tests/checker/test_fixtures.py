@@ -22,6 +22,7 @@ EXPECTED = {
     "boundary_only.stp": {"C111"},
     "tactics_dead.stp": {"C201", "C202", "C203", "C204"},
     "starved_role.stp": {"C301"},
+    "ball_not_seen.stp": {"C106"},
 }
 
 
