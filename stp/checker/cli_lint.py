@@ -73,16 +73,22 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
     from .solver import DEFAULT_TIMEOUT_MS
 
     files, missing = _files(paths)
+    # importers first (a .plb names its .ply files; a .stp imports .tu and .stp files),
+    # so that a file some earlier file imports is not compiled on its own
+    rank = {".plb": 0, ".stp": 1, ".cmd": 2, ".tu": 3, ".ply": 4}
+    files = sorted(dict.fromkeys(files), key=lambda f: (rank.get(os.path.splitext(f)[1], 5), f))
     results = {}
     imported: set[str] = set()
     for f in files:
+        if os.path.normpath(f) in imported and len(files) > 1:
+            continue
         cr = compile_file(f, dialect=dialect)
         results[f] = cr
         root = os.path.normpath(f)
         for src in cr.sources:
             if os.path.normpath(src) != root:
                 imported.add(os.path.normpath(src))
-    roots = [f for f in files if os.path.normpath(f) not in imported or len(files) == 1]
+    roots = [f for f in results if os.path.normpath(f) not in imported or len(files) == 1]
     findings: list[Finding] = []
     sources: dict[str, str] = {}
     shares: dict[str, float] = {}
