@@ -29,6 +29,8 @@ browser-deps:
 
 test: venv browser-deps
 	@$(BIN)/python -m pytest
+	@echo "language tests again with lark's own parser loop (STP_NO_FAST_PARSE=1):"
+	@STP_NO_FAST_PARSE=1 $(BIN)/python -m pytest tests/lang -p no:cacheprovider
 	@$(BIN)/python -m pytest -m slow
 
 bench: venv

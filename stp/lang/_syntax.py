@@ -4,7 +4,10 @@ A front end ships its grammar as ``stp/lang/grammars/<name>.lark`` and calls
 :func:`parse_text` with a function that turns lark's tree into IR. This module
 
 - parses with :class:`~stp.lang._fastlalr.FastLALR` (lark's tables, a faster loop;
-  the same trees), and with lark itself when that gives up (lark words the errors);
+  the same trees), and with lark itself when that gives up (lark words the errors).
+  ``STP_NO_FAST_PARSE=1`` switches the fast path off (``make test`` runs the
+  language tests once that way, so that a lark upgrade cannot silently change
+  what parses);
 - builds each LALR parser once per process (lazily), with source positions on
   every tree node (``meta``), and caches its tables on disk,
   keyed by the grammar's content, the lark version and the Python version
@@ -65,6 +68,7 @@ __all__ = [
     "describe_terminal",
     "Groups",
     "cache_dir",
+    "fast_parse_disabled",
     "Token",
     "Tree",
     "CODE_UNEXPECTED_TOKEN",
@@ -168,12 +172,20 @@ _FAST: dict[tuple[str, str], FastLALR | None] = {}
 def _fast_parser(name: str, start: str, parser: Lark) -> FastLALR | None:
     """The fast driver of ``parser`` (None if it does not support the grammar)."""
     key = (name, start)
+    if fast_parse_disabled():
+        return None
     if key not in _FAST:
         try:
             _FAST[key] = FastLALR(parser)
         except Bail:
             _FAST[key] = None
     return _FAST[key]
+
+
+def fast_parse_disabled() -> bool:
+    """Whether ``$STP_NO_FAST_PARSE`` switches the fast LALR driver off (any value
+    but empty or ``0``): every file is then parsed by lark's own loop."""
+    return os.environ.get("STP_NO_FAST_PARSE", "") not in ("", "0")
 
 
 def _install_positions(parser: Lark) -> None:

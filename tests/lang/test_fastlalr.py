@@ -102,3 +102,21 @@ def test_edge_cases_like_lark(text: str) -> None:
 def test_generated_modules_like_lark(module: Any) -> None:
     ref, got = _both("stp", print_module(module))
     assert got == ref
+
+
+def test_fast_path_can_be_switched_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``STP_NO_FAST_PARSE=1`` makes every parse go through lark's own loop (what
+    ``make test``'s second language run uses); the result is the same."""
+    from stp.lang import _syntax
+    from stp.lang.native import parse
+
+    text = "const A = 1\npred p = A > 0 && true\n"
+    fast = parse(text, "x.stp")
+    monkeypatch.setattr(_syntax, "FastLALR", None)  # any use of the fast path would fail
+    monkeypatch.setattr(_syntax, "_FAST", {})
+    monkeypatch.setenv("STP_NO_FAST_PARSE", "1")
+    assert _syntax.fast_parse_disabled()
+    assert _syntax._fast_parser("stp", "start", _syntax.get_parser("stp")) is None
+    assert parse(text, "x.stp") == fast
+    monkeypatch.setenv("STP_NO_FAST_PARSE", "0")
+    assert not _syntax.fast_parse_disabled()
