@@ -8,6 +8,9 @@ A front end ships its grammar as ``stp/lang/grammars/<name>.lark`` and calls
   ``STP_NO_FAST_PARSE=1`` switches the fast path off (``make test`` runs the
   language tests once that way, so that a lark upgrade cannot silently change
   what parses);
+- makes every keyword end at a word boundary (:func:`keyword_boundaries`): a
+  keyword is a terminal that only matches whole words, so ``prewe_have_ball`` is
+  one name (and an error where a clause is expected), never ``pre we_have_ball``;
 - builds each LALR parser once per process (lazily), with source positions on
   every tree node (``meta``), and caches its tables on disk,
   keyed by the grammar's content, the lark version and the Python version
@@ -37,6 +40,7 @@ import gc
 import hashlib
 import logging
 import os
+import re
 import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from importlib import resources
@@ -66,6 +70,8 @@ __all__ = [
     "lark_error_to_diagnostic",
     "exception_to_diagnostic",
     "describe_terminal",
+    "keyword_boundaries",
+    "keyword_words",
     "Groups",
     "cache_dir",
     "fast_parse_disabled",
@@ -124,8 +130,52 @@ def grammar_text(name: str) -> str:
 _PARSERS: dict[tuple[str, str], Lark] = {}
 
 
+_WORD_END = r"(?![A-Za-z0-9_])"
+_KEYWORD_PRIORITY = 1  # above lark's default 0: a whole keyword wins over a name
+_LEXER_EDITION = "keywords-at-word-boundaries-1"  # part of the table cache's key
+
+
+def keyword_boundaries(term: Any) -> None:
+    """Make a keyword terminal (a fixed word such as ``pre`` or ``PRECOND``, or a
+    choice of words such as ``"success" | "failure"``) match only a whole word:
+    it becomes a regular expression ending at a word boundary, tried before the
+    name terminal. (Lark's lexer matches a fixed string as a prefix of a longer
+    word where no name is expected.) Used as lark's ``edit_terminals``."""
+    from lark.lexer import PatternRE
+
+    pattern = term.pattern
+    if type(pattern).__name__ == "PatternStr":
+        value = pattern.value
+        if not (value.isidentifier() and value.isascii()) or pattern.flags:
+            return
+        words = [value]
+    else:
+        m = _WORD_CHOICE.fullmatch(pattern.value)
+        if m is None or pattern.flags:
+            return
+        words = m.group(1).split("|")
+    alternatives = "|".join(words)
+    term.pattern = PatternRE(f"(?:{alternatives}){_WORD_END}", ())
+    term.priority = _KEYWORD_PRIORITY
+
+
+_WORD_CHOICE = re.compile(r"\(\?:([A-Za-z_][A-Za-z_0-9]*(?:\|[A-Za-z_][A-Za-z_0-9]*)*)\)")
+_KEYWORD_RE = re.compile(r"\(\?:([A-Za-z_0-9|]+)\)" + re.escape(_WORD_END))
+
+
+def keyword_words(parser: Lark, name: str) -> tuple[str, ...]:
+    """The words of keyword terminal ``name`` (``("pre",)``), or ``()`` when it is
+    not a keyword."""
+    try:
+        term = parser.get_terminal(name)
+    except (KeyError, AttributeError):
+        return ()
+    m = _KEYWORD_RE.fullmatch(term.pattern.value)
+    return tuple(m.group(1).split("|")) if m else ()
+
+
 def _cache_file(name: str, text: str, start: str) -> str | None:
-    key = "\0".join((text, start, lark.__version__, str(sys.version_info[:2])))
+    key = "\0".join((text, start, lark.__version__, str(sys.version_info[:2]), _LEXER_EDITION))
     digest = hashlib.sha256(key.encode("utf-8")).hexdigest()[:20]
     directory = cache_dir()
     try:
@@ -149,6 +199,7 @@ def get_parser(name: str, start: str = "start") -> Lark:
     # propagate_positions=True for these grammars, at a third of the cost).
     options: dict[str, Any] = dict(
         parser="lalr", start=start, propagate_positions=False, maybe_placeholders=False,
+        edit_terminals=keyword_boundaries,
     )
     lark_logger = logging.getLogger("lark")
     old_level = lark_logger.level
@@ -294,6 +345,9 @@ def describe_terminal(parser: Lark, name: str, words: Mapping[str, str] | None =
         term = None
     if term is not None and type(term.pattern).__name__ == "PatternStr":
         return f"`{term.pattern.value}`"
+    kws = keyword_words(parser, name)
+    if kws:
+        return " or ".join(f"`{w}`" for w in kws)
     return "a " + name.strip("_").lower().replace("_", " ")
 
 
@@ -355,17 +409,85 @@ def _line_col_after(text: str) -> tuple[int, int]:
     return line, col
 
 
+_IDENT_RE = re.compile(r"[A-Za-z_][A-Za-z_0-9]*")
+_OPERATORS = frozenset({"&&", "||", "!", "<", "<=", ">", ">=", "==", "!=", "+", "-", "*", "/",
+                        "in"})
+_EXPECTS_EXPR = frozenset({"(", ",", "=", "{", ":"})
+
+
+def _all_keywords(parser: Lark) -> frozenset[str]:
+    return frozenset(w for t in parser.terminals for w in keyword_words(parser, t.name))
+
+
+def _keyword_diagnostic(exc: UnexpectedToken, file: str, text: str, parser: Lark,
+                        expected: Iterable[str], clause: str,
+                        reserved: frozenset[str]) -> Diagnostic | None:
+    """A better message for an error that involves a keyword: a keyword used as a
+    name after a dangling operator (``inv a && role 0 ...``), a misspelt or long
+    form of a keyword (``invariant``, ``timeout30``) where one is expected, or a
+    keyword run into the next word at the start of a line (``PRECONDx``)."""
+    from stp.lang.keywords import suggest_keyword
+
+    token = exc.token
+    stack = getattr(getattr(exc, "state", None), "value_stack", None) or []
+    prev = stack[-1] if stack and type(stack[-1]) is Token else None
+    if prev is not None and prev.type in ("NAME", "WORD") and str(prev) in reserved:
+        before = stack[-2] if len(stack) > 1 and type(stack[-2]) is Token else None
+        word = str(prev)
+        help_ = (f"help: `{word}` is a keyword; it cannot be a name",)
+        if before is not None and str(before) in _OPERATORS:
+            return Diagnostic(
+                CODE_UNEXPECTED_TOKEN, Severity.ERROR, span_of(before, file) or Span.point(file, 1, 1),
+                f"`{before}` has no right operand: `{word}` is a keyword and starts the next clause",
+                check=_CHECK, notes=help_)
+        if before is not None and (str(before) in _EXPECTS_EXPR or str(before) in reserved):
+            return Diagnostic(
+                CODE_UNEXPECTED_TOKEN, Severity.ERROR, span_of(prev, file) or Span.point(file, 1, 1),
+                f"expected an expression after `{before}`, found the keyword `{word}`",
+                check=_CHECK, notes=help_)
+        return Diagnostic(CODE_UNEXPECTED_TOKEN, Severity.ERROR,
+                          span_of(prev, file) or Span.point(file, 1, 1),
+                          f"`{word}` is a keyword and cannot be a name", check=_CHECK)
+    kws = {w for n in expected for w in keyword_words(parser, n)}
+    word = str(token)
+    if _IDENT_RE.fullmatch(word):
+        guess = suggest_keyword(word, kws)
+        if guess is not None:
+            span = span_of(token, file) or Span.point(file, 1, 1)
+            return Diagnostic(CODE_UNEXPECTED_TOKEN, Severity.ERROR, span,
+                              f"{clause}, found `{word}`" if clause else f"unexpected `{word}`",
+                              check=_CHECK, notes=(f"help: did you mean `{guess}`? "
+                                                   "(a keyword ends at a word boundary)",))
+    if prev is not None and prev.type in ("NAME", "WORD") and isinstance(prev.start_pos, int) \
+            and not text[text.rfind("\n", 0, prev.start_pos) + 1:prev.start_pos].strip():
+        guess = suggest_keyword(str(prev), _all_keywords(parser))
+        if guess is not None and " " in guess:
+            return Diagnostic(CODE_UNEXPECTED_TOKEN, Severity.ERROR,
+                              span_of(prev, file) or Span.point(file, 1, 1),
+                              f"unexpected `{word}` after `{prev}`", check=_CHECK,
+                              notes=(f"help: did you mean `{guess}`? "
+                                     "(a keyword ends at a word boundary)",))
+    return None
+
+
 def lark_error_to_diagnostic(exc: UnexpectedInput, file: str, text: str, parser: Lark,
                              words: Mapping[str, str] | None = None,
-                             groups: Groups = ()) -> Diagnostic:
+                             groups: Groups = (),
+                             reserved: frozenset[str] = frozenset()) -> Diagnostic:
     """A lark parse error as a diagnostic in words, with its span. ``words`` maps
     terminal names to words (``NUMBER`` -> ``a number``); ``groups`` describes sets
-    of terminals with one word."""
+    of terminals with one word; ``reserved`` are the keywords that cannot be names
+    (a dangling operator before one of them is reported at the operator)."""
     if isinstance(exc, UnexpectedToken):
         token = exc.token
         alternatives = _expected_words(parser, exc.accepts or exc.expected, words, groups)
         clause, notes = _expected_clause(alternatives)
         found = _describe_found(token, words)
+        if token.type != "$END":
+            better = _keyword_diagnostic(exc, file, text, parser, exc.accepts or exc.expected,
+                                         clause, reserved)
+            if better is not None:
+                return better
         if token.type == "$END":
             line, col = _line_col_after(text.rstrip())
             span = Span.point(file, line, col)
@@ -428,7 +550,8 @@ def exception_to_diagnostic(exc: BaseException, file: str) -> Diagnostic | None:
 
 def parse_text(grammar: str, text: str, file: str, build: Callable[[Tree], T], *,
                start: str = "start", words: Mapping[str, str] | None = None,
-               groups: Groups = ()) -> tuple[T | None, list[Diagnostic]]:
+               groups: Groups = (),
+               reserved: frozenset[str] = frozenset()) -> tuple[T | None, list[Diagnostic]]:
     """Parse ``text`` with grammar ``grammar`` and turn the tree into a value with
     ``build``. Never raises on bad input: returns ``(None, [diagnostic])`` instead.
     ``build`` may raise :class:`SyntaxProblem` (directly or inside a lark
@@ -436,18 +559,21 @@ def parse_text(grammar: str, text: str, file: str, build: Callable[[Tree], T], *
     enabled = gc.isenabled()
     gc.disable()  # many objects, no cycles: the collector's passes cost more than parsing
     try:
-        return _parse_text(grammar, text, file, build, start, words, groups)
+        return _parse_text(grammar, text, file, build, start, words, groups, reserved)
     finally:
         if enabled:
             gc.enable()
 
 
 def _parse_text(grammar: str, text: str, file: str, build: Callable[[Tree], T], start: str,
-                words: Mapping[str, str] | None, groups: Groups) -> tuple[T | None, list[Diagnostic]]:
+                words: Mapping[str, str] | None, groups: Groups,
+                reserved: frozenset[str]) -> tuple[T | None, list[Diagnostic]]:
     parser = get_parser(grammar, start)
+    fast = _fast_parser(grammar, start, parser)
+    tree = None
     try:
-        fast = _fast_parser(grammar, start, parser)
-        tree = fast.parse(text) if fast is not None else parser.parse(text)
+        if fast is not None:
+            tree = fast.parse(text)
     except Bail:  # not parsed by the fast path: lark parses it (and words its errors)
         tree = None
     except RecursionError:
@@ -456,7 +582,7 @@ def _parse_text(grammar: str, text: str, file: str, build: Callable[[Tree], T], 
         if tree is None:
             tree = parser.parse(text)
     except UnexpectedInput as exc:
-        return None, [lark_error_to_diagnostic(exc, file, text, parser, words, groups)]
+        return None, [lark_error_to_diagnostic(exc, file, text, parser, words, groups, reserved)]
     except RecursionError:
         return None, [_too_deep(file)]
     try:

@@ -20,6 +20,7 @@ from typing import Any
 from stp.diagnostics import Diagnostic, Span
 from stp.lang import ir
 from stp.lang._syntax import CODE_TOO_DEEP, SyntaxProblem, Token, Tree, parse_text, span_of
+from stp.lang.keywords import RESERVED_WORDS
 
 __all__ = ["parse", "parse_expr", "WORDS", "GROUPS", "parse_number", "unescape", "SHAPES",
            "TYPE_NAMES", "leading_comments", "file_comments", "MAX_EXPR_DEPTH",
@@ -698,8 +699,28 @@ def file_comments(text: str, module: ir.Module) -> tuple[tuple[str, ...], tuple[
     return header, trailing
 
 
+def _reserved_name(tree: Tree, file: str) -> None:
+    """Raise a syntax problem at the first reserved keyword used as a name (see
+    :mod:`stp.lang.keywords`); type names (``receiver: role``) and state variable
+    bindings are not names."""
+    stack: list[Any] = [tree]
+    while stack:
+        node = stack.pop()
+        if type(node) is Token:
+            if node.type == "NAME" and node in RESERVED_WORDS:
+                raise SyntaxProblem(f"`{node}` is a keyword and cannot be a name",
+                                    span_of(node, file),
+                                    notes=("help: choose another name; the keywords are listed "
+                                           "in docs/language.md",))
+        elif node.data == "attr":  # `.x`: a field, not a name
+            stack.append(node.children[0])
+        elif node.data not in ("type", "binding"):
+            stack.extend(reversed(node.children))
+
+
 def _build(text: str, file: str) -> Callable[[Tree], tuple[ir.Item, ...]]:
     def build(tree: Tree) -> tuple[ir.Item, ...]:
+        _reserved_name(tree, file)
         items = _Builder(file).module(tree)
         header, comments, _ = leading_comments(text, [i.span for i in items])
         if comments:
@@ -718,7 +739,8 @@ def _with_comments(item: ir.Item, comments: tuple[str, ...]) -> ir.Item:
 def parse(text: str, path: str) -> tuple[ir.Module, list[Diagnostic]]:
     """Parse a native ``stp`` file. Never raises on bad input: on a syntax error
     the module is empty and the diagnostics say why."""
-    items, diags = parse_text("stp", text, path, _build(text, path), words=WORDS, groups=GROUPS)
+    items, diags = parse_text("stp", text, path, _build(text, path), words=WORDS, groups=GROUPS,
+                              reserved=RESERVED_WORDS)
     return ir.Module(items or (), dialect="stp", path=path), diags
 
 

@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 
 from stp.lang import ir
+from stp.lang.keywords import RESERVED_WORDS
 
 __all__ = ["print_module", "print_item", "print_expr", "format_number", "quote", "LINE_WIDTH",
            "RESERVED_NAMES", "PrintError"]
@@ -25,8 +26,8 @@ __all__ = ["print_module", "print_item", "print_expr", "format_number", "quote",
 LINE_WIDTH = 100
 """Blocks that fit on one line of this width are printed on one line."""
 
-RESERVED_NAMES = frozenset({"true", "false", "count"})
-"""Words that cannot be names in expressions (they start other constructs)."""
+RESERVED_NAMES = RESERVED_WORDS
+"""Words that cannot be names (keywords, see :mod:`stp.lang.keywords`)."""
 
 _IDENT = re.compile(r"[A-Za-z_][A-Za-z_0-9]*\Z")
 _DOTTED = re.compile(r"[A-Za-z_][A-Za-z_0-9]*(\.[A-Za-z_][A-Za-z_0-9]*)*\Z")
@@ -42,6 +43,8 @@ class PrintError(ValueError):
 def _ident(name: str, what: str = "name") -> str:
     if not _IDENT.match(name):
         raise PrintError(f"{what} `{name}` is not an identifier")
+    if name in RESERVED_NAMES and what != "attribute":
+        raise PrintError(f"`{name}` is a keyword and cannot be a name")
     return name
 
 

@@ -23,13 +23,14 @@ from fractions import Fraction
 from hypothesis import strategies as st
 
 from stp.lang import ir
+from stp.lang.keywords import RESERVED_WORDS
 
 __all__ = [
     "names", "numbers", "exprs", "types", "shapes", "params", "items", "tactics", "plays",
     "playbooks", "modules", "comments",
 ]
 
-_RESERVED = frozenset({"true", "false", "count"})
+_RESERVED = RESERVED_WORDS
 _TYPE_WORDS = frozenset({"bool", "int", "real", "point", "zone", "role", "robot", "symbol"})
 
 _FIRST = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ_"
@@ -37,8 +38,8 @@ _REST = _FIRST + "0123456789"
 
 
 def names() -> st.SearchStrategy[str]:
-    """Identifiers, including words that are keywords elsewhere in the language
-    (``zone``, ``state``, ``done``...), but not the reserved ``true``/``false``/``count``."""
+    """Identifiers, including the keywords that remain names (``zone``, ``done``,
+    ``target``...), but not the reserved ones (:data:`stp.lang.keywords.RESERVED_WORDS`)."""
     plain = st.builds(lambda a, b: a + b, st.sampled_from(_FIRST), st.text(_REST, max_size=6))
     keywords = st.sampled_from(["zone", "point", "state", "target", "done", "pre", "play", "role",
                                 "in", "to", "me", "on", "event", "hold", "pin", "weight", "own",
@@ -141,7 +142,7 @@ def _tactic_calls() -> st.SearchStrategy[tuple[ir.TacticCall, ...]]:
 def _trigger() -> st.SearchStrategy[ir.Trigger]:
     return st.one_of(
         st.builds(ir.WhenCond, exprs(4)),
-        st.builds(ir.OnEvent, names() | st.sampled_from(["succeeded", "failed", "event"]),
+        st.builds(ir.OnEvent, names() | st.sampled_from(["succeeded", "failed"]),
                   st.booleans()),
         st.builds(ir.OnTimeout, numbers(nonneg=True)),
         st.builds(ir.OnSkill, st.sampled_from(ir.SkillOutcome)),

@@ -290,19 +290,39 @@ def test_atoms() -> None:
     assert expr("dist(a, {1, 2})") == ir.Call("dist", (ir.Name("a"), ir.PointLit(ir.NumLit(F(1)), ir.NumLit(F(2)))))
     assert expr("count(o in own: o.active)") == ir.Count("o", ir.Collection.OWN, ir.Attr(ir.Name("o"), "active"))
     assert expr("count(o in opponents: true)").collection is ir.Collection.OPPONENTS  # type: ignore[union-attr]
+    code, msg, _, _ = error("const X = count(o in robotz: true)")
+    assert (code, msg) == ("E014", "cannot count over `robotz`")
     code, msg, _, _ = error("const X = count(o in robots: true)")
-    assert (code, msg) == ("E014", "cannot count over `robots`")
+    assert (code, msg) == ("E014", "`robots` is a keyword and cannot be a name")
 
 
-def test_keywords_are_names_where_no_clause_starts() -> None:
-    m, diags = parse("tactic state(zone: zone, target: point) {\n initial done\n"
-                     " state done { do position_in_zone(zone, target); on pass -> play }\n"
-                     " state play }\n"
-                     "play zone { role 0 pin: target { target zone } }\n", "t.stp")
+def test_soft_keywords_are_names_where_no_clause_starts() -> None:
+    m, diags = parse("tactic done(zone: zone, target: point) {\n initial hold\n"
+                     " state hold { do position_in_zone(zone, target); on to -> done }\n"
+                     " state done }\n"
+                     "play zone { role 0 hold: target { target zone } }\n", "t.stp")
     assert diags == []
     t, p = m.items
-    assert isinstance(t, ir.Tactic) and t.name == "state" and t.states[0].name == "done"
-    assert isinstance(p, ir.Play) and p.roles[0] == ir.Role(0, "pin", "target", target=ir.Name("zone"))
+    assert isinstance(t, ir.Tactic) and t.name == "done" and t.states[0].name == "hold"
+    assert isinstance(p, ir.Play) and p.roles[0] == ir.Role(0, "hold", "target", target=ir.Name("zone"))
+
+
+@pytest.mark.parametrize("text, word", [
+    ("tactic state { state s }", "state"),
+    ("tactic t { state play }", "play"),
+    ("pred p = on && x", "on"),
+    ("play P { role 0 pin: Goalkeeper }", "pin"),
+    ("skill kick(event: real)", "event"),
+    ("const role = 1", "role"),
+])
+def test_reserved_keywords_are_not_names(text: str, word: str) -> None:
+    code, msg, line, col = error(text)
+    assert code in ("E010", "E014") and f"`{word}`" in msg and "keyword" in msg, msg
+
+
+def test_role_stays_a_type_name_and_attributes_are_free() -> None:
+    m, diags = parse("skill pass_to(receiver: role)\npred p = ball.in > 0\n", "t.stp")
+    assert diags == [] and len(m.items) == 2
 
 
 def test_spans_point_at_the_source() -> None:
