@@ -52,7 +52,7 @@ def test_dangling_operator_is_reported_at_the_operator() -> None:
 
 def test_keyword_after_clause_keyword() -> None:
     (d,) = _errors(_PLAY.format(clause="pre"), "stp")
-    assert "expected an expression after `pre`, found the keyword `role`" == d.message
+    assert d.message == "expected an expression after `pre`, found the keyword `role`"
 
 
 def test_cmd_keyword_run_into_its_argument() -> None:
