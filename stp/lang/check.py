@@ -210,9 +210,33 @@ def check_tactics(prog: Program) -> list[Diagnostic]:
     for event, span in awaited:
         if event not in emitted:
             near = suggest(event, emitted)
+            outcome = _misspelt_outcome(event) if near is None else None
+            if outcome is not None:
+                ec.error("E130", span, f"`on {event}` is neither a skill outcome nor an emitted "
+                         "event", f"help: did you mean `{outcome}`? (a skill reports `succeeded` "
+                         "or `failed`)")
+                continue
             ec.warn("W101", span, f"event `{event}` is awaited but no tactic emits it",
                     *((f"help: did you mean `{near}`?",) if near else ()))
     return diags
+
+
+_OUTCOME_SPELLINGS = {
+    "succeeded": "succeeded", "succeed": "succeeded", "succeeds": "succeeded",
+    "success": "succeeded", "successful": "succeeded",
+    "failed": "failed", "fail": "failed", "fails": "failed", "failure": "failed",
+}
+
+
+def _misspelt_outcome(event: str) -> str | None:
+    """``succeeded`` or ``failed`` when ``event`` is a small edit away from it or
+    from a word for it (``sucess``, ``faild``, ``success``): an awaited name no
+    tactic emits is then a typo of the skill outcome, not an event."""
+    import difflib
+
+    word = event.lower()
+    close = difflib.get_close_matches(word, list(_OUTCOME_SPELLINGS), n=1, cutoff=0.75)
+    return _OUTCOME_SPELLINGS[close[0]] if close else None
 
 
 def _skill_call(ec: ExprChecker, call: ir.SkillCall, scope: Scope, ctx: Span | None) -> None:

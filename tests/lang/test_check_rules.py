@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from stp.lang.loader import compile_text
+
+FIXTURES = Path(__file__).parent / "fixtures" / "errors"
 
 VOCAB = """enum Possession { ours, theirs, none }
 state ball_pos: point
@@ -123,3 +127,22 @@ def test_doctests(name: str) -> None:
     import importlib
     result = doctest.testmod(importlib.import_module(name))
     assert result.attempted > 0 and result.failed == 0
+
+
+@pytest.mark.parametrize("word, outcome", [
+    ("sucess", "succeeded"), ("suceeded", "succeeded"), ("success", "succeeded"),
+    ("faild", "failed"), ("fail", "failed"), ("failure", "failed"),
+])
+def test_misspelt_skill_outcome_is_an_error(word: str, outcome: str) -> None:
+    text = ('import "_vocab.stp"\ntactic T {\n  initial w\n'
+            f'  state w {{ do stop(); on {word} -> w }}\n}}\n')
+    result = compile_text(text, str(FIXTURES / "t.stp"), "stp")
+    (d,) = [d for d in result.diagnostics if d.code in ("E130", "W101")]
+    assert d.code == "E130" and f"did you mean `{outcome}`?" in d.notes[0]
+
+
+def test_event_near_an_emitted_one_stays_a_warning() -> None:
+    text = ('import "_vocab.stp"\ntactic T {\n  initial w\n'
+            '  state w { do stop(); on failx -> w }\n  state v { emit failx2 }\n}\n')
+    result = compile_text(text, str(FIXTURES / "t.stp"), "stp")
+    assert [d.code for d in result.diagnostics] == ["W101"]
