@@ -35,17 +35,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = _Parser(prog="stp", description="Skills, Tactics and Plays toolkit")
+    parser.add_argument("--version", action="version", version=f"stp {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     # Only import the module of the chosen subcommand; the others get a stub parser.
     chosen = next((a for a in argv if not a.startswith("-")), None)
     modules = {}
+    chosen_parser: argparse.ArgumentParser | None = None
     for name, (modname, help_text) in SUBCOMMANDS.items():
         p = sub.add_parser(name, help=help_text, description=help_text)
         if name == chosen:
             mod = importlib.import_module(modname)
             mod.add_arguments(p)
             modules[name] = mod
-    args = parser.parse_args(argv)
+            chosen_parser = p
+    args, extra = parser.parse_known_args(argv)
+    if extra:
+        # a wrong argument of a subcommand: that subcommand's usage, not the top-level one
+        (chosen_parser or parser).error(f"unrecognized arguments: {' '.join(extra)}")
     if args.command is None:
         parser.print_help(sys.stderr)
         return 2
@@ -56,6 +62,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+
+
+def _version() -> str:
+    """The installed distribution's version (the package's own when not installed)."""
+    try:
+        from importlib.metadata import PackageNotFoundError, version
+
+        return version("stp-toolkit")
+    except (ImportError, PackageNotFoundError):
+        from stp import __version__
+
+        return __version__
 
 
 if __name__ == "__main__":

@@ -200,7 +200,8 @@ def check_tactics(prog: Program) -> list[Diagnostic]:
                 if isinstance(trig, ir.WhenCond):
                     ec.expect_bool(trig.condition, local, trig.span or span)
                 elif isinstance(trig, ir.OnTimeout):
-                    non_negative(ec, trig.seconds, "a timeout", trig.span or span)
+                    non_negative(ec, trig.seconds, "the wait of `after` (in seconds)",
+                                 trig.span or span)
                 elif isinstance(trig, ir.OnEvent):
                     awaited.append((trig.event, trig.span or span))
                 if tr.target not in names:
@@ -274,8 +275,9 @@ def check_plays(prog: Program) -> list[Diagnostic]:
         ec.expect_bool(play.invariant, scope, span)
         for d in play.done:
             ec.expect_bool(d.condition, scope, d.span or span)
-        non_negative(ec, play.timeout_s, f"the timeout of play `{play.name}`", span)
-        non_negative(ec, play.weight, f"the weight of play `{play.name}`", span)
+        non_negative(ec, play.timeout_s, f"the timeout of play `{play.name}`",
+                     play.timeout_span or span)
+        non_negative(ec, play.weight, f"the weight of play `{play.name}`", play.weight_span or span)
         _roles(ec, play, scope)
     return diags
 
@@ -291,10 +293,10 @@ def _roles(ec: ExprChecker, play: ir.Play, scope: Scope) -> None:
     _dup_names(ec, [(r.name, r.span or span) for r in play.roles], "role", code="E107",
                owner=f"of play `{play.name}`")
     if play.min_robots > play.max_robots or play.min_robots < 0:
-        ec.error("E109", span, f"empty robot-count range {play.min_robots}..{play.max_robots} "
+        ec.error("E109", play.robots_span or span, f"empty robot-count range {play.min_robots}..{play.max_robots} "
                  f"in play `{play.name}`")
     elif play.max_robots > n:
-        ec.error("E110", span, f"play `{play.name}` allows up to {play.max_robots} robots but has "
+        ec.error("E110", play.robots_span or span, f"play `{play.name}` allows up to {play.max_robots} robots but has "
                  f"only {n} role{'s' if n != 1 else ''}",
                  f"help: lower the maximum to {n}, or add roles")
     for role in play.roles:
@@ -336,7 +338,7 @@ def check_playbooks(prog: Program) -> list[Diagnostic]:
             non_negative(ec, ref.weight, f"the weight of `{ref.play}`", rspan)
         if pb.default_play is not None and pb.default_play not in prog.plays:
             _unknown_play(ec, f"default play `{pb.default_play}` of playbook `{pb.name}`",
-                          pb.default_play, pb.span, plays)
+                          pb.default_play, pb.default_span or pb.span, plays)
         if pb.coverage is not None:
             ec.expect_bool(pb.coverage, {}, pb.span)
     return diags

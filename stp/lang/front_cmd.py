@@ -110,6 +110,7 @@ class _Builder:
         roles: list[ir.Role] = []
         seen: set[str] = set()
         robots_span: Span | None = None
+        timeout_span: Span | None = None
         for node in tree.children:
             if not isinstance(node, Tree):
                 continue
@@ -144,11 +145,14 @@ class _Builder:
                         f"NUMROBOTS {lo} {hi}: the minimum is larger than the maximum"))
                 count = (lo, hi)
             elif kind == "timeout":
+                timeout_span = self.x.span(node)
                 timeout = fraction_of(str(node.children[1]), self.x.span(node.children[1]))
         if not roles:
             raise SyntaxProblem("the play has no roles: expected `ROLE 0` and a role type",
                                 self.x.span(tree), "E032")
         lo, hi = count if count is not None else (1, len(roles))
+        defaulted = tuple(f for f, given in (("precondition", pre), ("invariant", inv),
+                                             ("robots", count)) if given is None)
         return ir.Play(
             name=name if name is not None else base_name(self.path),
             precondition=pre if pre is not None else ir.BoolLit(True),
@@ -157,9 +161,10 @@ class _Builder:
             max_robots=hi,
             roles=tuple(roles),
             timeout_s=timeout,
-            # A play has one span; the checker's play-level diagnostics are about the robot
-            # count (E109, E110), so it starts at NUMROBOTS when there is one.
-            span=span_between(robots_span, self.x.span(tree)) if robots_span else self.x.span(tree),
+            span=self.x.span(tree),
+            robots_span=robots_span,
+            timeout_span=timeout_span,
+            defaulted=defaulted,
             comments=(f"PLAY {raw_name}",) if raw_name is not None and raw_name != name else (),
         )
 

@@ -140,6 +140,7 @@ class _PlayBuilder:
         applicable: list[ir.Expr] = []
         done: list[ir.DoneCond] = []
         timeout: Fraction | None = None
+        timeout_span: Span | None = None
         fixed: list[tuple[int, ...]] = []
         fixed_spans: list[Span | None] = []
         oroles: list[ir.OpponentRole] = []
@@ -185,6 +186,7 @@ class _PlayBuilder:
                     self.diagnostics.append(error("E032", self.span(keyword),
                                                   "`TIMEOUT` appears twice in this play"))
                 tok = node.children[1]
+                timeout_span = self.span(node)
                 timeout = fraction_of(str(tok), self.span(tok))
                 if timeout < 0:
                     raise SyntaxProblem("a play's TIMEOUT cannot be negative", self.span(tok),
@@ -210,13 +212,21 @@ class _PlayBuilder:
             self.diagnostics.append(warning(
                 "W030", self.span(first_line),
                 f"play `{name}` has no APPLICABLE line, so it is never selected"))
-        for perm, perm_span in zip(fixed, fixed_spans, strict=True):
-            if sorted(perm) != list(range(len(perm))) or len(perm) > len(roles):
+        for k, (perm, perm_span) in enumerate(zip(fixed, fixed_spans, strict=True)):
+            # The release numbers FIXEDROLES like its ROLE lines, from 1 (its play-format
+            # readme shows `FIXEDROLES 1 3 4 2`); counting from 0 is accepted too. A
+            # permutation of 0..n-1 contains 0 and one of 1..n contains n, so the two
+            # never clash. Stored counting from 0.
+            n = len(perm)
+            if sorted(perm) == list(range(1, n + 1)):
+                fixed[k] = perm = tuple(i - 1 for i in perm)
+            if sorted(perm) != list(range(n)) or n > len(roles):
                 self.diagnostics.append(error(
                     "E032", perm_span,
                     f"FIXEDROLES {' '.join(map(str, perm))} is not a permutation of the role "
-                    f"indices 0..{len(roles) - 1}",
-                    "help: FIXEDROLES counts roles from 0, as the release does"))
+                    f"numbers 1..{len(roles)} (or 0..{len(roles) - 1})",
+                    "help: FIXEDROLES numbers roles like the ROLE lines, from 1, as the release "
+                    "does (counting from 0 is accepted too)"))
         precondition: ir.Expr
         if not applicable:
             precondition = ir.BoolLit(False)
@@ -236,6 +246,10 @@ class _PlayBuilder:
             opponent_roles=tuple(oroles),
             fixed_roles=tuple(fixed),
             span=self.span(tree),
+            timeout_span=timeout_span,
+            defaulted=tuple(f for f, missing in (("precondition", not applicable),
+                                                 ("invariant", True), ("robots", True),
+                                                 ("timeout", timeout is None)) if missing),
             comments=(f"PLAY {raw_name}",) if raw_name is not None and raw_name != name else (),
         )
 

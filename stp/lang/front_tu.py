@@ -143,6 +143,8 @@ class _Builder:
             max_robots=len(roles),
             roles=tuple(roles),
             span=span,
+            defaulted=tuple(f for f, given in (("precondition", pre), ("invariant", inv),
+                                               ("robots", None)) if given is None),
         )
 
     def _duplicate(self, keyword: Tree | Token) -> None:

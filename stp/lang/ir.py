@@ -54,8 +54,9 @@ __all__ = [
 
 _T = TypeVar("_T")
 
-IR_VERSION = 1
-"""Bumped on any incompatible change of the IR or its JSON form."""
+IR_VERSION = 2
+"""Bumped on any incompatible change of the IR or its JSON form (2: spans are
+objects with their end, clauses keep their own spans, defaulted fields are listed)."""
 
 
 def _span() -> Span | None:
@@ -653,6 +654,8 @@ class Tactic:
     states: tuple[TacticState, ...]
     span: Span | None = _span()
     comments: tuple[str, ...] = _comments()
+    initial_span: Span | None = _span()
+    """The ``initial`` clause (``None`` when the first state is the initial one)."""
 
 
 # ---------------------------------------------------------------------------
@@ -737,6 +740,16 @@ class Play:
     fixed_roles: tuple[tuple[int, ...], ...] = ()
     span: Span | None = _span()
     comments: tuple[str, ...] = _comments()
+    robots_span: Span | None = _span()
+    """The robot-count clause (``robots``, ``NUMROBOTS``), if the source has one."""
+    timeout_span: Span | None = _span()
+    """The timeout clause, if the source has one."""
+    weight_span: Span | None = _span()
+    """The weight clause, if the source has one."""
+    defaulted: tuple[str, ...] = field(default=(), compare=False, kw_only=True, repr=False)
+    """The fields the front end filled in by default because the source does not
+    give them: ``"precondition"`` and ``"invariant"`` (``true``), ``"robots"``
+    (``1..len(roles)``). Like spans, they take no part in equality."""
 
 
 class SelectionMode(enum.Enum):
@@ -769,6 +782,10 @@ class Playbook:
     coverage: Expr | None = None
     span: Span | None = _span()
     comments: tuple[str, ...] = _comments()
+    select_span: Span | None = _span()
+    """The ``select`` clause, if the source has one."""
+    default_span: Span | None = _span()
+    """The ``default`` clause, if the source has one."""
 
 
 Item = (

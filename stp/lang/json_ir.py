@@ -3,7 +3,7 @@
 The schema is documented in ``docs/ir-schema.md`` and ``docs/ir.schema.json``.
 In short:
 
-- the top level is ``{"ir_version": 1, "source": {...}, "plays": [...],
+- the top level is ``{"ir_version": 2, "source": {...}, "plays": [...],
   "tactics": [...], "playbooks": [...], "vocabulary": {...}}``;
 - every IR node is an object whose ``"kind"`` is the node's class in snake case
   (``bool_op``, ``in_zone``, ``tactic_call``) and whose other keys are the IR's
@@ -11,7 +11,11 @@ In short:
 - numbers are exact strings in Python's ``Fraction`` form: ``"4"``, ``"-3/2"``,
   ``"1/10"`` (never floats);
 - enumerations are their text (``"&&"``, ``"<="``, ``"succeeded"``);
-- spans are ``"file:line:col"`` strings; comments are left out.
+- spans are objects ``{"file", "line", "column", "end_line", "end_column"}``
+  (a shipped vocabulary's file is ``stp-prelude:<name>.stp``); clauses with a span
+  of their own (``robots_span``, ``timeout_span``, ``initial_span``...) have it, and
+  a play lists the fields its front end filled in by default (``defaulted``);
+  comments are left out.
 
 Keys are sorted and the output ends with a newline, so equal IRs give equal bytes.
 
@@ -36,7 +40,8 @@ from stp.lang import ir
 if TYPE_CHECKING:
     from stp.lang.loader import CompileResult
 
-__all__ = ["node_to_json", "result_to_json", "dumps", "number", "VOCABULARY_SECTIONS"]
+__all__ = ["node_to_json", "result_to_json", "dumps", "number", "span_to_json",
+           "VOCABULARY_SECTIONS"]
 
 VOCABULARY_SECTIONS: dict[type, str] = {
     ir.ConstDecl: "constants",
@@ -55,6 +60,12 @@ VOCABULARY_SECTIONS: dict[type, str] = {
 _RENAME = {("Play", "timeout_s"): "timeout"}
 _SNAKE = re.compile(r"(?<!^)(?=[A-Z])")
 _KIND_CACHE: dict[type, str] = {}
+
+
+def span_to_json(span: Span) -> dict[str, Any]:
+    """A span as JSON: ``{"file", "line", "column", "end_line", "end_column"}``."""
+    return {"file": span.file, "line": span.line, "column": span.column,
+            "end_line": span.end_line, "end_column": span.end_column}
 
 
 def number(v: Fraction) -> str:
@@ -81,7 +92,7 @@ def node_to_json(v: Any) -> Any:
     if isinstance(v, tuple):
         return [node_to_json(x) for x in v]
     if isinstance(v, Span):
-        return str(v)
+        return span_to_json(v)
     if dataclasses.is_dataclass(v) and not isinstance(v, type):
         cls = type(v)
         out: dict[str, Any] = {"kind": _kind(cls)}
@@ -89,7 +100,7 @@ def node_to_json(v: Any) -> Any:
             if f.name == "comments":
                 continue
             val = getattr(v, f.name)
-            if f.name == "span" and val is None:
+            if val is None and f.name.endswith("span"):
                 continue
             out[_RENAME.get((cls.__name__, f.name), f.name)] = node_to_json(val)
         return out

@@ -46,7 +46,7 @@ PRELUDE_DIR = Path(__file__).resolve().parent / "prelude"
 PRELUDES = ("msl", "msl18", "tu", "cmd", "cmd02")
 """Import names that refer to shipped vocabularies rather than files."""
 
-_PRELUDE_DISPLAY = "<stp>/prelude/"
+_PRELUDE_DISPLAY = "stp-prelude:"  # a URI scheme: a SARIF consumer tells it from a repository file
 
 # A literal such as 1e99999999 would take minutes to expand exactly; refuse it before parsing.
 # So would a literal of thousands of digits (Python also refuses to convert those).

@@ -363,18 +363,21 @@ class _Builder:
         params = self.opt_params(t)
         initial: str | None = None
         states: list[ir.TacticState] = []
+        initial_span: Span | None = None
         for c in self.trees(t):
             if c.data == "initial_clause":
                 if initial is not None:
                     raise self.problem("`initial` given twice", c)
                 initial = str(c.children[0])
+                initial_span = self.span(c)
             elif c.data == "tactic_state":
                 states.append(self.tactic_state(c))
         if initial is None:
             if not states:
                 raise self.problem(f"tactic `{name}` has no states", t)
             initial = states[0].name
-        return ir.Tactic(name, params, initial, tuple(states), span=self.span(t))
+        return ir.Tactic(name, params, initial, tuple(states), span=self.span(t),
+                         initial_span=initial_span)
 
     def tactic_state(self, t: Tree) -> ir.TacticState:
         terminal: ir.TerminalKind | None = None
@@ -458,11 +461,13 @@ class _Builder:
         fixed: list[tuple[int, ...]] = []
         roles: list[ir.Role] = []
         seen: set[str] = set()
+        clause_spans: dict[str, Span | None] = {}
         for c in self.trees(t):
             kind = str(c.data)
             if kind in ("pre_clause", "inv_clause", "robots_clause", "timeout_clause",
                         "weight_clause", "fixedroles_clause"):
                 self.once(kind, seen, c)
+                clause_spans[kind] = self.span(c)
             if kind == "pre_clause":
                 pre = self.expr(c.children[0])
             elif kind == "inv_clause":
@@ -492,8 +497,15 @@ class _Builder:
             elif kind == "role":
                 roles.append(self.role(c))
         lo, hi = robots if robots is not None else (1, len(roles))
+        defaulted = tuple(field for field, kind in (("precondition", "pre_clause"),
+                                                   ("invariant", "inv_clause"),
+                                                   ("robots", "robots_clause"))
+                          if kind not in seen)
         return ir.Play(name, pre, inv, lo, hi, tuple(roles), timeout, weight, tuple(done),
-                       tuple(oroles), tuple(fixed), span=self.span(t))
+                       tuple(oroles), tuple(fixed), span=self.span(t),
+                       robots_span=clause_spans.get("robots_clause"),
+                       timeout_span=clause_spans.get("timeout_clause"),
+                       weight_span=clause_spans.get("weight_clause"), defaulted=defaulted)
 
     def role(self, t: Tree) -> ir.Role:
         toks = self.tokens(t)
@@ -534,10 +546,12 @@ class _Builder:
         default: str | None = None
         coverage: ir.Expr | None = None
         seen: set[str] = set()
+        clause_spans: dict[str, Span | None] = {}
         for c in self.trees(t):
             kind = str(c.data)
             if kind in ("select_clause", "default_clause", "coverage_clause"):
                 self.once(kind, seen, c)
+                clause_spans[kind] = self.span(c)
             if kind == "select_clause":
                 word = str(c.children[0])
                 try:
@@ -552,7 +566,9 @@ class _Builder:
             elif kind == "playref_clause":
                 w = self.signed(c.children[1]) if len(c.children) > 1 else None
                 plays.append(ir.PlayRef(str(c.children[0]), w, span=self.span(c)))
-        return ir.Playbook(name, tuple(plays), selection, default, coverage, span=self.span(t))
+        return ir.Playbook(name, tuple(plays), selection, default, coverage, span=self.span(t),
+                           select_span=clause_spans.get("select_clause"),
+                           default_span=clause_spans.get("default_clause"))
 
     # ---------------------------------------------------------------- expressions
 

@@ -45,7 +45,7 @@ def test_paper_tables(file: str, dialect: str, play: str, n_roles: int, types: l
     code, out, err = run_cli(path, *extra)
     assert code == 0, err
     data = json.loads(out)
-    assert data["ir_version"] == 1
+    assert data["ir_version"] == 2
     assert data["source"]["dialect"] == dialect
     plays = {p["name"]: p for p in data["plays"]}
     assert play in plays

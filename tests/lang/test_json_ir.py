@@ -69,7 +69,32 @@ def test_native_demo_compiles_and_validates() -> None:
     assert data["vocabulary"]["predicates"][0]["kind"] == "predicate_decl"
     for section in ("constants", "zones", "skills", "role_types"):
         assert data["vocabulary"][section], section
-    assert play["span"].endswith(":13:1")
+    assert (play["span"]["line"], play["span"]["column"]) == (13, 1)
+    assert play["span"]["end_line"] > 13 and play["defaulted"] == []
+    # clauses keep their own spans, with their ends
+    assert {k: (v["line"], v["column"], v["end_line"], v["end_column"])
+            for k, v in play.items() if k.endswith("_span")} == {
+        "robots_span": (16, 3, 16, 14), "timeout_span": (17, 3, 17, 13),
+        "weight_span": (18, 3, 18, 13)}
+    tactic = next(t for t in data["tactics"] if "initial_span" in t)
+    assert tactic["initial_span"]["line"] == tactic["span"]["line"] + 1
+    book = data["playbooks"][0]
+    assert book["select_span"]["column"] == 17 and book["default_span"]["column"] == 33
+
+
+def test_defaulted_fields_are_marked() -> None:
+    from stp.lang.loader import compile_text
+
+    r = compile_text('import "msl"\nplay P { pre we_have_ball; role 0 g: Goalkeeper }\n', "d.stp")
+    assert r.ok, r.render_diagnostics()
+    play = next(p for p in result_to_json(r)["plays"] if p["name"] == "P")
+    assert play["defaulted"] == ["invariant", "robots"] and "robots_span" not in play
+    table2 = compile_text((ROOT / "playbooks/paper/table2.tu").read_text(), "table2.tu")
+    (play,) = [p for p in result_to_json(table2)["plays"] if p["span"]["file"] == "table2.tu"]
+    assert play["defaulted"] == ["robots"]
+    prelude_files = {p["span"]["file"] for p in result_to_json(table2)["plays"]} | {
+        d["span"]["file"] for d in result_to_json(table2)["vocabulary"]["predicates"]}
+    assert "stp-prelude:msl_base.stp" in prelude_files
 
 
 def test_output_is_deterministic() -> None:
