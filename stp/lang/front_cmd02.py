@@ -425,7 +425,10 @@ def parse_playbook(text: str, path: str, read: Callable[[str], str | None],
             diags.append(error("E030", nspan, f"cannot read play `{name}`: {exc}"))
             continue
         if play_text is None:
-            close = difflib.get_close_matches(name, [k for k in known if k != name], n=1)
+            others = [k for k in known if k != name]
+            # a name that differs only in case first (`k_position` for `K_position.ply`)
+            close = [k for k in others if k.lower() == name.lower()] or \
+                difflib.get_close_matches(name, others, n=1)
             diags.append(error(
                 "E030", nspan, f"no play `{name}`: there is no `{name}.ply` next to the playbook",
                 *((f"help: did you mean `{close[0]}`?",) if close else ())))

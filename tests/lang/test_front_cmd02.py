@@ -355,3 +355,33 @@ def test_leading_comments_and_the_play_line_become_comments() -> None:
 def test_huge_numbers_are_refused_quickly(text: str) -> None:
     _, diags = front_cmd02.parse(text, "huge.ply")
     assert [d.code for d in diags if d.severity == Severity.ERROR] == ["E124"]
+
+
+@pytest.mark.parametrize("numbers, stored", [
+    ("1 3 4 2", (0, 2, 3, 1)),   # the release's play-format readme
+    ("1 2 3 4", (0, 1, 2, 3)),
+    ("3 4 1 2", (2, 3, 0, 1)),
+    ("0 2 3 1", (0, 2, 3, 1)),   # counted from 0: accepted too
+])
+def test_fixedroles_numbered_like_role_lines(numbers: str, stored: tuple[int, ...]) -> None:
+    roles = "".join(f"ROLE {i}\n\tstop\n\tnone\n" for i in range(1, 5))
+    play = play_of(f"PLAY P\nAPPLICABLE offense\nFIXEDROLES {numbers}\n{roles}")
+    assert play.fixed_roles == (stored,)
+
+
+def test_fixedroles_error_names_both_numberings() -> None:
+    roles = "".join(f"ROLE {i}\n\tstop\n\tnone\n" for i in range(1, 4))
+    _, diags = front_cmd02.parse(f"PLAY P\nAPPLICABLE offense\nFIXEDROLES 1 2 4\n{roles}", "t.ply")
+    (d,) = [d for d in diags if d.code == "E032"]
+    assert "1..3 (or 0..2)" in d.message and "from 1, as the release does" in d.notes[0]
+
+
+def test_missing_play_suggestion_prefers_a_case_only_difference(tmp_path: Path) -> None:
+    play = "PLAY {}\nAPPLICABLE offense\nROLE 1\n\tstop\n\tnone\n"
+    for name in ("K_position", "P_position"):
+        (tmp_path / f"{name}.ply").write_text(play.format(name))
+    book = tmp_path / "book.plb"
+    book.write_text("1\tk_position\n")
+    _, diags = front_cmd02.parse_playbook(book.read_text(), str(book), reader(tmp_path))
+    (d,) = diags
+    assert d.code == "E030" and d.notes == ("help: did you mean `K_position`?",)
