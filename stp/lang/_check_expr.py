@@ -69,6 +69,11 @@ class ExprChecker:
         self.diags.append(Diagnostic(code, Severity.WARNING, span, message, check="types",
                                      notes=tuple(notes)))
 
+    def note(self, code: str, span: Span | None, message: str, *notes: str) -> None:
+        """Append a note (information only)."""
+        self.diags.append(Diagnostic(code, Severity.NOTE, span, message, check="types",
+                                     notes=tuple(notes)))
+
     def unknown(self, what: str, name: str, span: Span | None, candidates: Sequence[str]) -> None:
         """``E101 unknown <what> `name```, with the nearest candidate as help."""
         near = suggest(name, candidates)
@@ -219,7 +224,9 @@ class ExprChecker:
         span = lit.span or ctx
         k = show(lit)
         if self.bare_int_target is not None and lit.value.denominator == 1:
-            self.warn("W102", span,
+            # a note, not a warning: the vocabulary documents this reading (the
+            # paper's Table 2 then compiles verbatim without a warning)
+            self.note("W102", span,
                       f"bare number `{k}` in a condition is read as `{self.bare_int_target} >= {k}`",
                       f"help: write `{self.bare_int_target} >= {k}` to say so explicitly",
                       f"note: the vocabulary's `setting {BARE_INT_SETTING} = "

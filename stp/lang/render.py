@@ -90,15 +90,18 @@ def render(diagnostic: Diagnostic, sources: SourceLookup = None) -> str:
 
 
 def summary_line(diagnostics: Iterable[Diagnostic]) -> str:
-    """``2 errors, 1 warning`` (empty string when there is nothing)."""
+    """``2 errors, 1 warning, 1 note`` (empty string when there is nothing)."""
     diags = list(diagnostics)
     errors = sum(1 for d in diags if d.severity >= Severity.ERROR)
     warnings = sum(1 for d in diags if d.severity == Severity.WARNING)
+    notes = sum(1 for d in diags if d.severity == Severity.NOTE)
     parts = []
     if errors:
         parts.append(f"{errors} error{'s' if errors != 1 else ''}")
     if warnings:
         parts.append(f"{warnings} warning{'s' if warnings != 1 else ''}")
+    if notes:
+        parts.append(f"{notes} note{'s' if notes != 1 else ''}")
     return ", ".join(parts)
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from stp.diagnostics import Severity
 from stp.lang import ir
 from stp.lang.loader import compile_file
 from tests.lang.test_robustness import run_cli
@@ -63,6 +64,8 @@ def test_table2_reads_the_bare_int_as_a_robot_count() -> None:
     r = compile_file(PAPER / "table2.tu")
     assert r.ok
     assert any(d.code == "W102" for d in r.diagnostics)
+    # a note, not a warning: the verbatim table compiles with no warning
+    assert not [d for d in r.diagnostics if d.severity >= Severity.WARNING]
     pre = r.play("AttackWithThree").precondition
     assert isinstance(pre, ir.BoolOp)
     assert not any(isinstance(o, ir.NumLit) for o in pre.operands)
