@@ -1,7 +1,9 @@
-"""``stp compile FILE [--dialect auto|stp|cmd|tu|cmd02] [--format json|stp]``.
+"""``stp compile FILE [--dialect auto|stp|cmd|tu|cmd02] [--format json|stp] [--check] [--own]``.
 
 Prints the IR as JSON (default) or the file translated into the native dialect;
-diagnostics go to stderr, rendered rustc-style. Exit codes: 0 compiled (warnings
+diagnostics go to stderr, rendered rustc-style. ``--check`` prints only the
+diagnostics and a one-line summary; ``--own`` leaves imported files and the
+shipped vocabularies out of the JSON. Exit codes: 0 compiled (warnings
 allowed), 1 errors in the input (including a missing or unreadable file), 2 usage
 errors (bad flags, unknown dialect; argparse exits with 2 itself).
 """
@@ -10,6 +12,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import Any
+
+from stp.lang import ir
 
 __all__ = ["add_arguments", "run"]
 
@@ -30,6 +35,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="do not read or write the cache of compiled preludes")
     parser.add_argument("-W", "--no-warnings", action="store_true",
                         help="do not print warnings (errors are always printed)")
+    parser.add_argument("--check", action="store_true",
+                        help="print the diagnostics and a one-line summary, not the IR")
+    parser.add_argument("--own", action="store_true",
+                        help="JSON of the file's own items only (no imported files, no shipped "
+                             "vocabulary); the full IR stays the default")
+
+
+def _summary(path: str, result: Any) -> str:
+    """``table2.tu: ok, 1 play, 0 tactics, 0 playbooks (1 note)``."""
+    from stp.lang.render import summary_line
+
+    def n(k: int, word: str) -> str:
+        return f"{k} {word}{'s' if k != 1 else ''}"
+
+    mod = result.modules[-1] if result.modules else None
+    counts = ", ".join(n(len(mod.of_type(kind)) if mod is not None else 0, word)
+                       for kind, word in ((ir.Play, "play"), (ir.Tactic, "tactic"),
+                                          (ir.Playbook, "playbook")))
+    found = summary_line(result.diagnostics)
+    state = "ok" if result.ok else "failed"
+    return f"{path}: {state}, {counts}" + (f" ({found})" if found else "")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -53,12 +79,15 @@ def run(args: argparse.Namespace) -> int:
              if not (args.no_warnings and d.severity < Severity.ERROR)]
     if shown:
         sys.stderr.write(render_all(shown, result.sources))
+    if args.check:
+        print(_summary(args.file, result))
+        return 0 if result.ok else 1
     if not result.ok:
         return 1
     if args.output_format == "json":
         from stp.lang.json_ir import dumps
 
-        text = dumps(result)
+        text = dumps(result, own=args.own)
     else:
         if result.root is None:
             print("stp compile: nothing to print", file=sys.stderr)

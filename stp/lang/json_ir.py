@@ -107,15 +107,26 @@ def node_to_json(v: Any) -> Any:
     raise TypeError(f"not an IR value: {type(v).__name__}")
 
 
-def result_to_json(result: CompileResult) -> dict[str, Any]:
-    """The whole compilation as JSON-ready data."""
+def result_to_json(result: CompileResult, own: bool = False) -> dict[str, Any]:
+    """The whole compilation as JSON-ready data. With ``own``, only the items the
+    compiled file itself declares (``stp compile --own``): imported files and the
+    shipped vocabularies are left out, the document's shape is the same."""
     prog = result.program
+    mine: set[str] | None = None
+    if own:
+        last = result.modules[-1].items if result.modules else ()
+        mine = {n for i in last if isinstance(n := getattr(i, "name", None), str)}
+
+    def keep(name: str) -> bool:
+        return mine is None or name in mine
+
     vocab: dict[str, list[Any]] = {s: [] for s in sorted(set(VOCABULARY_SECTIONS.values()))}
-    for decl in prog.vocabulary.values():
-        vocab[VOCABULARY_SECTIONS[type(decl)]].append(node_to_json(decl))
-    vocab["constraints"] = [node_to_json(c) for c in prog.constraints.values()]
-    vocab["role_types"] = [node_to_json(r) for r in prog.role_types.values()]
-    vocab["settings"] = [node_to_json(s) for s in prog.settings.values()]
+    for name, decl in prog.vocabulary.items():
+        if keep(name):
+            vocab[VOCABULARY_SECTIONS[type(decl)]].append(node_to_json(decl))
+    vocab["constraints"] = [node_to_json(c) for n, c in prog.constraints.items() if keep(n)]
+    vocab["role_types"] = [node_to_json(r) for n, r in prog.role_types.items() if keep(n)]
+    vocab["settings"] = [node_to_json(s) for n, s in prog.settings.items() if keep(n)]
     return {
         "ir_version": ir.IR_VERSION,
         "source": {
@@ -123,13 +134,14 @@ def result_to_json(result: CompileResult) -> dict[str, Any]:
             "dialect": result.dialect,
             "modules": [{"path": m.path, "dialect": m.dialect} for m in result.modules],
         },
-        "plays": [node_to_json(p) for p in prog.plays.values()],
-        "tactics": [node_to_json(t) for t in prog.tactics.values()],
-        "playbooks": [node_to_json(p) for p in prog.playbooks.values()],
+        "plays": [node_to_json(p) for n, p in prog.plays.items() if keep(n)],
+        "tactics": [node_to_json(t) for n, t in prog.tactics.items() if keep(n)],
+        "playbooks": [node_to_json(p) for n, p in prog.playbooks.items() if keep(n)],
         "vocabulary": vocab,
     }
 
 
-def dumps(result: CompileResult, indent: int | None = 2) -> str:
-    """The JSON text of a compilation: sorted keys, ASCII only, trailing newline."""
-    return json.dumps(result_to_json(result), indent=indent, sort_keys=True, ensure_ascii=True) + "\n"
+def dumps(result: CompileResult, indent: int | None = 2, own: bool = False) -> str:
+    """The JSON text of a compilation: sorted keys, ASCII only, trailing newline
+    (``own``: see :func:`result_to_json`)."""
+    return json.dumps(result_to_json(result, own), indent=indent, sort_keys=True, ensure_ascii=True) + "\n"
