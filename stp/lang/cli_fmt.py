@@ -1,5 +1,10 @@
 """``stp fmt FILE... [--check]``: rewrite native ``stp`` files in the canonical layout.
 
+A folder stands for every ``.stp`` file under it; ``-`` formats standard input
+to standard output. A symbolic link is written through (its target is
+formatted, the link stays). A byte order mark and CRLF line endings are kept;
+mixed endings and lone CRs become LF, and ``stp fmt`` says so.
+
 The layout is the printer's (:mod:`stp.lang.printer`). Comments are kept: the
 file's header comment, comments before and inside each item (printed before the
 item) and comments at the end. A file is only rewritten if its IR is unchanged
@@ -27,7 +32,9 @@ __all__ = ["add_arguments", "run", "format_text"]
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare the options of ``stp fmt``."""
-    parser.add_argument("files", metavar="FILE", nargs="+", help="native .stp files to format")
+    parser.add_argument("files", metavar="FILE", nargs="+",
+                        help="native .stp files to format; a folder: every .stp file under it; "
+                             "`-`: standard input to standard output")
     parser.add_argument("--check", action="store_true",
                         help="do not write; list the files that would change (exit 1 if any)")
 
@@ -96,15 +103,90 @@ def _first_huge_number(module: Any) -> Span | None | bool:
     return None
 
 
+_SKIP_DIRS = frozenset({".git", ".venv", "venv", "node_modules", "__pycache__", ".mypy_cache",
+                        ".ruff_cache", ".pytest_cache", "build", "dist"})
+
+
+def _expand(paths: list[str]) -> list[str]:
+    """The files to format: files as given, folders searched for ``*.stp`` files
+    (recursively, in sorted order, skipping hidden and tool folders)."""
+    out: list[str] = []
+    for path in paths:
+        if path == "-" or not os.path.isdir(path):
+            out.append(path)
+            continue
+        found: list[str] = []
+        for root, dirs, files in os.walk(path):
+            dirs[:] = sorted(d for d in dirs if d not in _SKIP_DIRS and not d.startswith("."))
+            found.extend(os.path.join(root, f) for f in sorted(files) if f.endswith(".stp"))
+        out.extend(found)
+    return out
+
+
+def _layout(raw: bytes) -> tuple[bool, str, str | None]:
+    """``(bom, newline, note)`` of a file's bytes: whether it starts with a byte
+    order mark, the line ending to write (CRLF when every line ends so), and a
+    note when the endings are mixed or lone CRs (then LF is written)."""
+    bom = raw.startswith(b"\xef\xbb\xbf")
+    crlf = raw.count(b"\r\n")
+    lf = raw.count(b"\n") - crlf
+    cr = raw.count(b"\r") - crlf
+    if cr:
+        return bom, "\n", "lone carriage returns (CR line endings) were changed to LF"
+    if crlf and lf:
+        return bom, "\n", "mixed line endings (CRLF and LF) were changed to LF"
+    return bom, "\r\n" if crlf else "\n", None
+
+
+def _encode(text: str, bom: bool, newline: str) -> str:
+    if newline != "\n":
+        text = text.replace("\n", newline)
+    return ("\ufeff" if bom else "") + text
+
+
+def _format_stdin(check: bool) -> int:
+    from stp.lang.render import render_all
+    from stp.lang.source import decode_source
+
+    raw = sys.stdin.buffer.read()
+    text, diags = decode_source(raw, "<stdin>")
+    if text is None:
+        sys.stderr.write(render_all(diags))
+        return 1
+    out, diags = format_text(text, "<stdin>")
+    if out is None:
+        sys.stderr.write(render_all(diags, {"<stdin>": text}))
+        return 1
+    bom, newline, note = _layout(raw)
+    result = _encode(out, bom, newline)
+    if note:
+        print(f"stp fmt: <stdin>: {note}", file=sys.stderr)
+    if check:
+        return 0 if result.encode("utf-8") == raw else 1
+    sys.stdout.buffer.write(result.encode("utf-8"))
+    sys.stdout.flush()
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
     """Format (or check) every file; returns the exit code."""
     from stp.lang.dialects import detect
     from stp.lang.render import render_all
     from stp.lang.source import read_source
 
+    if "-" in args.files:
+        if len(args.files) > 1:
+            print("stp fmt: `-` (standard input to standard output) cannot be combined with "
+                  "files", file=sys.stderr)
+            return 2
+        return _format_stdin(args.check)
     failed = False
     changed: list[str] = []
-    for path in args.files:
+    files = _expand(args.files)
+    if not files:
+        print(f"stp fmt: no .stp files under {' '.join(args.files)}", file=sys.stderr)
+        return 1
+    for path in files:
         src, diags = read_source(path)
         if src.text is None:
             sys.stderr.write(render_all(diags))
@@ -121,25 +203,36 @@ def run(args: argparse.Namespace) -> int:
             sys.stderr.write(render_all(diags, {path: src.text}))
             failed = True
             continue
-        if out == src.text:
+        # Write through a symbolic link to its target; keep a BOM and CRLF endings.
+        target = os.path.realpath(path)
+        try:
+            with open(target, "rb") as fh:
+                raw = fh.read()
+        except OSError as exc:
+            print(f"stp fmt: cannot read {path}: {exc.strerror or exc}", file=sys.stderr)
+            failed = True
+            continue
+        bom, newline, note = _layout(raw)
+        result = _encode(out, bom, newline)
+        if result.encode("utf-8") == raw:
             continue
         changed.append(path)
         if args.check:
-            print(f"would reformat {path}")
+            print(f"would reformat {path}" + (f" ({note})" if note else ""))
             continue
-        tmp = f"{path}.stp-fmt.tmp"
+        tmp = f"{target}.stp-fmt.tmp"
         try:
-            with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
-                fh.write(out)
-            shutil.copymode(path, tmp)
-            os.replace(tmp, path)
+            with open(tmp, "w", encoding="utf-8", newline="") as fh:
+                fh.write(result)
+            shutil.copymode(target, tmp)
+            os.replace(tmp, target)
         except OSError as exc:
             with contextlib.suppress(OSError):
                 os.unlink(tmp)
             print(f"stp fmt: cannot write {path}: {exc.strerror or exc}", file=sys.stderr)
             failed = True
             continue
-        print(f"reformatted {path}")
+        print(f"reformatted {path}" + (f" ({note})" if note else ""))
     if args.check and changed:
         n = len(changed)
         print(f"{n} file{'s' if n != 1 else ''} would be reformatted", file=sys.stderr)

@@ -15,6 +15,7 @@ files larger than :data:`MAX_SOURCE_BYTES` give ``E003``.
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 
 from stp.diagnostics import Diagnostic, Severity, Span
@@ -25,6 +26,7 @@ MAX_SOURCE_BYTES = 64 * 1024 * 1024
 """Larger files are refused with ``E003`` rather than read into memory."""
 
 _BOM = b"\xef\xbb\xbf"
+_LONE_CR = re.compile(r"\r(?!\n)")
 
 
 @dataclass(frozen=True, slots=True)
@@ -46,10 +48,15 @@ def line_col_of_offset(data: bytes, offset: int) -> tuple[int, int]:
 
 
 def decode_source(data: bytes, path: str) -> tuple[str | None, list[Diagnostic]]:
-    """Decode ``data`` as UTF-8 (BOM dropped, CRLF kept as is); ``None`` and ``E001`` if invalid."""
+    """Decode ``data`` as UTF-8 (BOM dropped, CRLF kept as is, a lone CR read as a
+    line break, so that lines and columns are the ones an editor shows); ``None``
+    and ``E001`` if invalid."""
     skip = len(_BOM) if data.startswith(_BOM) else 0
     try:
-        return data[skip:].decode("utf-8"), []
+        text = data[skip:].decode("utf-8")
+        if "\r" in text:
+            text = _LONE_CR.sub("\n", text)
+        return text, []
     except UnicodeDecodeError as exc:
         offset = skip + exc.start
         body = data[skip:]

@@ -123,3 +123,64 @@ def test_format_text_never_raises(text: str) -> None:
     out, diags = format_text(text, "fuzz.stp")
     if out is not None:
         assert format_text(out, "fuzz.stp") == (out, [])
+
+
+def test_fmt_writes_through_a_symlink(tmp_path: Path) -> None:
+    target = tmp_path / "real.stp"
+    target.write_text(MESSY, encoding="utf-8")
+    link = tmp_path / "link.stp"
+    link.symlink_to(target)
+    assert main(["fmt", str(link)]) == 0
+    assert link.is_symlink() and target.read_text(encoding="utf-8") == CANONICAL
+
+
+def test_fmt_stdin_to_stdout(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    import io
+    import sys
+
+    class _In:
+        buffer = io.BytesIO(MESSY.encode("utf-8"))
+
+    out = io.BytesIO()
+
+    class _Out:
+        buffer = out
+
+        @staticmethod
+        def flush() -> None:
+            pass
+
+    monkeypatch.setattr(sys, "stdin", _In)
+    monkeypatch.setattr(sys, "stdout", _Out)
+    assert main(["fmt", "-"]) == 0
+    assert out.getvalue().decode("utf-8") == CANONICAL
+
+
+def test_fmt_recurses_into_folders(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "a" / "b").mkdir(parents=True)
+    (tmp_path / ".hidden").mkdir()
+    files = [tmp_path / "top.stp", tmp_path / "a" / "b" / "deep.stp"]
+    for f in files:
+        f.write_text(MESSY, encoding="utf-8")
+    (tmp_path / "a" / "table.tu").write_text("not native", encoding="utf-8")
+    (tmp_path / ".hidden" / "skip.stp").write_text(MESSY, encoding="utf-8")
+    assert main(["fmt", str(tmp_path)]) == 0
+    assert all(f.read_text(encoding="utf-8") == CANONICAL for f in files)
+    assert (tmp_path / ".hidden" / "skip.stp").read_text(encoding="utf-8") == MESSY
+
+
+def test_fmt_keeps_bom_and_crlf(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    f = tmp_path / "win.stp"
+    f.write_bytes(b"\xef\xbb\xbf" + MESSY.replace("\n", "\r\n").encode("utf-8"))
+    assert main(["fmt", str(f)]) == 0
+    assert f.read_bytes() == b"\xef\xbb\xbf" + CANONICAL.replace("\n", "\r\n").encode("utf-8")
+    assert main(["fmt", "--check", str(f)]) == 0  # now canonical, endings and BOM included
+
+
+def test_fmt_says_when_it_changes_line_endings(tmp_path: Path,
+                                               capsys: pytest.CaptureFixture[str]) -> None:
+    f = tmp_path / "mac.stp"
+    f.write_bytes(CANONICAL.replace("\n", "\r").encode("utf-8"))
+    assert main(["fmt", str(f)]) == 0
+    assert "lone carriage returns (CR line endings) were changed to LF" in capsys.readouterr().out
+    assert f.read_text(encoding="utf-8") == CANONICAL
