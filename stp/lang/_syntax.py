@@ -503,6 +503,13 @@ def lark_error_to_diagnostic(exc: UnexpectedInput, file: str, text: str, parser:
         shown = "end of line" if char == "\n" else f"`{char}`"
         if char in ("\n", "\r"):
             message = "unexpected end of line"
+        elif char == "\x00":
+            # a binary file, or a text file with a stray NUL: the list of expected
+            # tokens would not help
+            span = Span.point(file, exc.line, exc.column)
+            return Diagnostic(CODE_UNEXPECTED_CHAR, Severity.ERROR, span,
+                              f"a NUL byte at {exc.line}:{exc.column}: playbooks are text files",
+                              check=_CHECK)
         elif not char.isprintable():
             shown = f"U+{ord(char):04X}"
             message = f"unexpected character {shown}"

@@ -436,7 +436,25 @@ def check_program(prog: Program) -> list[Diagnostic]:
         out.extend(p(prog))
         if p is check_numbers and out:
             break
-    return out
+    return in_source_order(out)
+
+
+def in_source_order(diags: Sequence[Diagnostic]) -> list[Diagnostic]:
+    """``diags`` sorted by place within each file (files keep the order in which
+    they first appear; diagnostics without a span stay last). The passes run one
+    after another over the whole program, so without this two findings on one
+    line could come out right to left."""
+    rank: dict[str, int] = {}
+    for d in diags:
+        if d.span is not None:
+            rank.setdefault(d.span.file, len(rank))
+
+    def key(d: Diagnostic) -> tuple[int, int, int]:
+        if d.span is None:
+            return (len(rank), 0, 0)
+        return (rank[d.span.file], d.span.line, d.span.column)
+
+    return sorted(diags, key=key)
 
 
 def check_modules(modules: Sequence[ir.Module]) -> list[Diagnostic]:

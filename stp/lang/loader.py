@@ -51,7 +51,8 @@ _PRELUDE_DISPLAY = "stp-prelude:"  # a URI scheme: a SARIF consumer tells it fro
 # A literal such as 1e99999999 would take minutes to expand exactly; refuse it before parsing.
 # So would a literal of thousands of digits (Python also refuses to convert those).
 _HUGE_EXPONENT = re.compile(
-    r"(?<![\w.])[0-9]+(?:\.[0-9]*)?(?:\([0-9]+\))?[eE][+-]?0*[1-9][0-9]{4,}|[0-9]{300,}")
+    r"(?<![\w.])[0-9]+(?:\.[0-9]*)?(?:\([0-9]+\))?[eE][+-]?0*[1-9][0-9]{4,}|[0-9]{401,}")
+_MAX_DIGITS = 400  # stp.lang.native.MAX_NUMBER_DIGITS (not imported here: it loads lark)
 
 
 def prelude_path(name: str) -> Path:
@@ -159,7 +160,8 @@ class _Loader:
                                     f"the number `{huge.group()[:40]}` is too large: its exponent "
                                     "has more than 4 digits" if "e" in huge.group().lower() else
                                     f"the number `{huge.group()[:20]}...` is too large: it has "
-                                    f"{len(huge.group())} digits"))
+                                    f"{len(huge.group())} digits, and a literal may have at most "
+                                    f"{_MAX_DIGITS} digits"))
             return None
         try:
             if dialect == "cmd02" and is_playbook_file(display, text):

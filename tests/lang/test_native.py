@@ -368,7 +368,7 @@ def test_errors_say_what_was_expected_in_words() -> None:
 def test_unexpected_characters() -> None:
     assert error("play P { pre @ }")[0] == "E011"
     code, msg, _, _ = error("const X = \x00")
-    assert code == "E011" and "U+0000" in msg
+    assert code == "E011" and msg == "a NUL byte at 1:11: playbooks are text files"
 
 
 def test_deep_nesting_is_a_clean_diagnostic() -> None:
