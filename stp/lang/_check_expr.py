@@ -76,20 +76,50 @@ class ExprChecker:
 
     def unknown(self, what: str, name: str, span: Span | None, candidates: Sequence[str]) -> None:
         """``E101 unknown <what> `name```, with the nearest candidate as help."""
+        from stp.lang._vocab_hints import import_hint
+
         near = suggest(name, candidates)
-        notes = (f"help: did you mean `{near}`?",) if near else ()
+        notes: tuple[str, ...] = (f"help: did you mean `{near}`?",) if near else ()
+        hint = import_hint(what, name)
+        if hint is not None:  # a shipped vocabulary defines it: the import is missing
+            notes = (hint,)
         self.error("E101", span, f"unknown {what} `{name}`", *notes)
 
     # -- names -----------------------------------------------------------------------
-    def value_names(self, scope: Scope) -> list[str]:
-        """Every name an expression may use here."""
-        names = list(scope) + list(self.members)
+    def value_names(self, scope: Scope, expected: Ty | None = None) -> list[str]:
+        """Every name an expression may use here; with ``expected``, only those
+        of a compatible type (so a condition is not offered an enum member)."""
+        def fits(t: Ty | None) -> bool:
+            return expected is None or t is None or compatible(t, expected)
+
+        names = [n for n, t in scope.items() if fits(t)]
+        names += [m for m, enums in self.members.items()
+                  if expected is None or (expected.kind == "enum" and expected.enum in enums)]
         for n, d in self.prog.vocabulary.items():
-            if not isinstance(d, ir.SkillDecl | ir.GameStatesDecl):
+            if isinstance(d, ir.SkillDecl | ir.GameStatesDecl | ir.EnumDecl):
+                continue
+            if isinstance(d, ir.PredicateDecl | ir.DecisionDecl) and (
+                    expected is not None and (d.params or isinstance(d, ir.DecisionDecl))):
+                continue  # must be called: not a name here
+            if fits(self._decl_type(d)):
                 names.append(n)
-        if self.prog.game_states is not None:
+        if self.prog.game_states is not None and fits(Ty("enum", GAME_STATE_ENUM)):
             names.append(GAME_STATE_VAR)
         return names
+
+    def _decl_type(self, d: object) -> Ty | None:
+        """The type of a named value, when it is known without checking anything."""
+        if isinstance(d, ir.StateVarDecl):
+            return from_ir(d.type)
+        if isinstance(d, ir.PredicateDecl):
+            return BOOL
+        if isinstance(d, ir.PointDecl):
+            return POINT
+        if isinstance(d, ir.ZoneDecl):
+            return ZONE
+        if isinstance(d, ir.ConstDecl):
+            return self._const_types.get(d.name)
+        return None
 
     def const_type(self, decl: ir.ConstDecl, span: Span | None) -> Ty:
         """The type of a constant's value (cycles are reported once, as ``E122``)."""
@@ -140,7 +170,7 @@ class ExprChecker:
             if expected is not None and expected.kind == "enum" and expected.enum in enums:
                 return expected
             return Ty("enum", enums[0])
-        self.unknown("name", e.id, span, self.value_names(scope))
+        self.unknown("name", e.id, span, self.value_names(scope, expected))
         return ANY
 
     # -- expressions -----------------------------------------------------------------
