@@ -8,7 +8,7 @@ import importlib
 import pytest
 
 MODULES = ["stp.lang.loader", "stp.lang.check", "stp.lang.json_ir", "stp.lang.dialects",
-           "stp.lang.source"]
+           "stp.lang.source", "stp.lang.keywords"]
 
 
 @pytest.mark.parametrize("name", MODULES)
