@@ -64,3 +64,14 @@ def test_compile_own_leaves_the_vocabulary_out(capsys: pytest.CaptureFixture[str
     assert len(full["plays"]) >= len(own["plays"])
     assert not any(own["vocabulary"].values()) and any(full["vocabulary"].values())
     assert set(own) == set(full)
+
+
+def test_a_legacy_name_the_native_language_reserves(tmp_path: Path,
+                                                     capsys: pytest.CaptureFixture[str]) -> None:
+    f = tmp_path / "t.tu"
+    f.write_text("timeout\nPRECOND ourBall\nrole[0]\n  Goalkeeper\n  GOAL\n")
+    assert main(["compile", str(f)]) == 0  # the IR is fine
+    capsys.readouterr()
+    assert main(["compile", str(f), "--format", "stp"]) == 1
+    err = capsys.readouterr().err
+    assert "cannot be written in the native dialect: `timeout` is a keyword" in err

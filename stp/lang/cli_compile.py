@@ -92,9 +92,14 @@ def run(args: argparse.Namespace) -> int:
         if result.root is None:
             print("stp compile: nothing to print", file=sys.stderr)
             return 1
-        from stp.lang.printer import print_module
+        from stp.lang.printer import PrintError, print_module
 
-        text = print_module(result.root)
+        try:
+            text = print_module(result.root)
+        except PrintError as exc:  # a legacy name that the native language reserves
+            print(f"stp compile: {args.file} cannot be written in the native dialect: {exc}",
+                  file=sys.stderr)
+            return 1
     if args.output is None:
         sys.stdout.write(text)
         sys.stdout.flush()

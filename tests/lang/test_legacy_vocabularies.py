@@ -90,3 +90,18 @@ def test_shipped_legacy_playbooks_compile(path: Path) -> None:
 
     result = compile_file(str(path))
     assert result.ok, result.render_diagnostics()
+
+
+def test_game_state_names_agree_everywhere() -> None:
+    """``stp.world.GameState`` values are the msl vocabulary's game states, and the
+    docs and the prelude call them by those names (`kickoff_ours`, not `our_kickoff`)."""
+    from stp.lang.loader import compile_text
+    from stp.world import GameState
+
+    prog = compile_text('import "msl"\n', "g.stp").program
+    assert prog.game_states is not None
+    assert set(prog.game_states.members) == {g.value for g in GameState}
+    root = Path(__file__).parents[2]
+    for rel in ("docs/recording-format.md", "docs/language.md", "stp/lang/prelude/msl_base.stp"):
+        text = (root / rel).read_text(encoding="utf-8")
+        assert "OUR_KICKOFF" not in text and "`our_kickoff`, ..." not in text, rel
