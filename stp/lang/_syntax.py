@@ -132,35 +132,37 @@ _PARSERS: dict[tuple[str, str], Lark] = {}
 
 _WORD_END = r"(?![A-Za-z0-9_])"
 _KEYWORD_PRIORITY = 1  # above lark's default 0: a whole keyword wins over a name
-_LEXER_EDITION = "keywords-at-word-boundaries-1"  # part of the table cache's key
+_LEXER_EDITION = "keywords-at-word-boundaries-2"  # part of the table cache's key
+_WORD_TERMINALS = ("NAME", "WORD")  # the grammars' name terminal (cmd02 says WORD)
 
 
 def keyword_boundaries(term: Any) -> None:
-    """Make a keyword terminal (a fixed word such as ``pre`` or ``PRECOND``, or a
-    choice of words such as ``"success" | "failure"``) match only a whole word:
-    it becomes a regular expression ending at a word boundary, tried before the
-    name terminal. (Lark's lexer matches a fixed string as a prefix of a longer
-    word where no name is expected.) Used as lark's ``edit_terminals``."""
+    """Make a choice of keywords (``"success" | "failure"``, a regular expression
+    to lark) match only a whole word, tried before the name terminal. Used as
+    lark's ``edit_terminals``; single keywords are handled by :func:`_word_lexer`."""
     from lark.lexer import PatternRE
 
     pattern = term.pattern
-    if type(pattern).__name__ == "PatternStr":
-        value = pattern.value
-        if not (value.isidentifier() and value.isascii()) or pattern.flags:
-            return
-        words = [value]
-    else:
-        m = _WORD_CHOICE.fullmatch(pattern.value)
-        if m is None or pattern.flags:
-            return
-        words = m.group(1).split("|")
-    alternatives = "|".join(words)
-    term.pattern = PatternRE(f"(?:{alternatives}){_WORD_END}", ())
+    if type(pattern).__name__ != "PatternRE" or pattern.flags:
+        return
+    m = _WORD_CHOICE.fullmatch(pattern.value)
+    if m is None:
+        return
+    term.pattern = PatternRE(f"(?:{m.group(1)}){_WORD_END}", ())
     term.priority = _KEYWORD_PRIORITY
 
 
 _WORD_CHOICE = re.compile(r"\(\?:([A-Za-z_][A-Za-z_0-9]*(?:\|[A-Za-z_][A-Za-z_0-9]*)*)\)")
 _KEYWORD_RE = re.compile(r"\(\?:([A-Za-z_0-9|]+)\)" + re.escape(_WORD_END))
+
+
+def _keyword_of(term: Any) -> tuple[str, ...]:
+    pattern = term.pattern
+    if type(pattern).__name__ == "PatternStr":
+        value = pattern.value
+        return (value,) if value.isidentifier() and value.isascii() and not pattern.flags else ()
+    m = _KEYWORD_RE.fullmatch(pattern.value)
+    return tuple(m.group(1).split("|")) if m else ()
 
 
 def keyword_words(parser: Lark, name: str) -> tuple[str, ...]:
@@ -170,8 +172,35 @@ def keyword_words(parser: Lark, name: str) -> tuple[str, ...]:
         term = parser.get_terminal(name)
     except (KeyError, AttributeError):
         return ()
-    m = _KEYWORD_RE.fullmatch(term.pattern.value)
-    return tuple(m.group(1).split("|")) if m else ()
+    return _keyword_of(term)
+
+
+def _word_lexer(parser: Lark) -> None:
+    """Replace ``parser``'s contextual lexer by one in which every parser state that
+    accepts a keyword also lexes names. Lark's lexer folds a keyword into the name
+    terminal where both are expected (a whole word is a name unless it is the
+    keyword), but where only keywords are expected it matches a keyword as a
+    prefix: ``prewe_have_ball`` was ``pre we_have_ball``. With the name terminal
+    there too, the whole word is read, and a word that is no keyword is an error
+    at the word (with a suggestion, see :func:`_keyword_diagnostic`). Tokens are
+    otherwise the same, so is the cost."""
+    from lark.lexer import ContextualLexer
+
+    frontend = parser.parser
+    conf = frontend.lexer_conf
+    names = {t.name for t in conf.terminals}
+    word = next((w for w in _WORD_TERMINALS if w in names), None)
+    if word is None:
+        return
+    keywords = {t.name for t in conf.terminals if _keyword_of(t)}
+    table = frontend.parser.parser.parse_table
+    states: dict[int, list[str]] = {}
+    for idx, actions in table.states.items():
+        accepts = list(actions)
+        if word not in actions and not keywords.isdisjoint(actions):
+            accepts.append(word)
+        states[idx] = accepts
+    frontend.lexer = ContextualLexer(conf, states)
 
 
 def _cache_file(name: str, text: str, start: str) -> str | None:
@@ -212,6 +241,7 @@ def get_parser(name: str, start: str = "start") -> Lark:
             parser = Lark(text, **options)
     finally:
         lark_logger.setLevel(old_level)
+    _word_lexer(parser)
     _install_positions(parser)
     _PARSERS[key] = parser
     return parser

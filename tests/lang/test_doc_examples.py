@@ -3,7 +3,7 @@
 Every fenced block names its language. Playbook blocks (`stp`, `tu`, `cmd`,
 `cmd02`) are compiled as a file of their own in that dialect and must give no
 error; a block marked `fragment` (` ```stp fragment `: an excerpt that needs the
-names of a vocabulary around it) is exempt. JSON blocks must parse unless marked
+names of a vocabulary around it) need not compile, but a native one must parse. JSON blocks must parse unless marked
 as fragments, Python blocks must be valid Python; `sh` and `text` blocks are
 shown as they are.
 """
@@ -53,6 +53,10 @@ def test_example(doc: str, line: int, info: list[str], body: str) -> None:
         f"{doc}:{line}: a fenced block must name its language ({', '.join(KNOWN)})")
     lang = info[0]
     if "fragment" in info:
+        if lang == "stp":  # an excerpt still parses
+            from stp.lang.native import parse
+
+            assert parse(body, f"{doc}:{line}")[1] == [], f"{doc}:{line}"
         return
     if lang in PLAYBOOK_LANGUAGES:
         # named after the document, so that a relative import would resolve from docs/

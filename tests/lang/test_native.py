@@ -430,7 +430,7 @@ def test_every_example_in_the_language_reference_parses() -> None:
     from pathlib import Path
 
     doc = Path(__file__).resolve().parents[2] / "docs" / "language.md"
-    blocks = re.findall(r"```stp\n(.*?)```", doc.read_text(encoding="utf-8"), re.S)
+    blocks = re.findall(r"```stp[^\n]*\n(.*?)```", doc.read_text(encoding="utf-8"), re.S)
     assert len(blocks) >= 10
     for block in blocks:
         m, diags = parse(block, "language.md")
