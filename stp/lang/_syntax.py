@@ -42,7 +42,7 @@ import logging
 import os
 import re
 import sys
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any, TypeVar
@@ -194,7 +194,7 @@ def _word_lexer(parser: Lark) -> None:
         return
     keywords = {t.name for t in conf.terminals if _keyword_of(t)}
     table = frontend.parser.parser.parse_table
-    states: dict[int, list[str]] = {}
+    states: dict[int, Collection[str]] = {}
     for idx, actions in table.states.items():
         accepts = list(actions)
         if word not in actions and not keywords.isdisjoint(actions):
