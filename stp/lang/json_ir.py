@@ -3,8 +3,10 @@
 The schema is documented in ``docs/ir-schema.md`` and ``docs/ir.schema.json``.
 In short:
 
-- the top level is ``{"ir_version": 2, "source": {...}, "plays": [...],
-  "tactics": [...], "playbooks": [...], "vocabulary": {...}}``;
+- the top level is ``{"ir_version": 3, "source": {...}, "plays": [...],
+  "tactics": [...], "playbooks": [...], "vocabulary": {...}}``; ``plays`` are the
+  plays of the compiled files, and the shipped vocabularies' own plays (``MSLDefault``)
+  are in ``vocabulary.plays``;
 - every IR node is an object whose ``"kind"`` is the node's class in snake case
   (``bool_op``, ``in_zone``, ``tactic_call``) and whose other keys are the IR's
   field names (plays say ``timeout`` for the IR's ``timeout_s``);
@@ -39,6 +41,7 @@ from stp.lang import ir
 
 if TYPE_CHECKING:
     from stp.lang.loader import CompileResult
+
 
 __all__ = ["node_to_json", "result_to_json", "dumps", "number", "span_to_json",
            "VOCABULARY_SECTIONS"]
@@ -120,13 +123,17 @@ def result_to_json(result: CompileResult, own: bool = False) -> dict[str, Any]:
     def keep(name: str) -> bool:
         return mine is None or name in mine
 
-    vocab: dict[str, list[Any]] = {s: [] for s in sorted(set(VOCABULARY_SECTIONS.values()))}
+    vocab: dict[str, Any] = {s: [] for s in sorted(set(VOCABULARY_SECTIONS.values()))}
     for name, decl in prog.vocabulary.items():
         if keep(name):
             vocab[VOCABULARY_SECTIONS[type(decl)]].append(node_to_json(decl))
     vocab["constraints"] = [node_to_json(c) for n, c in prog.constraints.items() if keep(n)]
     vocab["role_types"] = [node_to_json(r) for n, r in prog.role_types.items() if keep(n)]
     vocab["settings"] = [node_to_json(s) for n, s in prog.settings.items() if keep(n)]
+    vocab["team"] = node_to_json(prog.team) if prog.team is not None and not own else None
+    compiled = {p.name for p in result.plays}
+    vocab["plays"] = [node_to_json(p) for p in prog.plays.values()
+                      if p.name not in compiled and keep(p.name)]
     return {
         "ir_version": ir.IR_VERSION,
         "source": {
@@ -134,7 +141,7 @@ def result_to_json(result: CompileResult, own: bool = False) -> dict[str, Any]:
             "dialect": result.dialect,
             "modules": [{"path": m.path, "dialect": m.dialect} for m in result.modules],
         },
-        "plays": [node_to_json(p) for n, p in prog.plays.items() if keep(n)],
+        "plays": [node_to_json(p) for p in result.plays if keep(p.name)],
         "tactics": [node_to_json(t) for n, t in prog.tactics.items() if keep(n)],
         "playbooks": [node_to_json(p) for n, p in prog.playbooks.items() if keep(n)],
         "vocabulary": vocab,

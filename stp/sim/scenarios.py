@@ -19,7 +19,7 @@ runs (same seed, different policies) start identically.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,12 +27,13 @@ import numpy as np
 from stp.errors import ConfigError
 from stp.geometry import Polygon, rect
 from stp.sim.field import FieldGeometry, MSL_22x14
-from stp.sim.referee import Event, EventKind
+from stp.sim.referee import Event, EventKind, restart_after
 from stp.sim.teams import Team
 from stp.world import Vec
 
 __all__ = ["RobotPlacement", "Placement", "Scenario", "Attack", "Match", "FreeSetup",
-           "eleven_v_eleven", "ZONE_1", "ZONE_2", "attack_zone", "make_scenario", "SCENARIO_NAMES"]
+           "eleven_v_eleven", "ZONE_1", "ZONE_2", "attack_zone", "make_scenario", "SCENARIO_NAMES",
+           "register_setup_loader"]
 
 ZONE_1: Polygon = rect(-7.0, -8.0, 7.0, -3.0)
 """Ball zone 1 of the paper's Fig. 4a (the tu vocabulary's ``ballZone1``)."""
@@ -129,27 +130,40 @@ class Attack(Scenario):
     time_limit_s: float | None = 60.0
     passes_for_possession: int = 4
     """Completed passes after which the attack counts as ``possession`` (paper: 4)."""
+    touchline_margin_m: float = 1.0
+    """The ball starts at least this far inside the touch lines. A ball nearer the
+    line than about a robot's footprint plus its mouth offset (0.52 + 0.37 m) is
+    pushed out by the first robot that reaches it from the field side, which is no
+    test of a play (before this margin, 21 of 22 attacks whose ball started within
+    1.5 m of a touch line were lost). Estimate: 1 m, about that distance."""
 
     def __post_init__(self) -> None:
         if self.zone not in (1, 2):
             raise ConfigError(f"attack zone must be 1 or 2, got {self.zone!r}")
         if len(self.own_ids) < 1 or len(self.opp_ids) < 1:
             raise ConfigError("an attack needs robots on both teams")
+        m = self.touchline_margin_m
+        if isinstance(m, bool) or not isinstance(m, int | float) or not 0 <= m < 5:
+            raise ConfigError(f"touchline_margin_m must be a number in [0, 5) m, got {m!r}")
 
     def place(self, rng: np.random.Generator) -> Placement:
-        """The ball lies loose, uniform in the zone (the paper's attacks start as
-        the AttackerMain intercepts it). Our keeper (first id) stands on our goal
-        line; the next attacker uniformly 1-2.5 m from the ball on our side of it;
-        the other attackers uniform in the band from our penalty area to 2 m beyond
-        the ball; the defenders uniform 3-7 m goal-side of the ball, within 4 m
-        across (defending between the ball and their goal). Everything keeps 0.8 m
-        from everything else."""
+        """The ball lies loose, uniform in the zone but ``touchline_margin_m`` inside
+        the touch lines (the paper's attacks start as the AttackerMain intercepts it,
+        Fig. 4b). Our keeper (first id) stands 0.5 m in front of our goal line; the
+        next attacker (the AttackerMain) 1-2.5 m from the ball on our side of it
+        (uniform in radius and angle); the other
+        attackers uniform in the band from 0.5 m beyond our penalty area to 2 m
+        beyond the ball (at most 3 m from their goal line), 0.5 m inside the touch
+        lines; the defenders uniform 3-7 m goal-side of the ball (at most 1 m from
+        their goal line), within 4 m across (defending between the ball and their
+        goal). Everything keeps 0.8 m from everything else. The draw uses only the
+        placement stream, so every arm of an experiment starts alike for a seed."""
         g = self.field
         zone = attack_zone(self.zone)
         (x0, y0), (x1, y1) = zone.vertices[0], zone.vertices[2]
         hw, hl = g.half_width_m - 0.5, g.half_length_m
         # the zones are the 22 x 14 m field's; on a smaller field, their part on it
-        bw, bl = g.half_width_m - 0.11, g.half_length_m - 0.11
+        bw, bl = g.half_width_m - max(0.11, self.touchline_margin_m), g.half_length_m - 0.11
         x0, x1, y0, y1 = max(x0, -bw), min(x1, bw), max(y0, -bl), min(y1, bl)
         ball = (float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
         taken: list[Vec] = [ball]
@@ -239,15 +253,11 @@ class Match(Scenario):
         return Placement((b[0], b[1]), tuple(robots))
 
     def restart(self, event: Event) -> tuple[float, Vec] | None:
-        """A simplified referee: after a goal the ball goes back to the centre spot;
-        after it went out, to the point 0.5 m inside the field nearest to where it
-        crossed (standing in for throw-ins, corners and goal kicks)."""
-        if event.kind is EventKind.GOAL:
-            return (self.restart_delay_s, (0.0, 0.0))
-        if event.kind is EventKind.OUT:
-            x, y = float(event.data.get("x_m", 0.0)), float(event.data.get("y_m", 0.0))
-            hw, hl = self.field.half_width_m - 0.5, self.field.half_length_m - 0.5
-            return (self.restart_delay_s, (max(-hw, min(hw, x)), max(-hl, min(hl, y))))
+        """Play restarts as the MSL rules say (:func:`stp.sim.referee.restart_after`:
+        throw-in, goal kick or corner to the team that did not touch the ball last,
+        kick-off after a goal), ``restart_delay_s`` after the ball went out."""
+        if event.kind is EventKind.GOAL or event.kind is EventKind.OUT:
+            return (self.restart_delay_s, restart_after(self.field, event)[1])
         return None
 
 
@@ -286,6 +296,16 @@ class FreeSetup(Scenario):
 SCENARIO_NAMES = ("attack", "5v5", "11v11", "file")
 """Names accepted by :func:`make_scenario`."""
 
+_SETUP_LOADERS: dict[str, Callable[[str], Scenario]] = {}
+
+
+def register_setup_loader(name: str, loader: Callable[[str], Scenario]) -> None:
+    """Make :func:`make_scenario` build scenario ``name`` from a path with ``loader``
+    (:mod:`stp.sim.setup_file` registers ``"file"`` when it is imported, which the
+    package's ``__init__`` does; a registry, so that this module need not import the
+    set-up file reader, which imports this module)."""
+    _SETUP_LOADERS[name] = loader
+
 
 def make_scenario(name: str, *, zone: int = 1, setup: str | None = None,
                   field: FieldGeometry = MSL_22x14) -> Scenario:
@@ -300,6 +320,8 @@ def make_scenario(name: str, *, zone: int = 1, setup: str | None = None,
     if name == "file":
         if setup is None:
             raise ConfigError("scenario 'file' needs a set-up file")
-        from stp.sim.setup_file import load_setup
-        return load_setup(setup)
+        loader = _SETUP_LOADERS.get("file")
+        if loader is None:  # pragma: no cover - stp.sim's __init__ registers it
+            raise ConfigError("no set-up file loader is registered (import stp.sim)")
+        return loader(setup)
     raise ConfigError(f"unknown scenario {name!r} (known: {', '.join(SCENARIO_NAMES)})")

@@ -4,7 +4,8 @@ Every fenced block names its language. Playbook blocks (`stp`, `tu`, `cmd`,
 `cmd02`) are compiled as a file of their own in that dialect and must give no
 error; a block marked `fragment` (` ```stp fragment `: an excerpt that needs the
 names of a vocabulary around it) need not compile, but a native one must parse. JSON blocks must parse unless marked
-as fragments, Python blocks must be valid Python; `sh` and `text` blocks are
+as fragments, Python blocks must be valid Python (a ``>>>`` session: each
+example); `sh` and `text` blocks are
 shown as they are.
 """
 
@@ -66,4 +67,10 @@ def test_example(doc: str, line: int, info: list[str], body: str) -> None:
     elif lang == "json":
         json.loads(body)
     elif lang == "python":
-        ast.parse(body)
+        if body.lstrip().startswith(">>>"):  # a doctest session (run by its page's own test)
+            import doctest
+
+            for example in doctest.DocTestParser().get_examples(body):
+                ast.parse(example.source)
+        else:
+            ast.parse(body)
