@@ -26,7 +26,8 @@ from collections.abc import Iterable
 
 __all__ = ["RESERVED_WORDS", "SOFT_KEYWORDS", "LONG_FORMS", "suggest_keyword"]
 
-SOFT_KEYWORDS = frozenset({"done", "hold", "point", "zone", "target", "to", "success", "failure"})
+SOFT_KEYWORDS = frozenset({"done", "hold", "point", "zone", "target", "to", "success", "failure",
+                           "team", "own", "opponents", "outside", "robot", "outcomes", "sensed"})
 """Native keywords that remain usable as names (the shipped vocabularies use them)."""
 
 RESERVED_WORDS = frozenset({

@@ -83,3 +83,14 @@ def test_whole_keywords_still_work_in_every_dialect() -> None:
     assert not _errors(_PLAY.format(clause="pre we_have_ball\n  timeout 30\n  weight 2"), "stp")
     assert not _errors("PRECOND offense\nNUMROBOTS 1 1\nROLE 0\n  Goalkeeper\n", "cmd")
     assert not _errors("A\nPRECOND ourBall\nrole[0]\n  Goalkeeper\n  GOAL\n", "tu")
+
+
+def test_every_native_keyword_is_reserved_or_soft() -> None:
+    """A keyword added to the grammar must be classified (docs/language.md lists both)."""
+    from stp.lang._syntax import get_parser, keyword_words
+    from stp.lang.keywords import RESERVED_WORDS, SOFT_KEYWORDS
+
+    p = get_parser("stp")
+    words = {w for t in p.terminals for w in keyword_words(p, t.name)}
+    assert words - RESERVED_WORDS - SOFT_KEYWORDS == set()
+    assert not RESERVED_WORDS & SOFT_KEYWORDS
