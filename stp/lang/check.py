@@ -247,7 +247,7 @@ def check_tactics(prog: Program) -> list[Diagnostic]:
             near = suggest(event, emitted)
             outcome = _misspelt_outcome(event) if near is None else None
             if outcome is not None:
-                ec.error("E130", span, f"`on {event}` is neither a skill outcome nor an emitted "
+                ec.error("E133", span, f"`on {event}` is neither a skill outcome nor an emitted "
                          "event", f"help: did you mean `{outcome}`? (a skill reports `succeeded` "
                          "or `failed`)")
                 continue

@@ -137,8 +137,8 @@ def test_misspelt_skill_outcome_is_an_error(word: str, outcome: str) -> None:
     text = ('import "_vocab.stp"\ntactic T {\n  initial w\n'
             f'  state w {{ do stop(); on {word} -> w }}\n}}\n')
     result = compile_text(text, str(FIXTURES / "t.stp"), "stp")
-    (d,) = [d for d in result.diagnostics if d.code in ("E130", "W101")]
-    assert d.code == "E130" and f"did you mean `{outcome}`?" in d.notes[0]
+    (d,) = [d for d in result.diagnostics if d.code in ("E133", "W101")]
+    assert d.code == "E133" and f"did you mean `{outcome}`?" in d.notes[0]
 
 
 def test_event_near_an_emitted_one_stays_a_warning() -> None:
