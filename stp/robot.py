@@ -28,10 +28,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
+from stp.errors import ConfigError
 from stp.geometry import Zone
 from stp.world import Vec, WorldState
 
-__all__ = ["SkillStatus", "Command", "Value", "Robot"]
+__all__ = ["SkillStatus", "Command", "Value", "Robot", "MotionLimits", "MotionLimited",
+           "DEFAULT_MOTION_LIMITS", "motion_limits_of"]
 
 Value = bool | int | float | str | Vec | Zone
 """A concrete argument or decision result."""
@@ -81,3 +83,53 @@ class Robot(Protocol):
     def decide(self, decision: str, args: Mapping[str, Value]) -> Value:
         """Evaluate a decision function (``choose_pass_receiver``...)."""
         ...
+
+
+@dataclass(frozen=True, slots=True)
+class MotionLimits:
+    """A robot's translational limits, used for time-based role-assignment cost.
+    Defaults: 2 m/s and 3 m/s^2, the simulator's default robot
+    (:class:`stp.sim.specs.RobotLimits`, which cites published MSL configurations)."""
+
+    max_speed_mps: float = 2.0
+    max_accel_mps2: float = 3.0
+
+    def __post_init__(self) -> None:
+        for name in ("max_speed_mps", "max_accel_mps2"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not v > 0 or v == float("inf"):
+                raise ConfigError(f"MotionLimits.{name} must be a positive finite number, got {v!r}")
+
+    def travel_time_s(self, distance_m: float) -> float:
+        """Time to cover ``distance_m`` from standstill to standstill under a
+        trapezoidal (or, when too short to reach top speed, triangular) profile."""
+        d = abs(distance_m)
+        v, a = self.max_speed_mps, self.max_accel_mps2
+        if d * a <= v * v:  # never reaches top speed: accelerate d/2, brake d/2
+            return 2.0 * (d / a) ** 0.5
+        return d / v + v / a
+
+
+DEFAULT_MOTION_LIMITS = MotionLimits()
+"""The limits assumed for a robot that does not report its own."""
+
+
+@runtime_checkable
+class MotionLimited(Protocol):
+    """Optional addition to :class:`Robot`: a robot that reports its motion limits.
+    It is a separate protocol so that existing implementations of :class:`Robot`
+    stay valid; :func:`motion_limits_of` falls back to :data:`DEFAULT_MOTION_LIMITS`."""
+
+    def motion_limits(self) -> MotionLimits:
+        """This robot's speed and acceleration limits."""
+        ...
+
+
+def motion_limits_of(robot: object) -> MotionLimits:
+    """The robot's own limits if it reports them (:class:`MotionLimited`), else
+    :data:`DEFAULT_MOTION_LIMITS`."""
+    if isinstance(robot, MotionLimited):
+        lim = robot.motion_limits()
+        if isinstance(lim, MotionLimits):
+            return lim
+    return DEFAULT_MOTION_LIMITS

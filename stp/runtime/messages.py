@@ -1,0 +1,287 @@
+"""The one message schema both transports carry, and its authenticated codec.
+
+A robot broadcasts one :class:`Beacon` per control tick. The wire form is
+
+``b"STP1" || HMAC-SHA256(team_key, b"STP1" || body) || body``
+
+where ``body`` is compact JSON (sorted keys, no spaces) of the beacon's fields
+under one-letter keys. Decoding checks the frame and the tag *before* it parses
+anything, then validates every field (type, range, length, name syntax) and
+refuses unknown keys. Nothing is ever unpickled or evaluated: a message is data.
+
+Errors are values of :class:`DropKind`, raised inside :class:`MessageError`, so
+that the receiver can count them (:mod:`stp.runtime.inbox`).
+"""
+
+from __future__ import annotations
+
+import enum
+import hashlib
+import hmac
+import json
+import re
+from dataclasses import dataclass
+from typing import Any
+
+from stp.errors import STPError
+
+__all__ = [
+    "MAGIC", "MAX_MESSAGE_BYTES", "TAG_BYTES", "DropKind", "MessageError", "LatchedEvent",
+    "RoleProgress", "Beacon", "encode", "decode", "playbook_hash",
+]
+
+MAGIC = b"STP1"
+TAG_BYTES = 32
+MAX_MESSAGE_BYTES = 16384
+"""Upper bound on a frame: an 11-robot cost matrix and a dozen latched events fit
+in about 2 KiB; anything far larger is refused before it is parsed."""
+MAX_ROBOTS = 32
+MAX_EVENTS = 32
+_INT_MAX = (1 << 53) - 1  # exact in JSON parsers that use doubles
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,63}\Z")
+_HEX16 = re.compile(r"[0-9a-f]{16}\Z")
+
+
+class DropKind(enum.Enum):
+    """Why a received message was dropped."""
+
+    MALFORMED = "malformed"
+    """Not a frame, oversized, not JSON, or a field of the wrong type or range."""
+    FORGED = "forged"
+    """The HMAC tag does not match the team key."""
+    REPLAYED = "replayed"
+    """A sequence number already seen (or too old) for this sender and epoch, or an
+    epoch older than the sender's latest."""
+    WRONG_PLAYBOOK = "wrong_playbook"
+    """Sent under a different playbook (hash mismatch)."""
+    WRONG_TEAM = "wrong_team"
+    """Addressed to another team."""
+    UNKNOWN_SENDER = "unknown_sender"
+    """A sender id outside the configured roster."""
+    EQUIVOCATION = "equivocation"
+    """A second, different vote from one sender for one cycle (kept: the first)."""
+
+
+class MessageError(STPError):
+    """A message that cannot be accepted; ``kind`` says why, ``detail`` where."""
+
+    def __init__(self, kind: DropKind, detail: str) -> None:
+        self.kind = kind
+        self.detail = detail
+        super().__init__(f"{kind.value} message: {detail}")
+
+
+@dataclass(frozen=True, slots=True)
+class LatchedEvent:
+    """A tactic event (``emit pass(receiver)``), re-sent every cycle until the
+    robots it concerns report it consumed. ``event_id`` is unique per sender and
+    epoch; ``role`` is the role-index argument (``None``: no argument)."""
+
+    event_id: int
+    name: str
+    role: int | None = None
+    cycle: int = 0
+
+
+@dataclass(frozen=True, slots=True)
+class RoleProgress:
+    """Where the sender's role stands: tactic index in the role's sequence and the
+    state name, so that a robot taking the role over continues from there."""
+
+    role: int
+    tactic: int
+    state: str
+
+
+@dataclass(frozen=True, slots=True)
+class Beacon:
+    """What one robot tells its team each control tick.
+
+    ``vote`` is the play it votes for in ``cycle`` (``None``: it abstains, but is
+    heard); ``play`` is the play it is executing (``None``: the default play).
+    ``assignment`` is its proposed role assignment for ``play``: the robot id per
+    role index (``-1``: unfilled). ``costs`` is its cost matrix for that
+    assignment, row per robot of ``cost_robots``, in integer millimetres or
+    milliseconds (integers, so that averaging is exact and identical everywhere).
+    """
+
+    team: int
+    sender: int
+    epoch: int
+    seq: int
+    cycle: int
+    playbook: str
+    """First 16 hex digits of :func:`playbook_hash`."""
+    vote: str | None = None
+    play: str | None = None
+    assignment: tuple[int, ...] = ()
+    cost_robots: tuple[int, ...] = ()
+    costs: tuple[tuple[int, ...], ...] = ()
+    events: tuple[LatchedEvent, ...] = ()
+    consumed: tuple[tuple[int, int, int], ...] = ()
+    """Events this robot has consumed: ``(sender, epoch, event_id)``."""
+    progress: RoleProgress | None = None
+
+
+def playbook_hash(text: str | bytes) -> str:
+    """The 16-hex-digit tag of a playbook: SHA-256 of its canonical form (the
+    caller passes, e.g., the IR's JSON), truncated to 64 bits."""
+    data = text.encode() if isinstance(text, str) else text
+    return hashlib.sha256(data).hexdigest()[:16]
+
+
+# --------------------------------------------------------------------- encoding
+
+
+def _tag(key: bytes, body: bytes) -> bytes:
+    return hmac.new(key, MAGIC + body, hashlib.sha256).digest()
+
+
+def encode(msg: Beacon, key: bytes) -> bytes:
+    """The authenticated wire form of ``msg`` under ``key``."""
+    d: dict[str, Any] = {"t": msg.team, "s": msg.sender, "e": msg.epoch, "q": msg.seq,
+                         "c": msg.cycle, "h": msg.playbook}
+    if msg.vote is not None:
+        d["v"] = msg.vote
+    if msg.play is not None:
+        d["p"] = msg.play
+    if msg.assignment:
+        d["a"] = list(msg.assignment)
+    if msg.cost_robots:
+        d["r"] = list(msg.cost_robots)
+        d["m"] = [list(row) for row in msg.costs]
+    if msg.events:
+        d["x"] = [[ev.event_id, ev.name, ev.role, ev.cycle] for ev in msg.events]
+    if msg.consumed:
+        d["k"] = [list(c) for c in msg.consumed]
+    if msg.progress is not None:
+        d["g"] = [msg.progress.role, msg.progress.tactic, msg.progress.state]
+    body = json.dumps(d, separators=(",", ":"), sort_keys=True).encode()
+    return MAGIC + _tag(key, body) + body
+
+
+def decode(data: bytes, key: bytes) -> Beacon:
+    """Check and parse one frame; raises :class:`MessageError` (``MALFORMED`` or
+    ``FORGED``). Replay, team and playbook checks are the receiver's
+    (:class:`stp.runtime.inbox.Inbox`), since they need its state."""
+    if not isinstance(data, bytes | bytearray | memoryview):
+        raise MessageError(DropKind.MALFORMED, f"expected bytes, got {type(data).__name__}")
+    data = bytes(data)
+    if len(data) > MAX_MESSAGE_BYTES:
+        raise MessageError(DropKind.MALFORMED, f"{len(data)} bytes, more than {MAX_MESSAGE_BYTES}")
+    if len(data) < len(MAGIC) + TAG_BYTES + 2 or not data.startswith(MAGIC):
+        raise MessageError(DropKind.MALFORMED, "not an STP1 frame")
+    tag, body = data[len(MAGIC):len(MAGIC) + TAG_BYTES], data[len(MAGIC) + TAG_BYTES:]
+    if not hmac.compare_digest(tag, _tag(key, body)):
+        raise MessageError(DropKind.FORGED, "authentication tag does not match the team key")
+    try:
+        d = json.loads(body, parse_constant=_no_constant)
+    except (ValueError, RecursionError) as exc:
+        raise MessageError(DropKind.MALFORMED, f"body is not JSON ({exc})") from None
+    return _validate(d)
+
+
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not allowed")
+
+
+_KEYS = frozenset("tseqchvparmxkg")
+
+
+def _bad(field: str, what: str, got: object) -> MessageError:
+    shown = repr(got)
+    if len(shown) > 40:
+        shown = shown[:37] + "..."
+    return MessageError(DropKind.MALFORMED, f"field `{field}`: expected {what}, got {shown}")
+
+
+def _int(d: dict[str, Any], k: str, lo: int, hi: int) -> int:
+    v = d.get(k)
+    if type(v) is not int or not lo <= v <= hi:
+        raise _bad(k, f"an integer in [{lo}, {hi}]", v)
+    return v
+
+
+def _name(v: object, field: str) -> str:
+    if not isinstance(v, str) or not _NAME.match(v):
+        raise _bad(field, "an identifier", v)
+    return v
+
+
+def _ints(v: object, field: str, lo: int, hi: int, max_len: int) -> tuple[int, ...]:
+    if not isinstance(v, list) or len(v) > max_len:
+        raise _bad(field, f"a list of at most {max_len} integers", v)
+    for x in v:
+        if type(x) is not int or not lo <= x <= hi:
+            raise _bad(field, f"integers in [{lo}, {hi}]", x)
+    return tuple(v)
+
+
+def _validate(d: object) -> Beacon:
+    if not isinstance(d, dict):
+        raise _bad("(body)", "an object", d)
+    extra = set(d) - _KEYS
+    if extra:
+        raise MessageError(DropKind.MALFORMED, f"unknown field(s) {sorted(extra)}")
+    team = _int(d, "t", 0, 255)
+    sender = _int(d, "s", 0, 255)
+    epoch = _int(d, "e", 0, _INT_MAX)
+    seq = _int(d, "q", 0, _INT_MAX)
+    cycle = _int(d, "c", -_INT_MAX, _INT_MAX)
+    h = d.get("h")
+    if not isinstance(h, str) or not _HEX16.match(h):
+        raise _bad("h", "16 lower-case hex digits", h)
+    vote = _name(d["v"], "v") if "v" in d else None
+    play = _name(d["p"], "p") if "p" in d else None
+    assignment = _ints(d["a"], "a", -1, 255, MAX_ROBOTS) if "a" in d else ()
+    cost_robots: tuple[int, ...] = ()
+    costs: tuple[tuple[int, ...], ...] = ()
+    if ("r" in d) != ("m" in d):
+        raise MessageError(DropKind.MALFORMED, "fields `r` and `m` come together")
+    if "r" in d:
+        cost_robots = _ints(d["r"], "r", 0, 255, MAX_ROBOTS)
+        m = d["m"]
+        if not isinstance(m, list) or len(m) != len(cost_robots):
+            raise _bad("m", f"{len(cost_robots)} rows", m)
+        rows = tuple(_ints(row, "m", 0, 10**9, MAX_ROBOTS) for row in m)
+        if len({len(r) for r in rows}) > 1:
+            raise MessageError(DropKind.MALFORMED, "field `m`: rows of different lengths")
+        costs = rows
+    events: list[LatchedEvent] = []
+    if "x" in d:
+        x = d["x"]
+        if not isinstance(x, list) or len(x) > MAX_EVENTS:
+            raise _bad("x", f"a list of at most {MAX_EVENTS} events", x)
+        for ev in x:
+            if not isinstance(ev, list) or len(ev) != 4:
+                raise _bad("x", "[id, name, role|null, cycle]", ev)
+            eid, name, role, ecyc = ev
+            if type(eid) is not int or not 0 <= eid <= _INT_MAX:
+                raise _bad("x", "an event id", eid)
+            if role is not None and (type(role) is not int or not 0 <= role < MAX_ROBOTS):
+                raise _bad("x", "a role index or null", role)
+            if type(ecyc) is not int or abs(ecyc) > _INT_MAX:
+                raise _bad("x", "a cycle number", ecyc)
+            events.append(LatchedEvent(eid, _name(name, "x"), role, ecyc))
+    consumed: list[tuple[int, int, int]] = []
+    if "k" in d:
+        k = d["k"]
+        if not isinstance(k, list) or len(k) > MAX_EVENTS * MAX_ROBOTS:
+            raise _bad("k", "a list of consumed events", k)
+        for c in k:
+            t = _ints(c, "k", 0, _INT_MAX, 3)
+            if len(t) != 3:
+                raise _bad("k", "[sender, epoch, event id]", c)
+            consumed.append((t[0], t[1], t[2]))
+    progress = None
+    if "g" in d:
+        g = d["g"]
+        if not isinstance(g, list) or len(g) != 3:
+            raise _bad("g", "[role, tactic, state]", g)
+        r, tac, st = g
+        if type(r) is not int or not 0 <= r < MAX_ROBOTS or type(tac) is not int or not 0 <= tac < 256:
+            raise _bad("g", "role and tactic indices", g)
+        progress = RoleProgress(r, tac, _name(st, "g"))
+    return Beacon(team, sender, epoch, seq, cycle, h, vote, play, assignment, cost_robots, costs,
+                  tuple(events), tuple(consumed), progress)
+

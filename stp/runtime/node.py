@@ -1,0 +1,118 @@
+"""``AgreementNode``: one robot's side of play agreement, transport-agnostic.
+
+Per control tick the agent hands it the frames that arrived and its current
+:class:`~stp.runtime.selection.View`; the node
+
+1. accepts the authenticated frames (:class:`~stp.runtime.inbox.Inbox`) and
+   records their votes by the *sender's* cycle number (:class:`VoteBook`);
+2. when the robot's clock has left its cycle ``c``, tallies the votes for ``c``
+   (:func:`~stp.runtime.agreement.tally`): the adopted play is what the robot
+   executes from now on ("the decision of cycle ``c``"), then casts its vote for
+   the new cycle (:func:`~stp.runtime.selection.choose_vote`), fixed for the
+   whole cycle;
+3. returns the beacon to broadcast (the vote is re-sent every tick of the cycle,
+   so one lost frame does not lose the vote).
+
+The node never sees the simulator or the playbook text; the agent of
+:mod:`stp.runtime` wraps it with the evaluator, role assignment and tactics.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field, replace
+
+from stp.runtime.agreement import QuorumMode, Tally, VoteBook, tally
+from stp.runtime.inbox import Inbox
+from stp.runtime.messages import Beacon, encode
+from stp.runtime.selection import SelectionSpec, View, VoteReason, choose_vote
+
+__all__ = ["NodeConfig", "AgreementNode"]
+
+
+@dataclass(frozen=True, slots=True)
+class NodeConfig:
+    """What every robot of a team shares."""
+
+    roster: tuple[int, ...]
+    spec: SelectionSpec
+    key: bytes
+    playbook: str
+    """The playbook's hash (:func:`stp.runtime.messages.playbook_hash`)."""
+    team: int = 0
+    mode: QuorumMode = QuorumMode.ROSTER
+    team_seed: int = 0
+
+
+@dataclass(slots=True)
+class AgreementNode:
+    """One robot's agreement state (create a new node, with a higher ``epoch``,
+    when the robot restarts)."""
+
+    config: NodeConfig
+    robot_id: int
+    epoch: int
+    cycle: int | None = None
+    """The cycle the robot is in (``None`` before its first tick)."""
+    started_cycle: int | None = None
+    current: str | None = None
+    """The play being executed (``None``: the default play)."""
+    last: Tally | None = None
+    """The tally of the last cycle that ended."""
+    vote: str | None = None
+    reason: VoteReason = VoteReason.RESTARTED
+    seq: int = 0
+    book: VoteBook = field(default_factory=VoteBook)
+    inbox: Inbox = field(init=False)
+    peers: dict[int, Beacon] = field(default_factory=dict)
+    """The latest beacon accepted from each teammate."""
+
+    def __post_init__(self) -> None:
+        c = self.config
+        self.inbox = Inbox(c.key, c.team, c.playbook, frozenset(c.roster), self.robot_id)
+
+    def receive(self, frames: Iterable[bytes]) -> list[Beacon]:
+        """Accept ``frames``; store their votes. Returns the accepted beacons."""
+        accepted = self.inbox.accept_all(frames)
+        now = self.cycle if self.cycle is not None else 0
+        for m in accepted:
+            self.book.record(now, m.sender, m.cycle, m.vote)
+            prev = self.peers.get(m.sender)
+            if prev is None or (m.epoch, m.seq) > (prev.epoch, prev.seq):
+                self.peers[m.sender] = m
+        return accepted
+
+    def advance(self, cycle: int, view: View) -> Tally | None:
+        """Move the robot's clock to ``cycle``. If that leaves its cycle, tally the
+        cycle it leaves (returned), adopt its play and vote for ``cycle``."""
+        ended: Tally | None = None
+        if self.cycle is None:
+            self.cycle = self.started_cycle = cycle
+            self.vote, self.reason = None, VoteReason.RESTARTED
+            self.book.record(cycle, self.robot_id, cycle, None)
+            return None
+        if cycle <= self.cycle:
+            return None
+        c = self.config
+        ended = tally(self.cycle, self.book.of(self.cycle), c.mode, len(c.roster))
+        self.last = ended
+        self.current = ended.adopted
+        self.cycle = cycle
+        self.book.prune(cycle)
+        self.vote, self.reason = choose_vote(c.spec, view, self.current, ended.adopted,
+                                             c.team_seed, cycle)
+        self.book.record(cycle, self.robot_id, cycle, self.vote)
+        return ended
+
+    def beacon(self, **extra: object) -> Beacon:
+        """This tick's beacon (a fresh sequence number); ``extra`` sets the other
+        fields (assignment, costs, events, progress)."""
+        c = self.config
+        self.seq += 1
+        b = Beacon(c.team, self.robot_id, self.epoch, self.seq,
+                   self.cycle if self.cycle is not None else 0, c.playbook, self.vote, self.current)
+        return replace(b, **extra) if extra else b  # type: ignore[arg-type]
+
+    def frame(self, **extra: object) -> bytes:
+        """This tick's beacon, encoded and authenticated."""
+        return encode(self.beacon(**extra), self.config.key)
