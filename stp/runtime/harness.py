@@ -180,14 +180,17 @@ class ConsensusHarness:
         return bad
 
     def agreed_since(self, cycle: int) -> int | None:
-        """The first tallied cycle at or after ``cycle`` from which on every live
-        robot adopted the same play in every cycle (``None``: not yet)."""
+        """The first cycle at or after ``cycle`` from which on every live robot
+        adopted the same play in every cycle that all of them have tallied
+        (``None``: not yet)."""
         first = None
         live = set(self.alive())
         for cyc, adopted in sorted(self.by_cycle().items()):
             if cyc < cycle:
                 continue
-            same = live <= set(adopted) and len({adopted[r] for r in live}) == 1
+            if not live <= set(adopted):
+                continue  # not tallied by every live robot (yet)
+            same = len({adopted[r] for r in live}) == 1
             if same and first is None:
                 first = cyc
             elif not same:

@@ -4,6 +4,17 @@
 >>> m = modules().example()  # doctest: +SKIP
 """
 
+from stp.testing.network_strategies import (
+    CONVERGENCE_CYCLES,
+    FaultStep,
+    SplitFound,
+    agreement_machine,
+    fault_schedules,
+    network_faults,
+    partitions,
+    run_schedule,
+    views,
+)
 from stp.testing.ir_strategies import (
     comments,
     exprs,
@@ -22,4 +33,6 @@ from stp.testing.ir_strategies import (
 __all__ = [
     "names", "numbers", "exprs", "types", "shapes", "params", "items", "tactics", "plays",
     "playbooks", "modules", "comments",
+    "network_faults", "partitions", "views", "FaultStep", "fault_schedules", "run_schedule",
+    "agreement_machine", "SplitFound", "CONVERGENCE_CYCLES",
 ]

@@ -1,0 +1,33 @@
+"""Property-based tests of play agreement under generated faults (Hypothesis
+``RuleBasedStateMachine``): safety and convergence under ``roster``, and the split
+that ``heard`` allows, found and shrunk."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import HealthCheck, settings
+from hypothesis.stateful import run_state_machine_as_test
+
+from stp.runtime.agreement import QuorumMode
+from stp.runtime.selection import PlayOption, SelectionMode, SelectionSpec
+from stp.testing import SplitFound, agreement_machine
+
+SPEC = SelectionSpec((PlayOption("A"), PlayOption("B"), PlayOption("C")), default_play="Default")
+WEIGHTED = SelectionSpec(SPEC.plays, SelectionMode.WEIGHTS, "Default")
+CI = settings(max_examples=500, stateful_step_count=30, deadline=None,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+
+TestRosterPriority = agreement_machine(SPEC, QuorumMode.ROSTER).TestCase
+TestRosterPriority.settings = CI
+TestRosterWeighted = agreement_machine(WEIGHTED, QuorumMode.ROSTER).TestCase
+TestRosterWeighted.settings = settings(CI, max_examples=200)
+
+
+def test_heard_splits_and_hypothesis_finds_it() -> None:
+    """Under ``heard`` the same machine fails: two robots adopt different plays in one
+    cycle. The shrunk example is what docs/runtime.md shows."""
+    machine = agreement_machine(SPEC, QuorumMode.HEARD)
+    with pytest.raises(SplitFound) as info:
+        run_state_machine_as_test(machine, settings=settings(
+            CI, max_examples=500, database=None, print_blob=False))
+    assert "adopted" in str(info.value)
