@@ -109,11 +109,11 @@ def check_agreement(n: int, mode: QuorumMode) -> ExhaustiveResult:
             seen: str | None = None
             split = False
             for b in range(n):
-                a = adopted[b][idx[b]]
-                if a is not None:
+                got = adopted[b][idx[b]]
+                if got is not None:
                     if seen is None:
-                        seen = a
-                    elif a != seen:
+                        seen = got
+                    elif got != seen:
                         split = True
                         break
             if split:

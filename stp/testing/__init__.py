@@ -4,17 +4,6 @@
 >>> m = modules().example()  # doctest: +SKIP
 """
 
-from stp.testing.network_strategies import (
-    CONVERGENCE_CYCLES,
-    FaultStep,
-    SplitFound,
-    agreement_machine,
-    fault_schedules,
-    network_faults,
-    partitions,
-    run_schedule,
-    views,
-)
 from stp.testing.ir_strategies import (
     comments,
     exprs,
@@ -28,6 +17,17 @@ from stp.testing.ir_strategies import (
     shapes,
     tactics,
     types,
+)
+from stp.testing.network_strategies import (
+    CONVERGENCE_CYCLES,
+    FaultStep,
+    SplitFound,
+    agreement_machine,
+    fault_schedules,
+    network_faults,
+    partitions,
+    run_schedule,
+    views,
 )
 
 __all__ = [

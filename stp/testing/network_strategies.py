@@ -170,6 +170,13 @@ def agreement_machine(spec: SelectionSpec, mode: QuorumMode, sizes: tuple[int, i
         def noise(self, data: st.DataObject, view: View) -> None:
             self.h.set_view(data.draw(st.integers(0, self.h.n - 1)), view)
 
+        @rule(data=st.data(), view=views(plays))
+        def shared_noise(self, data: st.DataObject, view: View) -> None:
+            # correlated error: robots that see the field from the same side share it
+            group = data.draw(st.sets(st.integers(0, self.h.n - 1), min_size=1))
+            for r in group:
+                self.h.set_view(r, view)
+
         @rule(view=views(plays).filter(lambda v: not v.stale))
         def converge(self, view: View) -> None:
             h = self.h

@@ -5,7 +5,7 @@ that ``heard`` allows, found and shrunk."""
 from __future__ import annotations
 
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, Phase, settings
 from hypothesis.stateful import run_state_machine_as_test
 
 from stp.runtime.agreement import QuorumMode
@@ -23,11 +23,23 @@ TestRosterWeighted = agreement_machine(WEIGHTED, QuorumMode.ROSTER).TestCase
 TestRosterWeighted.settings = settings(CI, max_examples=200)
 
 
+HEARD = agreement_machine(SPEC, QuorumMode.HEARD)
+
+
 def test_heard_splits_and_hypothesis_finds_it() -> None:
     """Under ``heard`` the same machine fails: two robots adopt different plays in one
-    cycle. The shrunk example is what docs/runtime.md shows."""
-    machine = agreement_machine(SPEC, QuorumMode.HEARD)
+    cycle. (Found without shrinking here; the slow test below shrinks it.)"""
     with pytest.raises(SplitFound) as info:
-        run_state_machine_as_test(machine, settings=settings(
-            CI, max_examples=500, database=None, print_blob=False))
+        run_state_machine_as_test(HEARD, settings=settings(
+            CI, database=None, print_blob=False, phases=[Phase.generate]))
     assert "adopted" in str(info.value)
+
+
+@pytest.mark.slow
+def test_heard_split_shrinks_to_a_small_counterexample() -> None:
+    """The shrunk counterexample (shown in docs/runtime.md) is a handful of steps."""
+    with pytest.raises(SplitFound) as info:
+        run_state_machine_as_test(HEARD, settings=settings(CI, database=None, print_blob=False))
+    steps = [n for n in getattr(info.value, "__notes__", []) if n.startswith("state.")]
+    shown = [n for n in steps if not n.startswith(("state.no_split", "state.adopters"))]
+    assert len(shown) <= 8, "\n".join(steps)
