@@ -13,7 +13,7 @@ import time
 import traceback
 from pathlib import Path
 
-BENCHES = ("bench_compile", "bench_sim", "bench_skills", "bench_recording")
+BENCHES = ("bench_compile", "bench_sim", "bench_skills", "bench_recording", "bench_runtime")
 
 
 def _load(name: str):  # type: ignore[no-untyped-def]
