@@ -1,4 +1,6 @@
-"""Test helpers shipped for users: Hypothesis strategies over the IR.
+"""Test helpers shipped for users: Hypothesis strategies over the IR (syntactic,
+:mod:`stp.testing.ir_strategies`) and over a vocabulary's meaning (type-correct
+world states and conditions, :mod:`stp.testing.world_strategies`).
 
 >>> from stp.testing import modules
 >>> m = modules().example()  # doctest: +SKIP
@@ -29,8 +31,10 @@ from stp.testing.network_strategies import (
     run_schedule,
     views,
 )
+from stp.testing.world_strategies import condition_irs, conditions, field_box, world_states
 
 __all__ = [
+    "world_states", "conditions", "condition_irs", "field_box",
     "names", "numbers", "exprs", "types", "shapes", "params", "items", "tactics", "plays",
     "playbooks", "modules", "comments",
     "network_faults", "partitions", "views", "FaultStep", "fault_schedules", "run_schedule",
