@@ -11,8 +11,11 @@ Section 3.2):
    decision cycle adopted ``P`` (so a quorum voted for it in that cycle; this is
    Algorithm 1's ``checkPlayStatePeers``);
 3. **select**: otherwise the candidates are the applicable plays (precondition
-   true and robot count in range) in playbook order; ``priority`` takes the first,
-   ``weights`` draws one with :func:`weighted_choice`;
+   true and robot count in range) in playbook order, and
+   :func:`stp.semantics.selection.choose` picks one (``docs/semantics.md``,
+   "Selection and keeping"): ``priority`` the first of positive weight,
+   ``weights`` a weighted draw, a pure function of the team seed, the cycle and the
+   candidate set;
 4. no candidate: it votes for nothing (``None``), which in the tally is the same
    as voting for the default play.
 """
@@ -20,24 +23,19 @@ Section 3.2):
 from __future__ import annotations
 
 import enum
-import hashlib
-from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 
 from stp.errors import ConfigError
+from stp.lang import ir
+from stp.lang import resolved as r
+from stp.semantics.selection import choose, weighted_choice
 
 __all__ = ["SelectionMode", "PlayOption", "SelectionSpec", "View", "VoteReason", "choose_vote",
            "weighted_choice"]
 
-
-class SelectionMode(enum.Enum):
-    """How a playbook picks among applicable plays (mirrors :class:`stp.lang.ir.SelectionMode`)."""
-
-    PRIORITY = "priority"
-    """The first applicable play in playbook order."""
-    WEIGHTS = "weights"
-    """A weighted choice, deterministic in the team seed, cycle and candidate set."""
+SelectionMode = ir.SelectionMode
+"""``priority`` or ``weights`` (the IR's enum)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -50,11 +48,14 @@ class PlayOption:
 
 @dataclass(frozen=True, slots=True)
 class SelectionSpec:
-    """What selection needs of a playbook: plays in order, mode, default play."""
+    """What selection needs of a playbook: plays in order, mode, default play.
+    :meth:`from_playbook` takes them from a resolved playbook; the choice itself is
+    :func:`stp.semantics.selection.choose`, the one rule the checker shares."""
 
     plays: tuple[PlayOption, ...]
-    mode: SelectionMode = SelectionMode.PRIORITY
+    mode: ir.SelectionMode = ir.SelectionMode.PRIORITY
     default_play: str | None = None
+    playbook: r.Playbook = field(init=False, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         names = [p.name for p in self.plays]
@@ -63,6 +64,14 @@ class SelectionSpec:
         for p in self.plays:
             if p.weight < 0:
                 raise ConfigError(f"play `{p.name}` has a negative weight")
+        object.__setattr__(self, "playbook", r.Playbook(
+            "runtime", tuple((p.name, p.weight) for p in self.plays), self.mode,
+            self.default_play, None))
+
+    @classmethod
+    def from_playbook(cls, pb: r.Playbook) -> SelectionSpec:
+        """The spec of a resolved playbook."""
+        return cls(tuple(PlayOption(n, w) for n, w in pb.plays), pb.selection, pb.default_play)
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,29 +103,6 @@ class VoteReason(enum.Enum):
     """Started in this cycle: abstained (it cannot know its earlier vote)."""
 
 
-def weighted_choice(options: Sequence[PlayOption], team_seed: int, cycle: int) -> str | None:
-    """A weighted draw among ``options`` that depends only on the team seed, the
-    cycle and the candidate set (names and weights in order), so robots with the
-    same view draw the same play. ``None`` if every weight is zero.
-
-    >>> opts = [PlayOption("a", Fraction(1)), PlayOption("b", Fraction(3))]
-    >>> weighted_choice(opts, 7, 12) == weighted_choice(list(opts), 7, 12)
-    True
-    """
-    total = sum((o.weight for o in options), Fraction(0))
-    if total <= 0:
-        return None
-    key = f"{team_seed}|{cycle}|" + ",".join(f"{o.name}:{o.weight}" for o in options)
-    u = int.from_bytes(hashlib.sha256(key.encode()).digest()[:8], "big")
-    point = Fraction(u, 1 << 64) * total  # exact: the same on every machine
-    acc = Fraction(0)
-    for o in options:
-        acc += o.weight
-        if o.weight > 0 and point < acc:
-            return o.name
-    return [o for o in options if o.weight > 0][-1].name
-
-
 def choose_vote(spec: SelectionSpec, view: View, current: str | None, last_adopted: str | None,
                 team_seed: int, cycle: int) -> tuple[str | None, VoteReason]:
     """The robot's vote for ``cycle`` and why (see the module docstring).
@@ -124,13 +110,10 @@ def choose_vote(spec: SelectionSpec, view: View, current: str | None, last_adopt
     ``last_adopted`` the play its tally of the previous cycle adopted."""
     if view.stale:
         return None, VoteReason.STALE
-    if (current is not None and current != spec.default_play and current == last_adopted
-            and current in view.invariant and current not in view.ended):
-        return current, VoteReason.KEEP
-    candidates = [p for p in spec.plays if p.name in view.applicable and p.name != spec.default_play]
-    if not candidates:
-        return None, VoteReason.NONE_APPLICABLE
-    if spec.mode is SelectionMode.PRIORITY:
-        return candidates[0].name, VoteReason.SELECT
-    pick = weighted_choice(candidates, team_seed, cycle)
+    keep = (current is not None and current != spec.default_play and current == last_adopted
+            and current in view.invariant and current not in view.ended)
+    names = [p.name for p in spec.plays if p.name in view.applicable and p.name != spec.default_play]
+    pick = choose(spec.playbook, names, current=current, keep=keep, seed=team_seed, cycle=cycle)
+    if keep:
+        return pick, VoteReason.KEEP
     return pick, (VoteReason.SELECT if pick is not None else VoteReason.NONE_APPLICABLE)

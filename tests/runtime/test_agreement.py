@@ -72,18 +72,24 @@ def test_keep_select_stale_and_none() -> None:
     assert choose_vote(SPEC, View(frozenset({"D"})), None, None, 0, 5)[0] is None
 
 
-def test_weighted_choice_is_deterministic_and_follows_the_weights() -> None:
+def test_weighted_choice_is_the_semantics_rule() -> None:
     opts = [PlayOption("A", Fraction(1)), PlayOption("B", Fraction(3)), PlayOption("Z", Fraction(0))]
-    picks = [weighted_choice(opts, 11, c) for c in range(4000)]
-    assert picks == [weighted_choice(list(opts), 11, c) for c in range(4000)]
+    pairs = [(o.name, o.weight) for o in opts]
+    picks = [weighted_choice(pairs, 11, c) for c in range(4000)]
+    assert picks == [weighted_choice(pairs[::-1], 11, c) for c in range(4000)]  # order-free
     assert "Z" not in picks
     share_b = picks.count("B") / len(picks)
     assert 0.72 < share_b < 0.78  # 3/4, within about 5 standard errors
-    assert weighted_choice([PlayOption("A", Fraction(0))], 1, 1) is None
-    other_seed = [weighted_choice(opts, 12, c) for c in range(200)]
-    assert other_seed != picks[:200]
     w = SelectionSpec(tuple(opts), SelectionMode.WEIGHTS)
-    assert choose_vote(w, View(frozenset({"A", "B", "Z"})), None, None, 11, 7)[0] == picks[7]
+    votes = [choose_vote(w, View(frozenset({"A", "B", "Z"})), None, None, 11, c)[0]
+             for c in range(50)]
+    assert votes == picks[:50]  # the runtime votes what the semantics chooses
+    # a robot that keeps votes its play whatever the draw
+    keep = View(frozenset({"A", "B"}), frozenset({"A"}))
+    assert {choose_vote(w, keep, "A", "A", 11, c)[0] for c in range(50)} == {"A"}
+    # priority skips weight-0 plays
+    pri = SelectionSpec((PlayOption("Z", Fraction(0)), PlayOption("B")))
+    assert choose_vote(pri, View(frozenset({"Z", "B"})), None, None, 0, 0)[0] == "B"
 
 
 def test_selection_spec_validation() -> None:
