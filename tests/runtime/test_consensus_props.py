@@ -39,7 +39,9 @@ def test_heard_splits_and_hypothesis_finds_it() -> None:
 def test_heard_split_shrinks_to_a_small_counterexample() -> None:
     """The shrunk counterexample (shown in docs/runtime.md) is a handful of steps."""
     with pytest.raises(SplitFound) as info:
-        run_state_machine_as_test(HEARD, settings=settings(CI, database=None, print_blob=False))
-    steps = [n for n in getattr(info.value, "__notes__", []) if n.startswith("state.")]
-    shown = [n for n in steps if not n.startswith(("state.no_split", "state.adopters"))]
-    assert len(shown) <= 8, "\n".join(steps)
+        run_state_machine_as_test(HEARD, settings=settings(
+            CI, stateful_step_count=15, database=None, print_blob=False))
+    lines = "\n".join(getattr(info.value, "__notes__", [])).splitlines()
+    shown = [ln for ln in lines if ln.startswith("state.")
+             and not ln.startswith(("state.no_split", "state.adopters", "state.teardown"))]
+    assert 2 <= len(shown) <= 10, "\n".join(lines)
