@@ -1,0 +1,364 @@
+"""The agent: Algorithm 1 of the paper, one per robot.
+
+Each control tick (:meth:`Agent.tick`) the agent
+
+1. reads its robot's world model through the :class:`~stp.robot.Robot` interface
+   and updates its hold timers (reset after a sensing gap: a world model older
+   than ``stale_after_s`` is stale, and a stale robot abstains);
+2. evaluates the playbook's conditions with the fast evaluator
+   (:func:`stp.semantics.compile_expr`, compiled once): which plays apply, whether
+   the running play's invariant holds, its DONE conditions and timeout;
+3. hands the frames that arrived and that view to its
+   :class:`~stp.runtime.node.AgreementNode`, which tallies a cycle when the
+   decision clock leaves it and votes for the next (keep, select, abstain);
+4. at each new decision of a non-default play, assigns roles (Hungarian on the
+   distance or time to each filled role's target, agreed by lowest id or averaged
+   cost, with hysteresis; ``FIXEDROLES`` plays fix their order at the start);
+5. tracks the play's status in ``docs/semantics.md``'s tick order (invariant, DONE,
+   timeout) and records each play's outcome;
+6. broadcasts its beacon (vote, play, assignment proposal, cost matrix) and returns
+   an :class:`Annotation` of what it decided and why.
+
+The agent knows nothing of the simulator: it sees a world model, a clock and a
+transport. Executing the role's tactics is :mod:`stp.runtime.tactics`' job.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from stp.errors import ConfigError
+from stp.lang import ir
+from stp.lang import resolved as r
+from stp.lang.program import Program
+from stp.lang.resolve import Resolved
+from stp.robot import Robot, motion_limits_of
+from stp.runtime.agreement import QuorumMode, Tally
+from stp.runtime.assignment import (
+    AgreementMode,
+    Assignment,
+    CostKind,
+    Method,
+    RoleSpec,
+    agree,
+    assign,
+    cost_matrix,
+)
+from stp.runtime.clock import DecisionClock
+from stp.runtime.messages import playbook_hash
+from stp.runtime.node import AgreementNode, NodeConfig
+from stp.runtime.selection import SelectionSpec, View, VoteReason
+from stp.runtime.transport import Transport
+from stp.semantics import (
+    STALE_AFTER_S,
+    Context,
+    EvalError,
+    HoldTimers,
+    compile_expr,
+    filled_roles,
+    held_predicates,
+    play_robots,
+)
+from stp.semantics.fast import Compiled
+from stp.world import GameState, WorldState
+
+__all__ = ["AgentConfig", "PlayRecord", "Annotation", "Agent", "DEFAULT_SWITCH_COST",
+           "decision_params"]
+
+DEFAULT_SWITCH_COST = 300
+"""Hysteresis, in the cost's unit (mm or ms): 0.3 m is fifteen times the simulator's
+2 cm localisation noise, and the benchmark shows 100 mm already removes switches at
+that noise (estimate; ``bench/bench_runtime.py``)."""
+
+
+@dataclass(frozen=True, slots=True)
+class AgentConfig:
+    """What every agent of a team shares."""
+
+    key: bytes
+    team: int = 0
+    team_seed: int = 0
+    quorum: QuorumMode = QuorumMode.ROSTER
+    clock: DecisionClock = field(default_factory=DecisionClock)
+    cost: CostKind = CostKind.DISTANCE
+    method: Method = Method.HUNGARIAN
+    agreement: AgreementMode = AgreementMode.LOWEST_ID
+    switch_cost: int = DEFAULT_SWITCH_COST
+    stale_after_s: float = STALE_AFTER_S
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.key, bytes) or len(self.key) < 8:
+            raise ConfigError("the team key must be at least 8 bytes")
+        if not (math.isfinite(self.stale_after_s) and self.stale_after_s > 0):
+            raise ConfigError(f"stale_after_s must be positive, got {self.stale_after_s!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class PlayRecord:
+    """One play as this robot ran it: from ``start_s`` to ``end_s``, and how it ended."""
+
+    play: str
+    start_s: float
+    end_s: float
+    outcome: str
+    """``succeeded``, ``failed``, ``completed`` or ``aborted``."""
+
+
+@dataclass(frozen=True, slots=True)
+class Annotation:
+    """What one robot decided in one control tick, and why (for recordings)."""
+
+    t_s: float
+    cycle: int
+    vote: str | None
+    reason: str
+    play: str | None
+    """The play executed (``None``: the default play or the fallback)."""
+    role: int | None
+    """The role index this robot holds."""
+    assignment: tuple[int, ...]
+    tally: Tally | None
+    predicates: tuple[tuple[str, bool], ...]
+    """The running play's precondition and invariant values, and each play's applicability."""
+    stale: bool
+
+
+@dataclass(slots=True)
+class _PlayState:
+    name: str
+    start_s: float
+    ended: str | None = None
+    ended_cycle: int | None = None
+    assignment: Assignment | None = None
+
+
+class Agent:
+    """One robot's agent for the playbook ``playbook`` of ``res``."""
+
+    _own_costs: tuple[tuple[int, ...], tuple[tuple[int, ...], ...]] | None = None
+
+    def __init__(self, res: Resolved, playbook: r.Playbook, robot: Robot, transport: Transport,
+                 config: AgentConfig, *, roster: tuple[int, ...] | None = None,
+                 epoch: int = 1, decision_params: Mapping[str, tuple[str, ...]] | None = None,
+                 ) -> None:
+        self.res = res
+        self.pb = playbook
+        self.robot = robot
+        self.transport = transport
+        self.config = config
+        self.robot_id = robot.robot_id
+        self.decision_params = dict(decision_params or {})
+        self.roster = roster if roster is not None else tuple(range(res.team.own))
+        if self.robot_id not in self.roster:
+            raise ConfigError(f"robot {self.robot_id} is not in the roster {list(self.roster)}")
+        missing = [n for n, _ in playbook.plays if n not in res.plays]
+        if missing:
+            raise ConfigError(f"playbook `{playbook.name}` names unknown plays {missing}")
+        self.spec = SelectionSpec.from_playbook(playbook)
+        self.node = AgreementNode(
+            NodeConfig(self.roster, self.spec, config.key, _hash_playbook(res, playbook),
+                       config.team, config.quorum, config.team_seed), self.robot_id, epoch)
+        self.plays = {n: res.plays[n] for n, _ in playbook.plays}
+        if playbook.default_play and playbook.default_play in res.plays:
+            self.plays.setdefault(playbook.default_play, res.plays[playbook.default_play])
+        self._pre = {n: compile_expr(p.precondition) for n, p in self.plays.items()}
+        self._inv = {n: compile_expr(p.invariant) for n, p in self.plays.items()}
+        self._done = {n: tuple((o.value, compile_expr(e)) for o, e in p.done)
+                      for n, p in self.plays.items()}
+        self._targets: dict[tuple[str, int], Compiled | None] = {
+            (n, role.index): (compile_expr(role.target) if role.target is not None else None)
+            for n, p in self.plays.items() for role in p.roles}
+        exprs: list[Any] = []
+        for p in self.plays.values():
+            exprs += [p.precondition, p.invariant] + [e for _, e in p.done]
+        self._held = [(p, compile_expr(p.body)) for p in held_predicates(exprs) if p.body is not None]
+        self.holds = HoldTimers()
+        self.current: _PlayState | None = None
+        self.history: list[PlayRecord] = []
+        self.last_world_t: float | None = None
+
+    # ------------------------------------------------------------------ helpers
+    def _ctx(self, world: WorldState, now: float) -> Context:
+        roles = {}
+        if self.current is not None and self.current.assignment is not None:
+            roles = dict(self.current.assignment.roles)
+        return Context(world, holds=self.holds, me=self.robot_id, roles=roles, now_s=now,
+                       decide=self._decide)
+
+    def _decide(self, name: str, args: tuple[Any, ...]) -> Any:
+        names = self.decision_params.get(name)
+        if names is None or len(names) < len(args):
+            raise EvalError(f"decision `{name}`: its parameter names are not known to the agent")
+        return self.robot.decide(name, dict(zip(names, args, strict=False)))
+
+    def _safe(self, f: Compiled, ctx: Context) -> bool:
+        try:
+            return bool(f(ctx))
+        except (EvalError, ZeroDivisionError, TypeError, ValueError):
+            return False  # a condition that cannot be evaluated does not hold
+
+    def _end(self, outcome: str, now: float) -> None:
+        cur = self.current
+        if cur is not None and cur.ended is None:
+            cur.ended = outcome
+            cur.ended_cycle = self.node.cycle
+            self.history.append(PlayRecord(cur.name, cur.start_s, now, outcome))
+
+    # ------------------------------------------------------------------ the tick
+    def tick(self, now_s: float | None = None) -> Annotation:
+        """One control tick at clock reading ``now_s`` (default: the world model's time)."""
+        world = self.robot.world()
+        now = world.t_s if now_s is None else now_s
+        stale = now - world.t_s > self.config.stale_after_s
+        if stale:
+            self.holds.reset()
+        else:
+            base = Context(world, holds=self.holds, now_s=now, me=self.robot_id)
+            self.holds.update(now, {p: self._safe(body, base) for p, body in self._held})
+        ctx = self._ctx(world, now)
+        robots = play_robots(self.res, world)
+        n = len(robots)
+        applic = frozenset(name for name, play in self.plays.items()
+                           if name != self.pb.default_play
+                           and play.min_robots <= n <= play.max_robots
+                           and self._safe(self._pre[name], ctx))
+        cur = self.current
+        invariant: frozenset[str] = frozenset()
+        if cur is not None and cur.ended is None:
+            self._status(cur, ctx, world, now)
+            if cur.ended is None:
+                invariant = frozenset({cur.name})
+        ended = frozenset({cur.name}) if cur is not None and cur.ended is not None else frozenset()
+        view = View(applic, invariant, ended, stale)
+        self.node.receive(self.transport.receive())
+        cycle = self.config.clock.cycle(now)
+        t = self.node.advance(cycle, view)
+        if t is not None:
+            self._adopt(t.adopted, now, t.cycle)
+            self._assign(world, robots)
+        extra: dict[str, Any] = {}
+        cur = self.current
+        n_roles = 0
+        if cur is not None and cur.assignment is not None:
+            n_roles = len(self.plays[cur.name].roles)
+            extra["assignment"] = cur.assignment.as_list(n_roles)
+            if self._own_costs is not None:
+                extra["cost_robots"], extra["costs"] = self._own_costs
+        self.transport.send(self.node.frame(**extra))
+        role = cur.assignment.role_of(self.robot_id) if cur and cur.assignment else None
+        preds = tuple(sorted((f"applicable:{p}", p in applic) for p in self.plays
+                             if p != self.pb.default_play))
+        if cur is not None:
+            preds += (("invariant", bool(invariant)),)
+        return Annotation(now, cycle, self.node.vote, self.node.reason.value,
+                          cur.name if cur is not None and cur.ended is None else None,
+                          role, extra.get("assignment", ()), t, preds, stale)
+
+    def _status(self, cur: _PlayState, ctx: Context, world: WorldState, now: float) -> None:
+        """``docs/semantics.md``'s tick order: invariant, DONE, timeout."""
+        if not self._safe(self._inv[cur.name], ctx):
+            self._end("aborted", now)
+            return
+        for outcome, cond in self._done[cur.name]:
+            if self._safe(cond, ctx):
+                self._end(outcome, now)
+                return
+        timeout = self.plays[cur.name].timeout_s
+        if timeout is not None:
+            if timeout == 0:
+                if world.game is GameState.RUNNING:
+                    self._end("completed", now)
+            elif now - cur.start_s >= float(timeout):
+                self._end("completed", now)
+
+    def _adopt(self, adopted: str | None, now: float, tallied: int) -> None:
+        cur = self.current
+        if (cur is not None and cur.ended is not None and adopted == cur.name
+                and cur.ended_cycle is not None and tallied <= cur.ended_cycle):
+            return  # votes cast before the play ended here: it is not restarted
+        if cur is not None and (adopted != cur.name or cur.ended is not None):
+            self._end("aborted", now)  # the team left it (or it had ended: recorded then)
+            self.current = None
+        if adopted is not None and adopted in self.plays and self.current is None:
+            self.current = _PlayState(adopted, now)
+
+    def _assign(self, world: WorldState, robots: tuple[int, ...]) -> None:
+        """Assign roles for the adopted play (every decision cycle, hysteresis
+        against the previous assignment; ``FIXEDROLES`` plays only at the start)."""
+        cur = self.current
+        self._own_costs = None
+        if cur is None:
+            return
+        play = self.plays[cur.name]
+        if play.fixed_roles and cur.assignment is not None:
+            return
+        roles = list(filled_roles(play, len(robots)))
+        ctx = self._ctx(world, world.t_s)
+        specs = []
+        for role in roles:
+            f = self._targets.get((cur.name, role.index))
+            target = None
+            if f is not None:
+                try:
+                    v = f(ctx)
+                    target = (float(v[0]), float(v[1]))
+                except (EvalError, TypeError, ValueError, IndexError):
+                    target = None
+            specs.append(RoleSpec(role.index, target, role.pinned_robot))
+        pos = {x.id: x.pos for x in world.own if x.id in robots}
+        lim = {self.robot_id: motion_limits_of(self.robot)}
+        rs = list(robots)
+        cost = cost_matrix(rs, pos, specs, self.config.cost, lim)
+        method = Method.FIXED if play.fixed_roles else self.config.method
+        kw: dict[str, Any] = dict(method=method, previous=cur.assignment,
+                                  switch_cost=self.config.switch_cost, fixed_roles=play.fixed_roles)
+        own = assign(rs, specs, cost, **kw)
+        if self.config.agreement is AgreementMode.LOWEST_ID:
+            props = {}
+            for sender, b in self.node.peers.items():
+                if b.play == cur.name and sender in robots and len(b.assignment) == len(play.roles):
+                    pairs = tuple((i, rob) for i, rob in enumerate(b.assignment) if rob >= 0)
+                    props[sender] = Assignment(pairs, 0)
+            cur.assignment = agree(AgreementMode.LOWEST_ID, self.robot_id, own, props)
+        else:
+            mats = [cost] + [b.costs for s, b in self.node.peers.items()
+                             if b.play == cur.name and b.cost_robots == tuple(rs)
+                             and len(b.costs) == len(rs) and all(len(x) == len(specs) for x in b.costs)]
+            cur.assignment = agree(AgreementMode.AVERAGED_COST, self.robot_id, own, matrices=mats,
+                                   robots=rs, roles=specs, **kw)
+            self._own_costs = (tuple(rs), cost)
+
+    @property
+    def vote_reason(self) -> VoteReason:
+        """Why the robot voted as it did this cycle."""
+        return self.node.reason
+
+
+def decision_params(program: Program) -> dict[str, tuple[str, ...]]:
+    """Each decision function's parameter names, from the vocabulary (the robot
+    interface takes arguments by name; the resolved IR has them by position)."""
+    return {d.name: tuple(p.name for p in d.params) for d in program.vocabulary.values()
+            if isinstance(d, ir.DecisionDecl)}
+
+
+def _hash_playbook(res: Resolved, pb: r.Playbook) -> str:
+    """A hash of what the team must share: the playbook's plays (names, weights,
+    conditions, roles) and selection rule, from their resolved form."""
+    parts = [pb.name, pb.selection.value, str(pb.default_play)]
+    for name, w in pb.plays:
+        parts.append(f"{name}:{w}:{_strip(res.plays[name])!r}")
+    return playbook_hash("\n".join(parts))
+
+
+def _strip(node: Any) -> Any:
+    """A span-free rendering of a resolved node (spans differ between copies of
+    the same text at other paths; meaning does not)."""
+    if isinstance(node, tuple):
+        return tuple(_strip(x) for x in node)
+    slots = getattr(type(node), "__slots__", None)
+    if slots is None or isinstance(node, str | int | float | bool):
+        return node
+    return (type(node).__name__,) + tuple(_strip(getattr(node, s)) for s in slots if s != "span")
