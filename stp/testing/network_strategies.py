@@ -26,6 +26,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from hypothesis import strategies as st
+from hypothesis import target
 from hypothesis.stateful import RuleBasedStateMachine, initialize, invariant, rule
 
 from stp.runtime.agreement import QuorumMode
@@ -193,6 +194,15 @@ def agreement_machine(spec: SelectionSpec, mode: QuorumMode, sizes: tuple[int, i
             assert since is not None and since <= start + CONVERGENCE_CYCLES, (
                 f"no agreement within {CONVERGENCE_CYCLES} cycles after healing at cycle "
                 f"{start}: {dict(sorted(h.by_cycle().items())[-CONVERGENCE_CYCLES - 2:])}")
+
+        def teardown(self) -> None:
+            # guide the search towards disagreement: how many different plays (and
+            # how many adopters) one cycle saw
+            if hasattr(self, "h"):
+                spread = max((len({p for p in a.values() if p is not None}) + 0.1 * sum(
+                    p is not None for p in a.values()) for a in self.h.by_cycle().values()),
+                    default=0.0)
+                target(float(spread), label="plays adopted in one cycle")
 
         @invariant()
         def no_split(self) -> None:

@@ -23,15 +23,18 @@ TestRosterWeighted = agreement_machine(WEIGHTED, QuorumMode.ROSTER).TestCase
 TestRosterWeighted.settings = settings(CI, max_examples=200)
 
 
-HEARD = agreement_machine(SPEC, QuorumMode.HEARD)
+HEARD = agreement_machine(SPEC, QuorumMode.HEARD, sizes=(2, 4))
 
 
 def test_heard_splits_and_hypothesis_finds_it() -> None:
     """Under ``heard`` the same machine fails: two robots adopt different plays in one
-    cycle. (Found without shrinking here; the slow test below shrinks it.)"""
+    cycle. Derandomized, so CI finds the same split every run; the search is guided
+    (``target``) towards cycles with several adopted plays. The slow test below
+    shrinks it."""
     with pytest.raises(SplitFound) as info:
         run_state_machine_as_test(HEARD, settings=settings(
-            CI, database=None, print_blob=False, phases=[Phase.generate]))
+            CI, derandomize=True, database=None, print_blob=False,
+            phases=[Phase.generate, Phase.target]))
     assert "adopted" in str(info.value)
 
 
@@ -40,7 +43,7 @@ def test_heard_split_shrinks_to_a_small_counterexample() -> None:
     """The shrunk counterexample (shown in docs/runtime.md) is a handful of steps."""
     with pytest.raises(SplitFound) as info:
         run_state_machine_as_test(HEARD, settings=settings(
-            CI, stateful_step_count=15, database=None, print_blob=False))
+            CI, stateful_step_count=15, derandomize=True, database=None, print_blob=False))
     lines = "\n".join(getattr(info.value, "__notes__", [])).splitlines()
     shown = [ln for ln in lines if ln.startswith("state.")
              and not ln.startswith(("state.no_split", "state.adopters", "state.teardown"))]
