@@ -33,7 +33,7 @@ from stp.geometry import Zone
 from stp.world import Vec, WorldState
 
 __all__ = ["SkillStatus", "Command", "Value", "Robot", "MotionLimits", "MotionLimited",
-           "DEFAULT_MOTION_LIMITS", "motion_limits_of"]
+           "DEFAULT_MOTION_LIMITS", "motion_limits_of", "SkillRestart", "restart_skill"]
 
 Value = bool | int | float | str | Vec | Zone
 """A concrete argument or decision result."""
@@ -133,3 +133,23 @@ def motion_limits_of(robot: object) -> MotionLimits:
         if isinstance(lim, MotionLimits):
             return lim
     return DEFAULT_MOTION_LIMITS
+
+
+@runtime_checkable
+class SkillRestart(Protocol):
+    """Optional addition to :class:`Robot`: end the running skill's activation, so
+    that the next :meth:`Robot.run_skill` starts it afresh (a tactic state entered
+    again restarts its skill, ``docs/semantics.md``)."""
+
+    def reset_skill(self) -> None:
+        """Forget the current skill activation."""
+        ...
+
+
+def restart_skill(robot: object) -> bool:
+    """Restart the robot's skill if it supports :class:`SkillRestart`; ``False``
+    otherwise (its skills then restart only when the skill name changes)."""
+    if isinstance(robot, SkillRestart):
+        robot.reset_skill()
+        return True
+    return False

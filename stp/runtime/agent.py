@@ -28,11 +28,13 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from fractions import Fraction
 from typing import Any
 
 from stp.errors import ConfigError
 from stp.lang import ir
 from stp.lang import resolved as r
+from stp.lang._types import BOOL
 from stp.lang.program import Program
 from stp.lang.resolve import Resolved
 from stp.robot import Robot, motion_limits_of
@@ -48,9 +50,11 @@ from stp.runtime.assignment import (
     cost_matrix,
 )
 from stp.runtime.clock import DecisionClock
-from stp.runtime.messages import playbook_hash
+from stp.runtime.events import TeamEvents
+from stp.runtime.messages import Beacon, RoleProgress, playbook_hash
 from stp.runtime.node import AgreementNode, NodeConfig
 from stp.runtime.selection import SelectionSpec, View, VoteReason
+from stp.runtime.tactics import RoleRunner, RoleState
 from stp.runtime.transport import Transport
 from stp.semantics import (
     STALE_AFTER_S,
@@ -60,9 +64,11 @@ from stp.semantics import (
     compile_expr,
     filled_roles,
     held_predicates,
+    outside_robots,
     play_robots,
 )
 from stp.semantics.fast import Compiled
+from stp.semantics.selection import NO_DEFAULT_FALLBACK
 from stp.world import GameState, WorldState
 
 __all__ = ["AgentConfig", "PlayRecord", "Annotation", "Agent", "DEFAULT_SWITCH_COST",
@@ -116,10 +122,15 @@ class Annotation:
     vote: str | None
     reason: str
     play: str | None
-    """The play executed (``None``: the default play or the fallback)."""
+    """The play executed (the default play by its name; ``None``: no play runs, the
+    fallback ``stop``)."""
     role: int | None
     """The role index this robot holds."""
     assignment: tuple[int, ...]
+    tactic: str | None
+    """The tactic this robot runs (its role's, or the vocabulary's for a robot kept
+    outside plays), and its state."""
+    state: str | None
     tally: Tally | None
     predicates: tuple[tuple[str, bool], ...]
     """The running play's precondition and invariant values, and each play's applicability."""
@@ -133,6 +144,7 @@ class _PlayState:
     ended: str | None = None
     ended_cycle: int | None = None
     assignment: Assignment | None = None
+    default: bool = False
 
 
 class Agent:
@@ -176,6 +188,16 @@ class Agent:
             exprs += [p.precondition, p.invariant] + [e for _, e in p.done]
         self._held = [(p, compile_expr(p.body)) for p in held_predicates(exprs) if p.body is not None]
         self.holds = HoldTimers()
+        self.events = TeamEvents(self.robot_id, epoch)
+        self.runner: RoleRunner | None = None
+        self._outside_play: r.Play | None = None
+        for o in res.team.outside:
+            if o.robot == self.robot_id:
+                true = r.Const(True, BOOL)
+                self._outside_play = r.Play(
+                    f"<outside {o.tactic.tactic}>", true, true, 1, 1,
+                    (r.Role(0, o.tactic.tactic, None, (o.tactic,), None, None, self.robot_id),),
+                    None, Fraction(1), (), (), ())
         self.current: _PlayState | None = None
         self.history: list[PlayRecord] = []
         self.last_world_t: float | None = None
@@ -227,26 +249,35 @@ class Agent:
                            and self._safe(self._pre[name], ctx))
         cur = self.current
         invariant: frozenset[str] = frozenset()
-        if cur is not None and cur.ended is None:
+        if cur is not None and cur.ended is None and not cur.default:
             self._status(cur, ctx, world, now)
             if cur.ended is None:
                 invariant = frozenset({cur.name})
-        ended = frozenset({cur.name}) if cur is not None and cur.ended is not None else frozenset()
+        ended = (frozenset({cur.name}) if cur is not None and cur.ended is not None
+                 and not cur.default else frozenset())
         view = View(applic, invariant, ended, stale)
-        self.node.receive(self.transport.receive())
+        beacons = self.node.receive(self.transport.receive())
         cycle = self.config.clock.cycle(now)
         t = self.node.advance(cycle, view)
         if t is not None:
             self._adopt(t.adopted, now, t.cycle)
             self._assign(world, robots)
+        cur = self.current
+        for b in beacons:
+            if cur is not None and b.play == (None if cur.default else cur.name):
+                self.events.merge(b)
+        tactic, state = self._execute(world, now, robots)
         extra: dict[str, Any] = {}
         cur = self.current
-        n_roles = 0
         if cur is not None and cur.assignment is not None:
             n_roles = len(self.plays[cur.name].roles)
             extra["assignment"] = cur.assignment.as_list(n_roles)
             if self._own_costs is not None:
                 extra["cost_robots"], extra["costs"] = self._own_costs
+        if self.runner is not None and self.runner.play is not self._outside_play:
+            extra["progress"] = RoleProgress(self.runner.role, self.runner.tactic,
+                                             self.runner.state or "start")
+        extra.update(self.events.beacon_fields(cycle))
         self.transport.send(self.node.frame(**extra))
         role = cur.assignment.role_of(self.robot_id) if cur and cur.assignment else None
         preds = tuple(sorted((f"applicable:{p}", p in applic) for p in self.plays
@@ -255,7 +286,7 @@ class Agent:
             preds += (("invariant", bool(invariant)),)
         return Annotation(now, cycle, self.node.vote, self.node.reason.value,
                           cur.name if cur is not None and cur.ended is None else None,
-                          role, extra.get("assignment", ()), t, preds, stale)
+                          role, extra.get("assignment", ()), tactic, state, t, preds, stale)
 
     def _status(self, cur: _PlayState, ctx: Context, world: WorldState, now: float) -> None:
         """``docs/semantics.md``'s tick order: invariant, DONE, timeout."""
@@ -279,11 +310,14 @@ class Agent:
         if (cur is not None and cur.ended is not None and adopted == cur.name
                 and cur.ended_cycle is not None and tallied <= cur.ended_cycle):
             return  # votes cast before the play ended here: it is not restarted
-        if cur is not None and (adopted != cur.name or cur.ended is not None):
-            self._end("aborted", now)  # the team left it (or it had ended: recorded then)
+        run = adopted if adopted is not None else self.pb.default_play
+        if cur is not None and (run != cur.name or cur.ended is not None):
+            if not cur.default:
+                self._end("aborted", now)  # the team left it (or it ended: recorded then)
             self.current = None
-        if adopted is not None and adopted in self.plays and self.current is None:
-            self.current = _PlayState(adopted, now)
+            self.events.clear()
+        if run is not None and run in self.plays and self.current is None:
+            self.current = _PlayState(run, now, default=adopted is None)
 
     def _assign(self, world: WorldState, robots: tuple[int, ...]) -> None:
         """Assign roles for the adopted play (every decision cycle, hysteresis
@@ -330,6 +364,67 @@ class Agent:
             cur.assignment = agree(AgreementMode.AVERAGED_COST, self.robot_id, own, matrices=mats,
                                    robots=rs, roles=specs, **kw)
             self._own_costs = (tuple(rs), cost)
+
+    def _execute(self, world: WorldState, now: float, robots: tuple[int, ...],
+                 ) -> tuple[str | None, str | None]:
+        """Run this robot's tactic for one control tick; returns (tactic, state)."""
+        if self.robot_id in outside_robots(self.res, world) and self._outside_play is not None:
+            play, role, roles = self._outside_play, 0, {0: self.robot_id}
+        else:
+            cur = self.current
+            if cur is None or cur.ended is not None or cur.assignment is None:
+                self.runner = None
+                if cur is None or cur.ended is not None:
+                    self.robot.run_skill(NO_DEFAULT_FALLBACK, {})
+                return None, None
+            play = self.plays[cur.name]
+            mine = cur.assignment.role_of(self.robot_id)
+            if mine is None:
+                self.runner = None
+                return None, None
+            role, roles = mine, dict(cur.assignment.roles)
+        ctx = Context(world, holds=self.holds, me=self.robot_id, roles=roles, now_s=now,
+                      decide=self._decide)
+        rn = self.runner
+        if rn is None or rn.play is not play or rn.role != role:
+            rn = self.runner = RoleRunner(self.res, play, role, self.robot, self.events)
+            rn.start(ctx, self._takeover(play, role))
+        rn.tick(ctx)
+        if self.current is not None and not self.current.default and self.current.ended is None \
+                and play is not self._outside_play and self._roles_done(play, roles):
+            self._end("completed", now)
+        call = play.roles[role].tactics[rn.tactic].tactic if play.roles[role].tactics else None
+        return call, rn.state or None
+
+    def _takeover(self, play: r.Play, role: int) -> RoleState | None:
+        """The role's current state as its previous holder last reported it."""
+        best: Beacon | None = None
+        for b in self.node.peers.values():
+            if (b.play == play.name and b.progress is not None and b.progress.role == role
+                    and (best is None or b.cycle > best.cycle)):
+                best = b
+        if best is None or best.progress is None:
+            return None
+        return RoleState(best.progress.tactic, best.progress.state, 0.0)
+
+    def _roles_done(self, play: r.Play, roles: Mapping[int, int]) -> bool:
+        """Every filled role finished its tactic sequence (own runner, or the
+        holders' reported progress)."""
+        for role, rob in roles.items():
+            if rob == self.robot_id:
+                if self.runner is None or not self.runner.done:
+                    return False
+                continue
+            b = self.node.peers.get(rob)
+            if b is None or b.progress is None or b.progress.role != role:
+                return False
+            calls = play.roles[role].tactics
+            if b.progress.tactic != len(calls) - 1:
+                return False
+            tac = self.res.tactics[calls[-1].tactic]
+            if not any(s.name == b.progress.state and s.terminal is not None for s in tac.states):
+                return False
+        return bool(roles)
 
     @property
     def vote_reason(self) -> VoteReason:

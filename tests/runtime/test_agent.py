@@ -89,7 +89,7 @@ def test_broken_invariant_is_recorded_and_the_team_falls_back() -> None:
     agents, robots, net = _team()
     _run(agents, robots, net, 0.0, 0.6)
     anns = _run(agents, robots, net, 0.6, 1.2, possession=Possession.THEIRS)
-    assert {a.play for a in anns[-4:]} == {None}  # the default play
+    assert {a.play for a in anns[-4:]} == {"MSLDefault"}  # the default play
     for a in agents:
         assert [(h.play, h.outcome) for h in a.history] == [("AttackWithThree", "aborted")]
 
@@ -110,3 +110,57 @@ def test_bad_config() -> None:
     with pytest.raises(ConfigError, match="roster"):
         Agent(RES, PB, WorldRobot(7, _world(0.0)), net.endpoint(0), AgentConfig(key=b"12345678"),
               roster=(0,))
+
+
+class ScriptedRobot(WorldRobot):
+    """Skills finish as a script says; the pass receiver is robot 2."""
+
+    def __init__(self, rid: int, world: WorldState) -> None:
+        super().__init__(rid, world)
+        self.calls: list[tuple[str, dict[str, Value]]] = []
+
+    def run_skill(self, skill: str, args: Mapping[str, Value]) -> SkillStatus:
+        self.calls.append((skill, dict(args)))
+        if skill in ("intercept_ball", "pass_to"):
+            return SkillStatus.SUCCEEDED
+        return SkillStatus.RUNNING
+
+    def decide(self, decision: str, args: Mapping[str, Value]) -> Value:
+        if decision == "choose_pass_receiver":
+            return 2
+        if decision == "find_optimal_position":
+            return (1.0, 5.0)
+        return 0
+
+
+def test_algorithm_2_the_pass_reaches_the_waiting_assist_over_the_network() -> None:
+    net = SimulatedNetwork((0, 1, 2, 3), np.random.default_rng(0))
+    cfg = AgentConfig(key=b"section5 team key")
+    robots = [ScriptedRobot(i, _world(0.0)) for i in range(4)]
+    agents = [Agent(RES, PB, rb, net.endpoint(rb.robot_id), cfg, roster=(0, 1, 2, 3),
+                    decision_params=decision_params(COMP.program)) for rb in robots]
+    seen: dict[int, list[tuple[str | None, str | None]]] = {i: [] for i in range(4)}
+    t = 0.0
+    for _ in range(30):
+        net.set_time(t)
+        for a, rb in zip(agents, robots, strict=True):
+            rb.w = _world(t)
+            ann = a.tick(t)
+            seen[rb.robot_id].append((ann.tactic, ann.state))
+        t = round(t + 0.05, 6)
+    am, assist = seen[1], seen[2]
+    assert ("AttackerMain", "give_pass") in am and ("AttackerMain", "wait_to_end_play") in am
+    # the AttackerMain passed to robot 2 (the interface's robot id for the receiver role)
+    assert ("pass_to", {"receiver": 2}) in robots[1].calls
+    # robot 2 was positioning in ZONE_A (the lowered polygon reaches the skill), then
+    # the pass event, sent over the network, moved it to receive
+    names = [c for c, _ in robots[2].calls]
+    first = names.index("position_in_zone")
+    assert robots[2].calls[first][1]["zone"].vertices[0] == (-6.5, 4.5)
+    assert first < names.index("receive_pass", first)
+    assert ("AttackerAssist", "receive") in assist
+    # the receiver consumed the event and told the team: the emitter stops re-sending
+    assert not agents[1].events.own and agents[2].events.consumed
+    # robot 3 (the other assist) was not addressed and keeps positioning
+    assert ("AttackerAssist", "receive") not in seen[3]
+    assert seen[0][-1] == ("Goalkeeper", "keep")
