@@ -1,0 +1,70 @@
+"""Glue: agents as a team policy of the simulator.
+
+:class:`AgentTeam` implements the simulator's ``TeamPolicy`` protocol
+(:mod:`stp.sim.policy`): at reset it makes one :class:`~stp.sim.robot_impl.SimRobot`
+and one :class:`~stp.runtime.agent.Agent` per robot of the team, all on one
+:class:`~stp.runtime.network.SimulatedNetwork` seeded from the run's network
+stream (:func:`~stp.runtime.network.network_rng` of the run's seed); at each
+control tick every agent observes its own world model, ticks on simulation time
+(the ``sim`` clock) and returns its robot's command. The simulator imports none of
+this: the runtime drives it through its public policy interface.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from stp.lang import resolved as r
+from stp.lang.program import Program
+from stp.lang.resolve import Resolved
+from stp.robot import Command
+from stp.runtime.agent import Agent, AgentConfig, Annotation, decision_params
+from stp.runtime.network import NetworkFaults, SimulatedNetwork, network_rng
+
+__all__ = ["AgentTeam"]
+
+
+class AgentTeam:
+    """A team policy running one agent per robot."""
+
+    def __init__(self, res: Resolved, playbook: r.Playbook, config: AgentConfig, *,
+                 program: Program | None = None, faults: NetworkFaults | None = None) -> None:
+        self.res = res
+        self.playbook = playbook
+        self.config = config
+        self.program = program
+        self.faults = faults or NetworkFaults()
+        self.agents: dict[int, Agent] = {}
+        self.robots: dict[int, Any] = {}
+        self.network: SimulatedNetwork | None = None
+        self.log: list[dict[int, Annotation]] = []
+        """Per control tick, each robot's annotation."""
+
+    def reset(self, env: Any, team: Any, rng: Any) -> None:
+        """Make the robots, the network and the agents for a new run."""
+        from stp.sim.robot_impl import SimRobot, skill_config_for  # the runtime may use the sim
+
+        ids = tuple(env.robot_ids(team))
+        cfg = skill_config_for(env)
+        self.robots = {i: SimRobot(i, cfg) for i in ids}
+        seed = env.seed if env.seed is not None else 0
+        self.network = SimulatedNetwork(ids, network_rng(seed), self.faults)
+        dp = decision_params(self.program) if self.program is not None else None
+        self.agents = {i: Agent(self.res, self.playbook, self.robots[i], self.network.endpoint(i),
+                                self.config, roster=ids, decision_params=dp) for i in ids}
+        self.log = []
+
+    def act(self, env: Any, team: Any) -> dict[int, Command]:
+        """One control tick of every agent."""
+        assert self.network is not None, "reset() first"
+        t = float(env.t_s)
+        self.network.set_time(t)
+        out: dict[int, Command] = {}
+        anns: dict[int, Annotation] = {}
+        for i, agent in self.agents.items():
+            robot = self.robots[i]
+            robot.observe(env.observe(i, team))
+            anns[i] = agent.tick(t)
+            out[i] = robot.command
+        self.log.append(anns)
+        return out
