@@ -20,6 +20,7 @@ from stp.lang.resolve import Resolved
 from stp.robot import Command
 from stp.runtime.agent import Agent, AgentConfig, Annotation, decision_params
 from stp.runtime.network import NetworkFaults, SimulatedNetwork, network_rng
+from stp.sim.recording import Scalar
 
 __all__ = ["AgentTeam"]
 
@@ -67,4 +68,25 @@ class AgentTeam:
             anns[i] = agent.tick(t)
             out[i] = robot.command
         self.log.append(anns)
+        return out
+
+    def annotations(self, env: Any, team: Any) -> dict[int, dict[str, Scalar]]:
+        """The last control tick's annotations for recordings (the runner's hook):
+        ``play``, ``vote``, ``vote_reason``, ``role`` (the role type, or the role's
+        name), ``role_index``, ``tactic``, ``state``, ``skill``, ``cycle``,
+        ``stale``, and the play predicates' values as ``pred:<name>``."""
+        out: dict[int, dict[str, Scalar]] = {}
+        if not self.log:
+            return out
+        for i, a in self.log[-1].items():
+            ann: dict[str, Scalar] = {"play": a.play, "vote": a.vote, "vote_reason": a.reason,
+                                      "cycle": a.cycle, "stale": a.stale, "tactic": a.tactic,
+                                      "state": a.state, "skill": self.robots[i].skill}
+            if a.role is not None and a.play is not None and a.play in self.res.plays:
+                role = self.res.plays[a.play].roles[a.role]
+                ann["role"] = role.role_type or role.name
+                ann["role_index"] = a.role
+            for name, value in a.predicates:
+                ann[f"pred:{name}"] = value
+            out[i] = ann
         return out

@@ -43,3 +43,24 @@ def test_attacks_from_zone_1_agree_and_pass() -> None:
     # observed in 3 of these 4 seeds (seed 3: the play starts mid-pass of the default
     # play and the ball is lost); a broken pass path would give 0
     assert passed >= 1
+
+
+def test_recording_holds_each_robots_play_vote_role_and_state(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    from stp.sim.recording import load_recording
+    from stp.sim.runner import run_simulation
+
+    res = COMP.resolved
+    team = AgentTeam(res, res.playbook("section5"), AgentConfig(key=b"attack team key"),
+                     program=COMP.program)
+    path = tmp_path / "attack.rec"
+    run_simulation(SimEnv(Attack(zone=1), own_policy=team), seed=1, duration_s=3.0,
+                   record_path=path)
+    rec = load_recording(path)
+    anns = [f.annotations for f in rec.frames if f.annotations]
+    assert anns
+    seen = {(a.get("play"), a.get("role"), a.get("state")) for frame in anns for a in frame.values()}
+    assert any(p == "AttackWithThree" and r == "AttackerMain" and s for p, r, s in seen)
+    last = anns[-1]
+    assert set(last) == {1, 2, 3, 4}
+    assert {"play", "vote", "role", "tactic", "state", "pred:applicable:AttackWithThree"} <= set(
+        last[1])
