@@ -157,6 +157,47 @@ def zenoh_round_trip(count: int = 2000) -> tuple[float, float] | None:
     return statistics.median(rtts) / 1000.0, rtts[int(0.99 * len(rtts))] / 1000.0
 
 
+def attack_speed(seeds: tuple[int, ...] = (1, 2, 4, 5)) -> tuple[float, float, float]:
+    """Real-time factor of full attacks from zone 1 (4 agents over SimulatedNetwork
+    against the 2 scripted defenders, Section 5 playbook), and the median cost of one
+    agent tick (conditions, vote, assignment, tactic and skill) in microseconds, and
+    its share of the wall time."""
+    from stp.lang.loader import compile_file
+    from stp.runtime.agent import Agent, AgentConfig
+    from stp.runtime.sim_team import AgentTeam
+    from stp.sim.env import SimEnv
+    from stp.sim.scenarios import Attack
+
+    comp = compile_file("playbooks/paper/section5.stp")
+    res = comp.resolved
+    sim_s = wall_s = 0.0
+    ticks: list[int] = []
+    orig = Agent.tick
+
+    def timed(self: Agent, now_s: float | None = None):  # type: ignore[no-untyped-def]
+        t0 = time.perf_counter_ns()
+        out = orig(self, now_s)
+        ticks.append(time.perf_counter_ns() - t0)
+        return out
+
+    Agent.tick = timed  # type: ignore[method-assign]
+    try:
+        for seed in seeds:
+            team = AgentTeam(res, res.playbook("section5"), AgentConfig(key=b"bench team key"),
+                             program=comp.program)
+            env = SimEnv(Attack(zone=1), own_policy=team)
+            env.reset(seed=seed)
+            t0 = time.perf_counter()
+            for _ in range(int(20.0 / env.dt_s)):
+                if env.step().terminated:
+                    break
+            wall_s += time.perf_counter() - t0
+            sim_s += env.t_s
+    finally:
+        Agent.tick = orig  # type: ignore[method-assign]
+    return sim_s / wall_s, statistics.median(ticks) / 1000.0, sum(ticks) / 1e9 / wall_s
+
+
 def main() -> int:
     """Print every figure."""
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1, 5 min)")
@@ -173,6 +214,10 @@ def main() -> int:
         b = role_switches(noise, 100)
         print(f"role switches/min, 5 robots still, sensing noise {noise * 100:.0f} cm: "
               f"{a:.2f} without hysteresis, {b:.2f} with 100 mm switching cost")
+    rtf, tick_us, share = attack_speed()
+    print(f"full attack, zone 1, 4 agents + 2 scripted defenders: {rtf:.1f}x real time "
+          f"(target 100x); one agent tick median {tick_us:.0f} us, agents {share * 100:.0f}% "
+          "of the wall time")
     rt = zenoh_round_trip()
     if rt is None:
         print("zenoh round trip: eclipse-zenoh not installed")

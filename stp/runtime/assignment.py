@@ -176,7 +176,7 @@ def assign(robots: Sequence[int], roles: Sequence[RoleSpec], cost: Sequence[Sequ
     filled = list(roles[:n])
     if len(cost) != len(robots) or any(len(row) < n for row in cost):
         raise ConfigError(f"cost matrix must be {len(robots)} x {len(roles)}")
-    m = np.array([list(row[:n]) for row in cost], dtype=np.int64).reshape(len(robots), n)
+    m = np.array([row[:n] for row in cost], dtype=np.int64).reshape(len(robots), n)
     if previous is not None and switch_cost:
         for prole, rob in previous.roles:
             if rob in robots and prole < n:
@@ -192,7 +192,12 @@ def assign(robots: Sequence[int], roles: Sequence[RoleSpec], cost: Sequence[Sequ
                 fixed_pairs.append((i, j))
                 free_rows.remove(i)
                 free_cols.remove(j)
-    sub = m[np.ix_(free_rows, free_cols)] if free_rows and free_cols else np.zeros((0, 0), np.int64)
+    if not fixed_pairs:
+        sub = m
+    elif free_rows and free_cols:
+        sub = m[np.ix_(free_rows, free_cols)]
+    else:
+        sub = np.zeros((0, 0), np.int64)
     if method is Method.FIXED and fixed_roles:
         pairs = _solve_fixed(m, robots, n, fixed_roles, fixed_pairs)
     else:

@@ -163,10 +163,30 @@ def encode(msg: Beacon, key: bytes) -> bytes:
 def decode(data: bytes, key: bytes) -> Beacon:
     """Check and parse one frame; raises :class:`MessageError` (``MALFORMED`` or
     ``FORGED``). Replay, team and playbook checks are the receiver's
-    (:class:`stp.runtime.inbox.Inbox`), since they need its state."""
+    (:class:`stp.runtime.inbox.Inbox`), since they need its state.
+
+    Decoding is a pure function of the bytes and the key, so results are memoised
+    (:data:`DECODE_CACHE` frames): in one process, the agents of a simulated team
+    receive the same frame and check it once. Failures are not cached."""
     if not isinstance(data, bytes | bytearray | memoryview):
         raise MessageError(DropKind.MALFORMED, f"expected bytes, got {type(data).__name__}")
     data = bytes(data)
+    hit = _cache.get((data, key))
+    if hit is not None:
+        return hit
+    msg = _decode(data, key)
+    if len(_cache) >= DECODE_CACHE:
+        _cache.clear()
+    _cache[(data, key)] = msg
+    return msg
+
+
+DECODE_CACHE = 256
+"""Frames whose decoded beacons are kept (a few control ticks of an 11-robot team)."""
+_cache: dict[tuple[bytes, bytes], Beacon] = {}
+
+
+def _decode(data: bytes, key: bytes) -> Beacon:
     if len(data) > MAX_MESSAGE_BYTES:
         raise MessageError(DropKind.MALFORMED, f"{len(data)} bytes, more than {MAX_MESSAGE_BYTES}")
     if len(data) < len(MAGIC) + TAG_BYTES + 2 or not data.startswith(MAGIC):
