@@ -199,6 +199,7 @@ class Agent:
                     (r.Role(0, o.tactic.tactic, None, (o.tactic,), None, None, self.robot_id),),
                     None, Fraction(1), (), (), ())
         self.current: _PlayState | None = None
+        self._mats: dict[int, dict[int, tuple[str | None, tuple[int, ...], Any]]] = {}
         self.history: list[PlayRecord] = []
         self.last_world_t: float | None = None
 
@@ -257,6 +258,10 @@ class Agent:
                  and not cur.default else frozenset())
         view = View(applic, invariant, ended, stale)
         beacons = self.node.receive(self.transport.receive())
+        for b in beacons:
+            if b.cost_robots:
+                self._mats.setdefault(b.cycle, {})[b.sender] = (self._peer_play(b), b.cost_robots,
+                                                                b.costs)
         cycle = self.config.clock.cycle(now)
         t = self.node.advance(cycle, view)
         if t is not None:
@@ -264,7 +269,7 @@ class Agent:
             self._assign(world, robots)
         cur = self.current
         for b in beacons:
-            if cur is not None and b.play == (None if cur.default else cur.name):
+            if cur is not None and self._peer_play(b) == cur.name:
                 self.events.merge(b)
         tactic, state = self._execute(world, now, robots)
         extra: dict[str, Any] = {}
@@ -353,17 +358,29 @@ class Agent:
         if self.config.agreement is AgreementMode.LOWEST_ID:
             props = {}
             for sender, b in self.node.peers.items():
-                if b.play == cur.name and sender in robots and len(b.assignment) == len(play.roles):
+                if (self._peer_play(b) == cur.name and sender in robots
+                        and len(b.assignment) == len(play.roles)):
                     pairs = tuple((i, rob) for i, rob in enumerate(b.assignment) if rob >= 0)
                     props[sender] = Assignment(pairs, 0)
             cur.assignment = agree(AgreementMode.LOWEST_ID, self.robot_id, own, props)
         else:
-            mats = [cost] + [b.costs for s, b in self.node.peers.items()
-                             if b.play == cur.name and b.cost_robots == tuple(rs)
-                             and len(b.costs) == len(rs) and all(len(x) == len(specs) for x in b.costs)]
+            # average the matrices every robot sent in the previous cycle (its own
+            # included), so that robots that received the same ones agree exactly
+            c = self.node.cycle if self.node.cycle is not None else 0
+            prev = self._mats.get(c - 1, {})
+            mats = [m for pl, r_, m in prev.values()
+                    if pl == cur.name and r_ == tuple(rs) and len(m) == len(rs)
+                    and all(len(x) == len(specs) for x in m)] or [cost]
             cur.assignment = agree(AgreementMode.AVERAGED_COST, self.robot_id, own, matrices=mats,
                                    robots=rs, roles=specs, **kw)
             self._own_costs = (tuple(rs), cost)
+            self._mats.setdefault(c, {})[self.robot_id] = (cur.name, tuple(rs), cost)
+            for old in [k for k in self._mats if k < c - 2]:
+                del self._mats[old]
+
+    def _peer_play(self, b: Beacon) -> str | None:
+        """The play a teammate runs, by name (its beacon says ``None`` for the default)."""
+        return b.play if b.play is not None else self.pb.default_play
 
     def _execute(self, world: WorldState, now: float, robots: tuple[int, ...],
                  ) -> tuple[str | None, str | None]:

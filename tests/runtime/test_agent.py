@@ -164,3 +164,36 @@ def test_algorithm_2_the_pass_reaches_the_waiting_assist_over_the_network() -> N
     # robot 3 (the other assist) was not addressed and keeps positioning
     assert ("AttackerAssist", "receive") not in seen[3]
     assert seen[0][-1] == ("Goalkeeper", "keep")
+
+
+@pytest.mark.parametrize("mode", ["lowest-id", "averaged-cost"])
+def test_agents_with_different_views_run_one_assignment(mode: str) -> None:
+    """Robots 1 and 3 see robots 2 and 3 swapped, so their own optimum differs from
+    robots 0 and 2's; the agreement mode still gives every robot one assignment."""
+    from stp.runtime.assignment import AgreementMode
+
+    net = SimulatedNetwork((0, 1, 2, 3), np.random.default_rng(0))
+    cfg = AgentConfig(key=b"section5 team key", agreement=AgreementMode(mode), switch_cost=0)
+    robots = [WorldRobot(i, _world(0.0)) for i in range(4)]
+    agents = [Agent(RES, PB, rb, net.endpoint(rb.robot_id), cfg, roster=(0, 1, 2, 3),
+                    decision_params=decision_params(COMP.program)) for rb in robots]
+
+    def seen_by(i: int, t: float) -> WorldState:
+        w = _world(t)
+        if i in (0, 2):
+            return w
+        # robots 1 and 3 mistake robots 2 and 3 for each other's positions
+        swap = {2: (4.0, 1.0), 3: (-4.0, 1.0)}
+        return replace(w, own=tuple(replace(r, pos=swap.get(r.id, r.pos)) for r in w.own))
+
+    t = 0.0
+    last = []
+    for _ in range(20):
+        net.set_time(t)
+        last = []
+        for a, rb in zip(agents, robots, strict=True):
+            rb.w = seen_by(rb.robot_id, t)
+            last.append(a.tick(t))
+        t = round(t + 0.05, 6)
+    assert {a.play for a in last} == {"AttackWithThree"}
+    assert len({a.assignment for a in last}) == 1 and {a.role for a in last} == {0, 1, 2, 3}
