@@ -68,6 +68,7 @@ from stp.semantics import (
     play_robots,
 )
 from stp.semantics.fast import Compiled
+from stp.semantics.plays import tick_outcome, timed_out
 from stp.semantics.selection import NO_DEFAULT_FALLBACK
 from stp.world import GameState, WorldState
 
@@ -294,21 +295,19 @@ class Agent:
                           role, extra.get("assignment", ()), tactic, state, t, preds, stale)
 
     def _status(self, cur: _PlayState, ctx: Context, world: WorldState, now: float) -> None:
-        """``docs/semantics.md``'s tick order: invariant, DONE, timeout."""
-        if not self._safe(self._inv[cur.name], ctx):
-            self._end("aborted", now)
-            return
-        for outcome, cond in self._done[cur.name]:
-            if self._safe(cond, ctx):
-                self._end(outcome, now)
-                return
-        timeout = self.plays[cur.name].timeout_s
-        if timeout is not None:
-            if timeout == 0:
-                if world.game is GameState.RUNNING:
-                    self._end("completed", now)
-            elif now - cur.start_s >= float(timeout):
-                self._end("completed", now)
+        """``docs/semantics.md``'s tick order (invariant, DONE, timeout), decided by
+        the semantics' shared :func:`~stp.semantics.plays.tick_outcome`; "every
+        role done" is checked after the tactics ran (:meth:`_execute`)."""
+        play = self.plays[cur.name]
+        inv = self._safe(self._inv[cur.name], ctx)
+        done = None
+        if inv:
+            done = next((ir.Outcome(o) for o, cond in self._done[cur.name]
+                         if self._safe(cond, ctx)), None)
+        late = timed_out(play, now - cur.start_s, world.game is GameState.RUNNING)
+        out = tick_outcome(inv, done, late, False)
+        if out is not None:
+            self._end(out.value, now)
 
     def _adopt(self, adopted: str | None, now: float, tallied: int) -> None:
         cur = self.current
