@@ -43,7 +43,8 @@ def test_heard_split_shrinks_to_a_small_counterexample() -> None:
     """The shrunk counterexample (shown in docs/runtime.md) is a handful of steps."""
     with pytest.raises(SplitFound) as info:
         run_state_machine_as_test(HEARD, settings=settings(
-            CI, derandomize=True, database=None, print_blob=False))
+            CI, derandomize=True, database=None, print_blob=False,
+            phases=[Phase.generate, Phase.target, Phase.shrink]))
     lines = "\n".join(getattr(info.value, "__notes__", [])).splitlines()
     shown = [ln for ln in lines if ln.startswith("state.")
              and not ln.startswith(("state.no_split", "state.adopters", "state.teardown"))]
