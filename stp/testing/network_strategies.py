@@ -65,7 +65,13 @@ def partitions(n: int) -> st.SearchStrategy[list[list[int]]]:
 
 def views(plays: Sequence[str]) -> st.SearchStrategy[View]:
     """One robot's possibly wrong view: applicable plays, invariants, stale flag."""
-    sub = st.frozensets(st.sampled_from(list(plays))) if plays else st.just(frozenset[str]())
+    if plays:
+        # non-empty sets most of the time: an empty view votes for nothing, the
+        # simplest value, which Hypothesis would otherwise draw far too often
+        one = st.frozensets(st.sampled_from(list(plays)), min_size=1)
+        sub = st.one_of(one, one, one, st.just(frozenset[str]()))
+    else:
+        sub = st.just(frozenset[str]())
     return st.builds(View, applicable=sub, invariant=sub, ended=st.just(frozenset[str]()),
                      stale=st.sampled_from([False, False, False, True]))
 
@@ -135,9 +141,12 @@ def agreement_machine(spec: SelectionSpec, mode: QuorumMode, sizes: tuple[int, i
 
         h: ConsensusHarness
 
-        @initialize(n=st.integers(*sizes), seed=st.integers(0, 2**32 - 1))
-        def start(self, n: int, seed: int) -> None:
+        @initialize(n=st.integers(*sizes), seed=st.integers(0, 2**32 - 1),
+                    first=st.lists(views(plays), min_size=sizes[1], max_size=sizes[1]))
+        def start(self, n: int, seed: int, first: list[View]) -> None:
             self.h = ConsensusHarness(n, mode, spec, seed=seed)
+            for r in range(n):  # every robot starts with its own (noisy) view
+                self.h.set_view(r, first[r])
 
         @rule(ticks=st.integers(1, 4))
         def tick(self, ticks: int) -> None:

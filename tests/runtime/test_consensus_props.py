@@ -28,12 +28,13 @@ HEARD = agreement_machine(SPEC, QuorumMode.HEARD, sizes=(2, 4))
 
 def test_heard_splits_and_hypothesis_finds_it() -> None:
     """Under ``heard`` the same machine fails: two robots adopt different plays in one
-    cycle. Derandomized, so CI finds the same split every run; the search is guided
-    (``target``) towards cycles with several adopted plays. The slow test below
-    shrinks it."""
+    cycle. The search is guided (``target``) towards cycles with several adopted
+    plays and stops at the first split: measured at 3 to 50 s (500 examples missed
+    it in about one run in three, so the budget is 3,000). The slow test below
+    shrinks it. The exhaustive check finds the same split deterministically."""
     with pytest.raises(SplitFound) as info:
         run_state_machine_as_test(HEARD, settings=settings(
-            CI, derandomize=True, database=None, print_blob=False,
+            CI, max_examples=3000, database=None, print_blob=False,
             phases=[Phase.generate, Phase.target]))
     assert "adopted" in str(info.value)
 
@@ -43,7 +44,7 @@ def test_heard_split_shrinks_to_a_small_counterexample() -> None:
     """The shrunk counterexample (shown in docs/runtime.md) is a handful of steps."""
     with pytest.raises(SplitFound) as info:
         run_state_machine_as_test(HEARD, settings=settings(
-            CI, derandomize=True, database=None, print_blob=False,
+            CI, max_examples=3000, database=None, print_blob=False,
             phases=[Phase.generate, Phase.target, Phase.shrink]))
     lines = "\n".join(getattr(info.value, "__notes__", [])).splitlines()
     shown = [ln for ln in lines if ln.startswith("state.")
