@@ -3,7 +3,7 @@
 The schema is documented in ``docs/ir-schema.md`` and ``docs/ir.schema.json``.
 In short:
 
-- the top level is ``{"ir_version": 2, "source": {...}, "plays": [...],
+- the top level is ``{"ir_version": 3, "source": {...}, "plays": [...],
   "tactics": [...], "playbooks": [...], "vocabulary": {...}}``; ``plays`` are the
   plays of the compiled files, and the shipped vocabularies' own plays (``MSLDefault``)
   are in ``vocabulary.plays``;
@@ -13,7 +13,11 @@ In short:
 - numbers are exact strings in Python's ``Fraction`` form: ``"4"``, ``"-3/2"``,
   ``"1/10"`` (never floats);
 - enumerations are their text (``"&&"``, ``"<="``, ``"succeeded"``);
-- spans are ``"file:line:col"`` strings; comments are left out.
+- spans are objects ``{"file", "line", "column", "end_line", "end_column"}``
+  (a shipped vocabulary's file is ``stp-prelude:<name>.stp``); clauses with a span
+  of their own (``robots_span``, ``timeout_span``, ``initial_span``...) have it, and
+  a play lists the fields its front end filled in by default (``defaulted``);
+  comments are left out.
 
 Keys are sorted and the output ends with a newline, so equal IRs give equal bytes.
 
@@ -39,7 +43,8 @@ if TYPE_CHECKING:
     from stp.lang.loader import CompileResult
 
 
-__all__ = ["node_to_json", "result_to_json", "dumps", "number", "VOCABULARY_SECTIONS"]
+__all__ = ["node_to_json", "result_to_json", "dumps", "number", "span_to_json",
+           "VOCABULARY_SECTIONS"]
 
 VOCABULARY_SECTIONS: dict[type, str] = {
     ir.ConstDecl: "constants",
@@ -58,6 +63,12 @@ VOCABULARY_SECTIONS: dict[type, str] = {
 _RENAME = {("Play", "timeout_s"): "timeout"}
 _SNAKE = re.compile(r"(?<!^)(?=[A-Z])")
 _KIND_CACHE: dict[type, str] = {}
+
+
+def span_to_json(span: Span) -> dict[str, Any]:
+    """A span as JSON: ``{"file", "line", "column", "end_line", "end_column"}``."""
+    return {"file": span.file, "line": span.line, "column": span.column,
+            "end_line": span.end_line, "end_column": span.end_column}
 
 
 def number(v: Fraction) -> str:
@@ -84,7 +95,7 @@ def node_to_json(v: Any) -> Any:
     if isinstance(v, tuple):
         return [node_to_json(x) for x in v]
     if isinstance(v, Span):
-        return str(v)
+        return span_to_json(v)
     if dataclasses.is_dataclass(v) and not isinstance(v, type):
         cls = type(v)
         out: dict[str, Any] = {"kind": _kind(cls)}
@@ -92,25 +103,37 @@ def node_to_json(v: Any) -> Any:
             if f.name == "comments":
                 continue
             val = getattr(v, f.name)
-            if f.name == "span" and val is None:
+            if val is None and f.name.endswith("span"):
                 continue
             out[_RENAME.get((cls.__name__, f.name), f.name)] = node_to_json(val)
         return out
     raise TypeError(f"not an IR value: {type(v).__name__}")
 
 
-def result_to_json(result: CompileResult) -> dict[str, Any]:
-    """The whole compilation as JSON-ready data."""
+def result_to_json(result: CompileResult, own: bool = False) -> dict[str, Any]:
+    """The whole compilation as JSON-ready data. With ``own``, only the items the
+    compiled file itself declares (``stp compile --own``): imported files and the
+    shipped vocabularies are left out, the document's shape is the same."""
     prog = result.program
+    mine: set[str] | None = None
+    if own:
+        last = result.modules[-1].items if result.modules else ()
+        mine = {n for i in last if isinstance(n := getattr(i, "name", None), str)}
+
+    def keep(name: str) -> bool:
+        return mine is None or name in mine
+
     vocab: dict[str, Any] = {s: [] for s in sorted(set(VOCABULARY_SECTIONS.values()))}
-    for decl in prog.vocabulary.values():
-        vocab[VOCABULARY_SECTIONS[type(decl)]].append(node_to_json(decl))
-    vocab["constraints"] = [node_to_json(c) for c in prog.constraints.values()]
-    vocab["role_types"] = [node_to_json(r) for r in prog.role_types.values()]
-    vocab["settings"] = [node_to_json(s) for s in prog.settings.values()]
-    vocab["team"] = node_to_json(prog.team) if prog.team is not None else None
-    own = {p.name for p in result.plays}
-    vocab["plays"] = [node_to_json(p) for p in prog.plays.values() if p.name not in own]
+    for name, decl in prog.vocabulary.items():
+        if keep(name):
+            vocab[VOCABULARY_SECTIONS[type(decl)]].append(node_to_json(decl))
+    vocab["constraints"] = [node_to_json(c) for n, c in prog.constraints.items() if keep(n)]
+    vocab["role_types"] = [node_to_json(r) for n, r in prog.role_types.items() if keep(n)]
+    vocab["settings"] = [node_to_json(s) for n, s in prog.settings.items() if keep(n)]
+    vocab["team"] = node_to_json(prog.team) if prog.team is not None and not own else None
+    compiled = {p.name for p in result.plays}
+    vocab["plays"] = [node_to_json(p) for p in prog.plays.values()
+                      if p.name not in compiled and keep(p.name)]
     return {
         "ir_version": ir.IR_VERSION,
         "source": {
@@ -118,13 +141,14 @@ def result_to_json(result: CompileResult) -> dict[str, Any]:
             "dialect": result.dialect,
             "modules": [{"path": m.path, "dialect": m.dialect} for m in result.modules],
         },
-        "plays": [node_to_json(p) for p in result.plays],
-        "tactics": [node_to_json(t) for t in prog.tactics.values()],
-        "playbooks": [node_to_json(p) for p in prog.playbooks.values()],
+        "plays": [node_to_json(p) for p in result.plays if keep(p.name)],
+        "tactics": [node_to_json(t) for n, t in prog.tactics.items() if keep(n)],
+        "playbooks": [node_to_json(p) for n, p in prog.playbooks.items() if keep(n)],
         "vocabulary": vocab,
     }
 
 
-def dumps(result: CompileResult, indent: int | None = 2) -> str:
-    """The JSON text of a compilation: sorted keys, ASCII only, trailing newline."""
-    return json.dumps(result_to_json(result), indent=indent, sort_keys=True, ensure_ascii=True) + "\n"
+def dumps(result: CompileResult, indent: int | None = 2, own: bool = False) -> str:
+    """The JSON text of a compilation: sorted keys, ASCII only, trailing newline
+    (``own``: see :func:`result_to_json`)."""
+    return json.dumps(result_to_json(result, own), indent=indent, sort_keys=True, ensure_ascii=True) + "\n"
