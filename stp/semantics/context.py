@@ -55,38 +55,64 @@ class HoldTimers:
     True
     """
 
-    __slots__ = ("_since",)
+    __slots__ = ("_since", "_ids", "_canon", "_alive")
 
     def __init__(self) -> None:
-        self._since: dict[r.Pred, float] = {}
+        # A frozen dataclass recomputes its deep hash at every dict lookup, so timers
+        # are keyed by the identity of one canonical node per equal class of nodes,
+        # found once per node (nodes seen are kept alive so that ids stay unique).
+        self._since: dict[int, float] = {}
+        self._ids: dict[int, int] = {}
+        self._canon: dict[int, r.Pred] = {}
+        self._alive: list[r.Pred] = []
+
+    def _key(self, pred: r.Pred) -> int:
+        k = self._ids.get(id(pred))
+        if k is not None:
+            return k
+        for cid, node in self._canon.items():
+            if node == pred:
+                k = cid
+                break
+        else:
+            k = id(pred)
+            self._canon[k] = pred
+        self._ids[id(pred)] = k
+        self._alive.append(pred)
+        return k
 
     def update(self, now: float, bodies: Mapping[r.Pred, bool]) -> None:
         """Record this tick's body values: a true body starts (or keeps) its timer,
         a false one clears it."""
         since = self._since
         for pred, value in bodies.items():
+            key = self._key(pred)
             if value:
-                if pred not in since:
-                    since[pred] = now
+                if key not in since:
+                    since[key] = now
             else:
-                since.pop(pred, None)
+                since.pop(key, None)
 
     def since(self, pred: r.Pred) -> float | None:
         """Since when the body of ``pred`` has been true (``None``: it is not)."""
-        return self._since.get(pred)
+        return self._since.get(self._key(pred))
 
     def held(self, pred: r.Pred, now: float) -> bool:
         """Whether the timer of ``pred`` has run for its hold time at ``now``."""
-        s = self._since.get(pred)
+        s = self.since(pred)
         return s is not None and pred.hold_s is not None and now - s >= float(pred.hold_s)
 
     def reset(self) -> None:
         """Forget every timer (a sensing gap: evidence from before it does not count)."""
         self._since.clear()
 
+    def timers(self) -> dict[r.Pred, float]:
+        """The running timers (predicate node -> since), for messages and tests."""
+        return {self._canon[k]: t for k, t in self._since.items()}
+
     def snapshot(self) -> dict[str, float]:
         """The running timers by predicate name (for annotations and messages)."""
-        return {_key(p): s for p, s in self._since.items()}
+        return {_key(self._canon[k]): t for k, t in self._since.items()}
 
 
 def _key(p: r.Pred) -> str:
