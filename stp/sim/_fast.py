@@ -46,11 +46,12 @@ class _RobotTwin:
 
 
 class _BallTwin:
-    __slots__ = ("pos", "vel")
+    __slots__ = ("pos", "vel", "age_s")
 
-    def __init__(self, pos: Vec, vel: Vec) -> None:
+    def __init__(self, pos: Vec, vel: Vec, age_s: float = 0.0) -> None:
         self.pos = pos
         self.vel = vel
+        self.age_s = age_s
         self.__class__ = BallState  # type: ignore[assignment]
 
 
@@ -111,7 +112,7 @@ robot_state: Callable[[int, Vec, float, Vec, float, bool, bool], RobotState] = (
 command: Callable[[Vec, float, float, bool], Command] = (
     _CommandTwin if _cm_ok else Command)  # type: ignore[assignment]
 """``command(vel, omega, kick_speed_mps, dribble)``: a Command (all fields positional;
-``Command()``'s defaults are ``(0.0, 0.0), 0.0, 0.0, True``)."""
+``Command()``'s defaults are ``(0.0, 0.0), 0.0, 0.0, False``)."""
 ball_state: Callable[[Vec, Vec], BallState] = (
     _BallTwin if _bs_ok else BallState)  # type: ignore[assignment]
 """``ball_state(pos, vel)``: a BallState."""
