@@ -20,10 +20,23 @@ from stp.testing.ir_strategies import (
     tactics,
     types,
 )
+from stp.testing.network_strategies import (
+    CONVERGENCE_CYCLES,
+    FaultStep,
+    SplitFound,
+    agreement_machine,
+    fault_schedules,
+    network_faults,
+    partitions,
+    run_schedule,
+    views,
+)
 from stp.testing.world_strategies import condition_irs, conditions, field_box, world_states
 
 __all__ = [
     "world_states", "conditions", "condition_irs", "field_box",
     "names", "numbers", "exprs", "types", "shapes", "params", "items", "tactics", "plays",
     "playbooks", "modules", "comments",
+    "network_faults", "partitions", "views", "FaultStep", "fault_schedules", "run_schedule",
+    "agreement_machine", "SplitFound", "CONVERGENCE_CYCLES",
 ]
