@@ -225,6 +225,10 @@ class SimEnv:
         bx, by = self._ball_box
         if not (-bx <= x <= bx and -by <= y <= by and self.referee.ball_in_play):
             self.referee.check_ball(t, x, y, ph.last_touch)
+        if n == self._limit_steps and self._outcome is None:
+            # the time limit, undecided: the scenario's outcome at the limit (if any)
+            self._outcome = self.scenario.outcome_at_limit(log, t)
+            self._terminated = self._outcome is not None
         if len(log) == n_log:
             if not with_state and not observe:
                 # StepResult(...) without its Python-level __new__ (the same tuple)

@@ -64,8 +64,9 @@ class EventKind(enum.StrEnum):
     KICK = "kick"
     """A robot of ``team`` kicked the ball (every kick, shots and passes too)."""
     SHOT = "shot"
-    """A kick whose path meets the goal mouth it attacks, within rolling reach, with
-    no teammate in the lane before the goal."""
+    """A kick whose path meets the goal line it attacks within the goal mouth widened by
+    ``RefereeConfig.shot_window_m`` each side (``data['on_target']``: inside the
+    posts), within rolling reach, with no teammate in the lane before the goal."""
     PASS = "pass"
     """A kick towards a teammate (within ``pass_lane_m`` of its line, ahead, within
     reach); ``robots`` = (kicker, intended receiver)."""
@@ -113,6 +114,14 @@ class RefereeConfig:
     pass_lane_m: float = 1.0
     """A teammate within this distance of the kick's line (ahead of it, where its
     current velocity takes it by the time the ball arrives) is the pass's receiver."""
+    shot_window_m: float = 0.5
+    """A kick towards their goal line counts as a shot when its path crosses the line
+    within this distance outside either post (``data['on_target']`` says whether it
+    is inside the posts), so that a shot aimed at the goal that goes wide is an
+    attempt, not a lost ball (``docs/semantics.md``, "Attack outcomes"). Estimate:
+    the shooting skill kicks within 0.04 rad of its aim (``shoot_aim_tolerance_rad``,
+    :mod:`stp.sim.skills._common`), 0.3 m at 8 m, plus the shooter's own localisation
+    and heading error (``SensingConfig``): about half a metre."""
     reach_margin_m: float = 1.0
     """A pass or shot counts if the ball's rolling reach plus this covers the distance."""
     possession: PossessionConfig = field(default_factory=PossessionConfig)
@@ -237,9 +246,11 @@ class Referee:
         if vy * team.sign > 0:
             s = (y_goal - y0) / vy
             x_at = x0 + vx * s
-            if (abs(x_at) < self.geometry.goal_width_m / 2 and s * speed <= reach
+            half = self.geometry.goal_width_m / 2
+            if (abs(x_at) < half + self.config.shot_window_m and s * speed <= reach
                     and best_along >= s * speed):
-                self._emit(t, EventKind.SHOT, team, (rid,), x_at_goal_m=round(x_at, 3))
+                self._emit(t, EventKind.SHOT, team, (rid,), x_at_goal_m=round(x_at, 3),
+                           on_target=abs(x_at) < half)
                 return "shot"
         if best >= 0:
             self._emit(t, EventKind.PASS, team, (rid, self.robots[best][1]))

@@ -4,9 +4,9 @@ policies drive the teams, and when a run has an outcome.
 - :class:`Attack` — the paper's Section 5: the ball in our zone 1 or 2 (exactly the
   tu vocabulary's ``ballZone1`` = x in [-7, 7], y in [-8, -3] and ``ballZone2`` =
   x in [-7, 7], y in [-2, 4]), four attackers (robot 1 the goalkeeper) against two
-  scripted defenders. Outcome as in the paper: ``goal``; ``possession`` after four
-  completed passes; otherwise, when the ball is lost to the defenders or leaves
-  the field, ``attempt`` if we shot and ``lost`` if not.
+  scripted defenders. Outcome by the rules of ``docs/semantics.md``, "Attack
+  outcomes" (:mod:`stp.sim.attack_outcome`): ``goal``, ``attempt``, ``possession``
+  (four completed passes, or the time limit), ``lost``.
 - :class:`Match` — N v N (default 5 v 5) from a kick-off formation; no outcome,
   runs to its time limit.
 - :func:`eleven_v_eleven` — 11 v 11 on the 22 x 14 m field (the benchmark's crowd).
@@ -26,6 +26,7 @@ import numpy as np
 
 from stp.errors import ConfigError
 from stp.geometry import Polygon, rect
+from stp.sim.attack_outcome import judge_attack, verdict_at_limit
 from stp.sim.field import FieldGeometry, MSL_22x14
 from stp.sim.referee import Event, EventKind, restart_after
 from stp.sim.teams import Team
@@ -81,6 +82,10 @@ class Scenario:
 
     def outcome(self, log: Sequence[Event]) -> str | None:
         """The run's outcome so far, from its event log (``None``: undecided)."""
+        return None
+
+    def outcome_at_limit(self, log: Sequence[Event], t_s: float) -> str | None:
+        """The outcome when the time limit is reached undecided (``None``: none)."""
         return None
 
     def restart(self, event: Event) -> tuple[float, Vec] | None:
@@ -186,22 +191,14 @@ class Attack(Scenario):
         return Placement(ball, tuple(robots))
 
     def outcome(self, log: Sequence[Event]) -> str | None:
-        """``goal`` / ``possession`` / ``attempt`` / ``lost`` (paper, Section 5)."""
-        passes = 0
-        shot = False
-        for e in log:
-            if e.kind is EventKind.GOAL:
-                return "goal" if e.team == Team.OURS.value else ("attempt" if shot else "lost")
-            if e.kind is EventKind.SHOT and e.team == Team.OURS.value:
-                shot = True
-            elif e.kind is EventKind.PASS_COMPLETED and e.team == Team.OURS.value:
-                passes += 1
-                if passes >= self.passes_for_possession:
-                    return "possession"
-            elif (e.kind is EventKind.OUT
-                  or (e.kind is EventKind.POSSESSION and e.team == Team.THEIRS.value)):
-                return "attempt" if shot else "lost"
-        return None
+        """``goal`` / ``attempt`` / ``possession`` / ``lost`` by the rules of
+        ``docs/semantics.md``, "Attack outcomes" (:func:`stp.sim.attack_outcome.judge_attack`)."""
+        return judge_attack(log, self.passes_for_possession).outcome
+
+    def outcome_at_limit(self, log: Sequence[Event], t_s: float) -> str | None:
+        """At the time limit an undecided attack is ``possession`` (ours; see
+        :func:`stp.sim.attack_outcome.verdict_at_limit`)."""
+        return verdict_at_limit(log, t_s, self.passes_for_possession).outcome
 
 
 def attack_zone(zone: int) -> Polygon:
