@@ -21,6 +21,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "lint": ("stp.checker.cli_lint", "check playbooks with z3 (overlaps, gaps, dead tactics...)"),
     "sim": ("stp.sim.cli_sim", "run a simulated scenario headless"),
     "replay": ("stp.sim.cli_replay", "turn a recording into a self-contained HTML replay"),
+    "experiment": ("stp.experiments.cli", "the paper's attack experiment and other studies"),
     "demo": ("stp.demo", "the main demo (what `make run` shows)"),
 }
 

@@ -38,6 +38,18 @@ class ArmSpec:
         """``PATH:PLAYBOOK``."""
         return f"{self.path}:{self.playbook}"
 
+    def file(self) -> str:
+        """The playbook file: ``path`` as given if it exists (relative to the current
+        folder), else relative to the checkout holding the ``stp`` package (where the
+        shipped ``playbooks/`` are)."""
+        p = Path(self.path)
+        if p.exists() or p.is_absolute():
+            return str(p)
+        import stp
+
+        shipped = Path(stp.__file__).resolve().parent.parent / p
+        return str(shipped) if shipped.exists() else str(p)
+
 
 DEFAULT_STP = ArmSpec("playbooks/paper/section5.stp", "section5")
 DEFAULT_BASELINE = ArmSpec("playbooks/msl_default.stp", "msl_default")

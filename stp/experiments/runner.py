@@ -118,11 +118,11 @@ def playbook_digest(cr: Any) -> str:
 
 
 def arm_spec(cfg: AttackConfig, arm: str) -> tuple[str, str]:
-    """The ``(path, playbook)`` an arm runs."""
+    """The ``(file, playbook)`` an arm runs."""
     if arm == "stp":
-        return cfg.stp.path, cfg.stp.playbook
+        return cfg.stp.file(), cfg.stp.playbook
     if arm == "default":
-        return cfg.default.path, cfg.default.playbook
+        return cfg.default.file(), cfg.default.playbook
     raise ConfigError(f"unknown arm {arm!r} (expected stp or default)")
 
 
