@@ -24,35 +24,16 @@ FIG4_TIME_S = 2.5
 position (the paper's Fig. 4b is "before the attackers are in ball possession")."""
 
 
-def _annotator(team: Any) -> Any:
-    def annotate(env: Any) -> tuple[dict[int, dict[str, Any]], dict[int, Any]]:
-        ours: dict[int, dict[str, Any]] = {}
-        if team.log:
-            for rid, a in team.log[-1].items():
-                ann: dict[str, Any] = {}
-                if a.tactic:
-                    ann["role"] = a.tactic
-                if a.play:
-                    ann["play"] = a.play
-                if a.state:
-                    ann["state"] = a.state
-                if a.vote:
-                    ann["vote"] = a.vote
-                ours[rid] = ann
-        return ours, {}
-    return annotate
-
-
 def record_attack(cfg: AttackConfig, zone: int, attack: int, arm: str, *,
                   record_path: Path | None = None, snapshot_time_s: float | None = None
                   ) -> Any:
     """Re-run one attack with frames kept; returns the simulator's ``RunResult``."""
     from stp.sim.runner import run_simulation
 
-    env, team = build_env(cfg, zone, arm)
+    env, _team = build_env(cfg, zone, arm)  # the team's annotations hook labels frames
     return run_simulation(env, seed=attack_seed(cfg.seed, zone, attack),
                           record_path=record_path, keep_frames=True, sample_every=4,
-                          snapshot_time_s=snapshot_time_s, annotate=_annotator(team),
+                          snapshot_time_s=snapshot_time_s,
                           meta={"arm": arm, "zone": zone, "attack": attack})
 
 
