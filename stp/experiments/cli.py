@@ -136,7 +136,7 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     from stp.experiments.adapt import run_adapt
 
-    out = run_adapt(cfg, Path(args.out), rate=args.rate, progress=not args.quiet)
+    out = run_adapt(cfg, Path(args.out), rate=args.rate, jobs=args.jobs, progress=not args.quiet)
     print(f"adaptation report: {out}")
     return 0
 

@@ -66,10 +66,10 @@ class RunSummary:
     doc: dict[str, Any] | None
 
 
-def plan(cfg: AttackConfig, shard: Shard = Shard()) -> list[Task]:
+def plan(cfg: AttackConfig, shard: Shard = Shard(), arms: Sequence[str] = ARMS) -> list[Task]:
     """Every task of the configuration (and shard), in a fixed order: attack number,
     zone, arm, so that a growing or interrupted run fills attacks in order."""
-    return [(z, n, arm) for n in range(cfg.attacks) for z in cfg.zones for arm in ARMS
+    return [(z, n, arm) for n in range(cfg.attacks) for z in cfg.zones for arm in arms
             if n % shard.count == shard.index - 1]
 
 
@@ -140,7 +140,8 @@ def _digests(cfg: AttackConfig) -> dict[str, str]:
 
 def run_attacks(cfg: AttackConfig, out: Path, *, jobs: int, backend: str = "local",
                 shard: Shard = Shard(), allow_unverified: bool = False,
-                progress: bool = True, lint: bool = True, write: bool = True) -> RunSummary:
+                progress: bool = True, lint: bool = True, write: bool = True,
+                arms: Sequence[str] = ARMS) -> RunSummary:
     """Run (or resume, or extend) the experiment in ``out``; write the outputs when
     every attack of the configuration is stored (not for a shard of several)."""
     if lint:
@@ -157,8 +158,9 @@ def run_attacks(cfg: AttackConfig, out: Path, *, jobs: int, backend: str = "loca
     sim_s = 0.0
     with Store(out / STORE_NAME, identity, cfg_json) as store:
         done = store.done()
-        tasks = [t for t in plan(cfg, shard) if t not in done]
-        already = len(plan(cfg, shard)) - len(tasks)
+        planned = plan(cfg, shard, arms)
+        tasks = [t for t in planned if t not in done]
+        already = len(planned) - len(tasks)
         bar = _bar(len(tasks), progress)
 
         def on_result(row: dict[str, Any]) -> None:
@@ -177,7 +179,7 @@ def run_attacks(cfg: AttackConfig, out: Path, *, jobs: int, backend: str = "loca
                 bar.close()
         results = list(store.results())
     wall = time.perf_counter() - t0
-    complete = shard.count == 1
+    complete = shard.count == 1 and tuple(arms) == ARMS
     doc = None
     if complete and write:
         doc = write_outputs(cfg, out, results, digests)
