@@ -90,3 +90,29 @@ def test_bad_shard_text() -> None:
     for bad in ("0/2", "3/2", "x", "1/"):
         with pytest.raises(ConfigError):
             driver.parse_shard(bad)
+
+
+def test_a_worker_of_another_version_is_refused() -> None:
+    from stp.experiments.executor import WorkerMismatch, _ray_task, code_digest
+
+    with pytest.raises(WorkerMismatch, match="worker runs stp"):
+        _ray_task(CFG.to_json(), 1, 0, "stp", "0.0.0-other", code_digest())
+    with pytest.raises(WorkerMismatch):
+        _ray_task(CFG.to_json(), 1, 0, "stp", __import__("stp").__version__, "0" * 16)
+
+
+def test_unknown_backend_and_bad_jobs() -> None:
+    from stp.experiments.executor import run_tasks
+
+    with pytest.raises(ConfigError, match="unknown backend"):
+        run_tasks(CFG.to_json(), [(1, 0, "stp")], jobs=1, backend="spark", on_result=print)
+    with pytest.raises(ConfigError, match="at least 1"):
+        run_tasks(CFG.to_json(), [(1, 0, "stp")], jobs=0, backend="local", on_result=print)
+
+
+def test_seeds_are_keyed_by_seed_zone_and_attack() -> None:
+    from stp.experiments.config import attack_seed
+
+    s = {attack_seed(0, z, n) for z in (1, 2) for n in range(100)}
+    assert len(s) == 200
+    assert attack_seed(0, 1, 5) == attack_seed(0, 1, 5) != attack_seed(1, 1, 5)
