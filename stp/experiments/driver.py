@@ -116,7 +116,8 @@ def environment() -> dict[str, Any]:
     ``config.environment``)."""
     import stp
 
-    versions = {"stp-toolkit": stp.__version__, "python": platform.python_version()}
+    versions: dict[str, str | None] = {"stp-toolkit": stp.__version__,
+                                       "python": platform.python_version()}
     for dist in ("numpy", "scipy", "pymunk", "matplotlib", "lark", "z3-solver", "networkx",
                  "tqdm", "ray"):
         try:

@@ -139,7 +139,8 @@ def _run_ray(cfg_json: dict[str, Any], tasks: Sequence[Task], jobs: int,
         ray.init(address=address, **kw)
         started = True
     try:
-        remote = ray.remote(max_retries=RAY_RETRIES, retry_exceptions=[OSError, MemoryError])(_ray_task)
+        retry: Any = [OSError, MemoryError]  # Ray's stubs type this as bool only
+        remote = ray.remote(max_retries=RAY_RETRIES, retry_exceptions=retry)(_ray_task)
         version, digest = stp.__version__, code_digest()
         refs = {}
         it = iter(tasks)

@@ -51,11 +51,8 @@ def figure_context() -> Any:
 
 def save_figure(fig: Any, path: Path) -> Path:
     """Save a figure as PNG or SVG without dates or version stamps."""
-    meta: dict[str, Any]
-    if path.suffix == ".svg":
-        meta = {"Date": None, "Creator": None}
-    else:
-        meta = {"Software": None}
+    meta: dict[str, Any] = ({"Date": None, "Creator": None} if path.suffix == ".svg"
+                            else {"Software": None})
     fig.savefig(path, metadata=meta)
     return path
 

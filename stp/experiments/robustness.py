@@ -106,6 +106,13 @@ def run_robustness(base: AttackConfig, out: Path, *, jobs: int, backend: str = "
     return _report(out, base, rows)
 
 
+def _outcome_share(o: str) -> Any:
+    def f(r: dict[str, Any]) -> float:
+        share: float = r["outcomes"][o]["share"]
+        return share
+    return f
+
+
 def _plot(out: Path, rows: list[dict[str, Any]]) -> None:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -116,8 +123,7 @@ def _plot(out: Path, rows: list[dict[str, Any]]) -> None:
         panels = [("agreed (share of attacks)", lambda r: r["agreed"]["share"]),
                   ("split (share of cycles)", lambda r: r["split"]["share"]),
                   ("fallback (share of cycles)", lambda r: r["fallback"]["share"])]
-        panels += [(f"{o} (share of attacks)", (lambda o: lambda r: r["outcomes"][o]["share"])(o))
-                   for o in OUTCOMES]
+        panels += [(f"{o} (share of attacks)", _outcome_share(o)) for o in OUTCOMES]
         fig = Figure(figsize=(14, 7), dpi=100)
         FigureCanvasAgg(fig)
         axes = fig.subplots(2, 4).ravel()

@@ -70,7 +70,7 @@ def test_tost_by_hand() -> None:
 def test_paired_difference_interval() -> None:
     d, lo, hi = st.paired_difference(10, 15, 5, 30)
     assert d == pytest.approx(10 / 60)
-    assert lo < d < hi and -1 <= lo and hi <= 1
+    assert lo < d < hi and lo >= -1 and hi <= 1
     # no discordant pairs: difference 0, interval around it
     d, lo, hi = st.paired_difference(10, 0, 0, 50)
     assert d == 0 and lo < 0 < hi

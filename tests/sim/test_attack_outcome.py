@@ -6,8 +6,8 @@ import math
 
 from stp.sim.attack_outcome import judge_attack, verdict_at_limit
 from stp.sim.env import SimEnv
-from stp.sim.referee import Event, EventKind, Referee
 from stp.sim.field import MSL_22x14
+from stp.sim.referee import Event, EventKind, Referee
 from stp.sim.scenarios import Attack
 from stp.sim.teams import Team
 
