@@ -40,14 +40,15 @@ class ArmSpec:
 
     def file(self) -> str:
         """The playbook file: ``path`` as given if it exists (relative to the current
-        folder), else relative to the checkout holding the ``stp`` package (where the
-        shipped ``playbooks/`` are)."""
+        folder); else, for a path under ``playbooks/``, the shipped playbook of that
+        name (:func:`stp.shipped.shipped_playbooks_dir`), so that the defaults work
+        from any folder."""
         p = Path(self.path)
-        if p.exists() or p.is_absolute():
+        if p.exists() or p.is_absolute() or not p.parts or p.parts[0] != "playbooks":
             return str(p)
-        import stp
+        from stp.shipped import shipped_playbooks_dir
 
-        shipped = Path(stp.__file__).resolve().parent.parent / p
+        shipped = shipped_playbooks_dir().joinpath(*p.parts[1:])
         return str(shipped) if shipped.exists() else str(p)
 
 

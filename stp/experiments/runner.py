@@ -109,11 +109,12 @@ def compiled_arm(path: str, playbook: str) -> tuple[Any, Any, str]:
 
 
 def playbook_digest(cr: Any) -> str:
-    """SHA-256 over every source text a compilation used (the file, its imports and
-    the vocabularies), sorted by name."""
+    """SHA-256 over the digests of every source text a compilation used (the file,
+    its imports and the vocabularies), sorted; the file names are left out, so the
+    digest does not depend on the folder the run starts from."""
     h = hashlib.sha256()
-    for name, text in sorted(cr.sources.items()):
-        h.update(name.encode() + b"\0" + text.encode() + b"\0")
+    for d in sorted(hashlib.sha256(t.encode()).hexdigest() for t in cr.sources.values()):
+        h.update(d.encode())
     return h.hexdigest()
 
 

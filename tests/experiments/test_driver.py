@@ -116,3 +116,14 @@ def test_seeds_are_keyed_by_seed_zone_and_attack() -> None:
     s = {attack_seed(0, z, n) for z in (1, 2) for n in range(100)}
     assert len(s) == 200
     assert attack_seed(0, 1, 5) == attack_seed(0, 1, 5) != attack_seed(1, 1, 5)
+
+
+def test_the_identity_does_not_depend_on_the_current_folder(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from stp.experiments.runner import _CACHE, compiled_arm
+
+    here = compiled_arm(CFG.stp.file(), "section5")[2]
+    monkeypatch.chdir(tmp_path)
+    _CACHE.clear()
+    assert CFG.stp.file() != "playbooks/paper/section5.stp"
+    assert compiled_arm(CFG.stp.file(), "section5")[2] == here
