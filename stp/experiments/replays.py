@@ -1,8 +1,8 @@
 """Re-running single attacks: HTML replays and PNGs (``stp experiment replay``), and
 the Fig. 4 picture (the same start with and without STP).
 
-A re-run uses the attack's own seed, so it is the stored run (its digest is
-checked where the stored row is known).
+A re-run uses the attack's own seed and the stored configuration, so it is the
+stored run (the simulation is deterministic for a seed).
 """
 
 from __future__ import annotations
