@@ -234,7 +234,8 @@ def check_tactics(prog: Program) -> list[Diagnostic]:
                 if isinstance(trig, ir.WhenCond):
                     ec.expect_bool(trig.condition, local, trig.span or span)
                 elif isinstance(trig, ir.OnTimeout):
-                    non_negative(ec, trig.seconds, "a timeout", trig.span or span)
+                    non_negative(ec, trig.seconds, "the wait of `after` (in seconds)",
+                                 trig.span or span)
                 elif isinstance(trig, ir.OnEvent):
                     awaited.append((trig.event, trig.span or span))
                 if tr.target not in names:
@@ -244,9 +245,33 @@ def check_tactics(prog: Program) -> list[Diagnostic]:
     for event, span in awaited:
         if event not in emitted:
             near = suggest(event, emitted)
+            outcome = _misspelt_outcome(event) if near is None else None
+            if outcome is not None:
+                ec.error("E133", span, f"`on {event}` is neither a skill outcome nor an emitted "
+                         "event", f"help: did you mean `{outcome}`? (a skill reports `succeeded` "
+                         "or `failed`)")
+                continue
             ec.warn("W101", span, f"event `{event}` is awaited but no tactic emits it",
                     *((f"help: did you mean `{near}`?",) if near else ()))
     return diags
+
+
+_OUTCOME_SPELLINGS = {
+    "succeeded": "succeeded", "succeed": "succeeded", "succeeds": "succeeded",
+    "success": "succeeded", "successful": "succeeded",
+    "failed": "failed", "fail": "failed", "fails": "failed", "failure": "failed",
+}
+
+
+def _misspelt_outcome(event: str) -> str | None:
+    """``succeeded`` or ``failed`` when ``event`` is a small edit away from it or
+    from a word for it (``sucess``, ``faild``, ``success``): an awaited name no
+    tactic emits is then a typo of the skill outcome, not an event."""
+    import difflib
+
+    word = event.lower()
+    close = difflib.get_close_matches(word, list(_OUTCOME_SPELLINGS), n=1, cutoff=0.75)
+    return _OUTCOME_SPELLINGS[close[0]] if close else None
 
 
 def _skill_call(ec: ExprChecker, call: ir.SkillCall, scope: Scope, ctx: Span | None) -> None:
@@ -284,8 +309,9 @@ def check_plays(prog: Program) -> list[Diagnostic]:
         ec.expect_bool(play.invariant, scope, span)
         for d in play.done:
             ec.expect_bool(d.condition, scope, d.span or span)
-        non_negative(ec, play.timeout_s, f"the timeout of play `{play.name}`", span)
-        non_negative(ec, play.weight, f"the weight of play `{play.name}`", span)
+        non_negative(ec, play.timeout_s, f"the timeout of play `{play.name}`",
+                     play.timeout_span or span)
+        non_negative(ec, play.weight, f"the weight of play `{play.name}`", play.weight_span or span)
         _roles(ec, play, scope)
     return diags
 
@@ -301,10 +327,10 @@ def _roles(ec: ExprChecker, play: ir.Play, scope: Scope) -> None:
     _dup_names(ec, [(r.name, r.span or span) for r in play.roles], "role", code="E107",
                owner=f"of play `{play.name}`")
     if play.min_robots > play.max_robots or play.min_robots < 0:
-        ec.error("E109", span, f"empty robot-count range {play.min_robots}..{play.max_robots} "
+        ec.error("E109", play.robots_span or span, f"empty robot-count range {play.min_robots}..{play.max_robots} "
                  f"in play `{play.name}`")
     elif play.max_robots > n:
-        ec.error("E110", span, f"play `{play.name}` allows up to {play.max_robots} robots but has "
+        ec.error("E110", play.robots_span or span, f"play `{play.name}` allows up to {play.max_robots} robots but has "
                  f"only {n} role{'s' if n != 1 else ''}",
                  f"help: lower the maximum to {n}, or add roles")
     for role in play.roles:
@@ -346,7 +372,7 @@ def check_playbooks(prog: Program) -> list[Diagnostic]:
             non_negative(ec, ref.weight, f"the weight of `{ref.play}`", rspan)
         if pb.default_play is not None and pb.default_play not in prog.plays:
             _unknown_play(ec, f"default play `{pb.default_play}` of playbook `{pb.name}`",
-                          pb.default_play, pb.span, plays)
+                          pb.default_play, pb.default_span or pb.span, plays)
         if pb.coverage is not None:
             ec.expect_bool(pb.coverage, {}, pb.span)
     return diags
@@ -445,7 +471,25 @@ def check_program(prog: Program) -> list[Diagnostic]:
         out.extend(p(prog))
         if p is check_numbers and out:
             break
-    return out
+    return in_source_order(out)
+
+
+def in_source_order(diags: Sequence[Diagnostic]) -> list[Diagnostic]:
+    """``diags`` sorted by place within each file (files keep the order in which
+    they first appear; diagnostics without a span stay last). The passes run one
+    after another over the whole program, so without this two findings on one
+    line could come out right to left."""
+    rank: dict[str, int] = {}
+    for d in diags:
+        if d.span is not None:
+            rank.setdefault(d.span.file, len(rank))
+
+    def key(d: Diagnostic) -> tuple[int, int, int]:
+        if d.span is None:
+            return (len(rank), 0, 0)
+        return (rank[d.span.file], d.span.line, d.span.column)
+
+    return sorted(diags, key=key)
 
 
 def check_modules(modules: Sequence[ir.Module]) -> list[Diagnostic]:

@@ -20,6 +20,7 @@ from typing import Any
 from stp.diagnostics import Diagnostic, Span
 from stp.lang import ir
 from stp.lang._syntax import CODE_TOO_DEEP, SyntaxProblem, Token, Tree, parse_text, span_of
+from stp.lang.keywords import RESERVED_WORDS
 
 __all__ = ["parse", "parse_expr", "WORDS", "GROUPS", "parse_number", "unescape", "SHAPES",
            "TYPE_NAMES", "leading_comments", "file_comments", "MAX_EXPR_DEPTH",
@@ -419,18 +420,21 @@ class _Builder:
         params = self.opt_params(t)
         initial: str | None = None
         states: list[ir.TacticState] = []
+        initial_span: Span | None = None
         for c in self.trees(t):
             if c.data == "initial_clause":
                 if initial is not None:
                     raise self.problem("`initial` given twice", c)
                 initial = str(c.children[0])
+                initial_span = self.span(c)
             elif c.data == "tactic_state":
                 states.append(self.tactic_state(c))
         if initial is None:
             if not states:
                 raise self.problem(f"tactic `{name}` has no states", t)
             initial = states[0].name
-        return ir.Tactic(name, params, initial, tuple(states), span=self.span(t))
+        return ir.Tactic(name, params, initial, tuple(states), span=self.span(t),
+                         initial_span=initial_span)
 
     def tactic_state(self, t: Tree) -> ir.TacticState:
         terminal: ir.TerminalKind | None = None
@@ -514,11 +518,13 @@ class _Builder:
         fixed: list[tuple[int, ...]] = []
         roles: list[ir.Role] = []
         seen: set[str] = set()
+        clause_spans: dict[str, Span | None] = {}
         for c in self.trees(t):
             kind = str(c.data)
             if kind in ("pre_clause", "inv_clause", "robots_clause", "timeout_clause",
                         "weight_clause", "fixedroles_clause"):
                 self.once(kind, seen, c)
+                clause_spans[kind] = self.span(c)
             if kind == "pre_clause":
                 pre = self.expr(c.children[0])
             elif kind == "inv_clause":
@@ -548,8 +554,15 @@ class _Builder:
             elif kind == "role":
                 roles.append(self.role(c))
         lo, hi = robots if robots is not None else (1, len(roles))
+        defaulted = tuple(field for field, kind in (("precondition", "pre_clause"),
+                                                   ("invariant", "inv_clause"),
+                                                   ("robots", "robots_clause"))
+                          if kind not in seen)
         return ir.Play(name, pre, inv, lo, hi, tuple(roles), timeout, weight, tuple(done),
-                       tuple(oroles), tuple(fixed), span=self.span(t))
+                       tuple(oroles), tuple(fixed), span=self.span(t),
+                       robots_span=clause_spans.get("robots_clause"),
+                       timeout_span=clause_spans.get("timeout_clause"),
+                       weight_span=clause_spans.get("weight_clause"), defaulted=defaulted)
 
     def role(self, t: Tree) -> ir.Role:
         toks = self.tokens(t)
@@ -590,10 +603,12 @@ class _Builder:
         default: str | None = None
         coverage: ir.Expr | None = None
         seen: set[str] = set()
+        clause_spans: dict[str, Span | None] = {}
         for c in self.trees(t):
             kind = str(c.data)
             if kind in ("select_clause", "default_clause", "coverage_clause"):
                 self.once(kind, seen, c)
+                clause_spans[kind] = self.span(c)
             if kind == "select_clause":
                 word = str(c.children[0])
                 try:
@@ -608,7 +623,9 @@ class _Builder:
             elif kind == "playref_clause":
                 w = self.signed(c.children[1]) if len(c.children) > 1 else None
                 plays.append(ir.PlayRef(str(c.children[0]), w, span=self.span(c)))
-        return ir.Playbook(name, tuple(plays), selection, default, coverage, span=self.span(t))
+        return ir.Playbook(name, tuple(plays), selection, default, coverage, span=self.span(t),
+                           select_span=clause_spans.get("select_clause"),
+                           default_span=clause_spans.get("default_clause"))
 
     # ---------------------------------------------------------------- expressions
 
@@ -755,8 +772,28 @@ def file_comments(text: str, module: ir.Module) -> tuple[tuple[str, ...], tuple[
     return header, trailing
 
 
+def _reserved_name(tree: Tree, file: str) -> None:
+    """Raise a syntax problem at the first reserved keyword used as a name (see
+    :mod:`stp.lang.keywords`); type names (``receiver: role``) and state variable
+    bindings are not names."""
+    stack: list[Any] = [tree]
+    while stack:
+        node = stack.pop()
+        if type(node) is Token:
+            if node.type == "NAME" and node in RESERVED_WORDS:
+                raise SyntaxProblem(f"`{node}` is a keyword and cannot be a name",
+                                    span_of(node, file),
+                                    notes=("help: choose another name; the keywords are listed "
+                                           "in docs/language.md",))
+        elif node.data == "attr":  # `.x`: a field, not a name
+            stack.append(node.children[0])
+        elif node.data not in ("type", "binding"):
+            stack.extend(reversed(node.children))
+
+
 def _build(text: str, file: str) -> Callable[[Tree], tuple[ir.Item, ...]]:
     def build(tree: Tree) -> tuple[ir.Item, ...]:
+        _reserved_name(tree, file)
         items = _Builder(file).module(tree)
         header, comments, _ = leading_comments(text, [i.span for i in items])
         if comments:
@@ -775,7 +812,8 @@ def _with_comments(item: ir.Item, comments: tuple[str, ...]) -> ir.Item:
 def parse(text: str, path: str) -> tuple[ir.Module, list[Diagnostic]]:
     """Parse a native ``stp`` file. Never raises on bad input: on a syntax error
     the module is empty and the diagnostics say why."""
-    items, diags = parse_text("stp", text, path, _build(text, path), words=WORDS, groups=GROUPS)
+    items, diags = parse_text("stp", text, path, _build(text, path), words=WORDS, groups=GROUPS,
+                              reserved=RESERVED_WORDS)
     return ir.Module(items or (), dialect="stp", path=path), diags
 
 
