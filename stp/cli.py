@@ -38,7 +38,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = _Parser(prog="stp", description="Skills, Tactics and Plays toolkit")
-    parser.add_argument("--version", action="version", version=f"stp {_version()}")
+    parser.add_argument("--version", action=_VersionAction, nargs=0,
+                        help="show the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     # Only import the module of the chosen subcommand; the others get a stub parser.
     chosen = next((a for a in argv if not a.startswith("-")), None)
@@ -65,6 +66,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+
+
+class _VersionAction(argparse.Action):
+    """``--version``, looked up only when asked for (importlib.metadata costs ~40 ms
+    at every start otherwise)."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace,
+                 values: object, option_string: str | None = None) -> None:
+        print(f"stp {_version()}")
+        parser.exit()
 
 
 def _version() -> str:
