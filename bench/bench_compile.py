@@ -130,7 +130,7 @@ def generate_playbook(n_plays: int = 1000) -> str:
 def bench_big() -> bool:
     """In-process compile time of the generated 1,000-play playbook."""
     sys.path.insert(0, str(ROOT))
-    from stp.lang.json_ir import dumps
+    from stp.lang.ir.jsonform import dumps
     from stp.lang.loader import compile_file, parse_source
 
     with tempfile.TemporaryDirectory() as d:

@@ -19,9 +19,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
 from stp.lang import ir  # noqa: E402
-from stp.lang import resolved as rv  # noqa: E402
+from stp.lang.ir import resolved as rv  # noqa: E402
+from stp.lang.ir.resolve import resolve_expr  # noqa: E402
 from stp.lang.loader import compile_file, prelude_path  # noqa: E402
-from stp.lang.resolve import resolve_expr  # noqa: E402
 
 _RESULT = compile_file(prelude_path("tu"))
 _TU = _RESULT.resolved

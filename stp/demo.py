@@ -43,7 +43,7 @@ def _own(items: tuple[object, ...], path: Path) -> list[object]:
 def summarise_play(play: object) -> str:
     """One play in a few lines: name, precondition, robots, roles in priority order."""
     from stp.lang import ir
-    from stp.lang.printer import print_expr
+    from stp.lang.ir.printer import print_expr
 
     assert isinstance(play, ir.Play)
     roles = ", ".join(

@@ -16,7 +16,7 @@ __all__ = ["add_arguments", "run"]
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare the options of ``stp diff``."""
-    from stp.lang.dialects import DIALECTS
+    from stp.lang.frontends.dialects import DIALECTS
 
     parser.add_argument("old", metavar="OLD")
     parser.add_argument("new", metavar="NEW")

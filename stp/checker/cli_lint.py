@@ -24,7 +24,7 @@ PLAYBOOK_SUFFIXES = (".stp", ".tu", ".cmd", ".plb", ".ply")
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare the options of ``stp lint``."""
-    from stp.lang.dialects import DIALECTS
+    from stp.lang.frontends.dialects import DIALECTS
 
     from .report import FORMATS
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any
 
-from stp.lang.resolve import Resolved
+from stp.lang.ir.resolve import Resolved
 from stp.semantics.fast import compile_expr
 from stp.semantics.plays import applicable, play_robots
 from stp.semantics.reference import evaluate

@@ -10,8 +10,8 @@ from typing import Any
 import z3
 
 from stp.diagnostics import Span
-from stp.lang import resolved as r
-from stp.lang.resolve import Resolved
+from stp.lang.ir import resolved as r
+from stp.lang.ir.resolve import Resolved
 
 from .encode import Encoding
 from .findings import Finding, make

@@ -22,8 +22,8 @@ from typing import Any
 import z3
 
 from stp.lang import ir
-from stp.lang import resolved as r
-from stp.lang.resolve import Resolved
+from stp.lang.ir import resolved as r
+from stp.lang.ir.resolve import Resolved
 from stp.semantics.context import Context
 from stp.semantics.plays import applicable, play_robots
 

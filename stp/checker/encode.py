@@ -40,9 +40,9 @@ from typing import Any
 import z3
 
 from stp.lang import ir
-from stp.lang import resolved as r
-from stp.lang._types import BOOL, INT, POINT, REAL, ROBOT, ROLE, Ty
-from stp.lang.resolve import Resolved
+from stp.lang.ir import resolved as r
+from stp.lang.ir.resolve import Resolved
+from stp.lang.typecheck._types import BOOL, INT, POINT, REAL, ROBOT, ROLE, Ty
 
 __all__ = ["Encoding", "Unsupported", "RobotSlot", "DEFAULT_MARGIN_M", "q", "EDGE_NAMES"]
 

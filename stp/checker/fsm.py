@@ -27,7 +27,7 @@ import z3
 
 from stp.diagnostics import Related
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.lang.loader import PRELUDE_DISPLAY
 
 from .context import Analysis

@@ -16,7 +16,7 @@ import z3
 
 from stp.diagnostics import Related, Severity
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 
 from .context import Analysis, conjuncts, reads
 from .findings import Finding, make

@@ -18,8 +18,8 @@ from collections.abc import Mapping
 from fractions import Fraction
 from typing import Any
 
-from stp.lang import resolved as r
-from stp.lang.resolve import Resolved
+from stp.lang.ir import resolved as r
+from stp.lang.ir.resolve import Resolved
 from stp.semantics.context import Context, EvalError
 from stp.semantics.fast import compile_expr
 from stp.semantics.plays import play_robots

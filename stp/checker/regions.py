@@ -29,7 +29,7 @@ import z3
 
 from stp.diagnostics import Related, Severity
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.semantics.context import Context, EvalError
 from stp.semantics.fast import compile_expr
 from stp.semantics.plays import play_robots

@@ -12,9 +12,9 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
+from stp.lang.ir.resolve import Resolved
 from stp.lang.loader import PRELUDE_DISPLAY, CompileResult, compile_file
-from stp.lang.resolve import Resolved
 
 from .context import Analysis
 from .findings import Finding

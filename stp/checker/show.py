@@ -6,7 +6,7 @@ from fractions import Fraction
 from typing import Any
 
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 
 __all__ = ["show", "num"]
 

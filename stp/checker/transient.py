@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import z3
 
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.semantics.context import held_predicates
 
 from .context import Analysis

@@ -18,8 +18,8 @@ from typing import Any
 import z3
 
 from stp.geometry import Disc as GeoDisc
-from stp.lang import resolved as r
-from stp.lang._types import BOOL, POINT, ROBOT
+from stp.lang.ir import resolved as r
+from stp.lang.typecheck._types import BOOL, POINT, ROBOT
 from stp.semantics.context import Context, HoldTimers
 from stp.world import BallState, GameState, Possession, RobotState, WorldState
 

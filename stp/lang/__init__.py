@@ -29,35 +29,35 @@ _LAZY = {
     "compile_text": ("stp.lang.loader", "compile_text"),
     "parse_source": ("stp.lang.loader", "parse_source"),
     "CompileResult": ("stp.lang.loader", "CompileResult"),
-    "Program": ("stp.lang.program", "Program"),
-    "parse": ("stp.lang.native", "parse"),
-    "parse_expr": ("stp.lang.native", "parse_expr"),
-    "print_module": ("stp.lang.printer", "print_module"),
-    "print_expr": ("stp.lang.printer", "print_expr"),
-    "check_modules": ("stp.lang.check", "check_modules"),
-    "lower_module": ("stp.lang.check", "lower_module"),
+    "Program": ("stp.lang.ir.program", "Program"),
+    "parse": ("stp.lang.frontends.native", "parse"),
+    "parse_expr": ("stp.lang.frontends.native", "parse_expr"),
+    "print_module": ("stp.lang.ir.printer", "print_module"),
+    "print_expr": ("stp.lang.ir.printer", "print_expr"),
+    "check_modules": ("stp.lang.typecheck.check", "check_modules"),
+    "lower_module": ("stp.lang.typecheck.check", "lower_module"),
     "Diagnostic": ("stp.diagnostics", "Diagnostic"),
     "Severity": ("stp.diagnostics", "Severity"),
     "Span": ("stp.diagnostics", "Span"),
     "render": ("stp.lang.render", "render"),
     "render_all": ("stp.lang.render", "render_all"),
-    "dumps": ("stp.lang.json_ir", "dumps"),
-    "result_to_json": ("stp.lang.json_ir", "result_to_json"),
-    "detect_dialect": ("stp.lang.dialects", "detect"),
-    "DIALECTS": ("stp.lang.dialects", "DIALECTS"),
+    "dumps": ("stp.lang.ir.jsonform", "dumps"),
+    "result_to_json": ("stp.lang.ir.jsonform", "result_to_json"),
+    "detect_dialect": ("stp.lang.frontends.dialects", "detect"),
+    "DIALECTS": ("stp.lang.frontends.dialects", "DIALECTS"),
 }
 
 if TYPE_CHECKING:
     from stp.diagnostics import Diagnostic, Severity, Span
-    from stp.lang.check import check_modules, lower_module
-    from stp.lang.dialects import DIALECTS
-    from stp.lang.dialects import detect as detect_dialect
-    from stp.lang.json_ir import dumps, result_to_json
+    from stp.lang.frontends.dialects import DIALECTS
+    from stp.lang.frontends.dialects import detect as detect_dialect
+    from stp.lang.frontends.native import parse, parse_expr
+    from stp.lang.ir.jsonform import dumps, result_to_json
+    from stp.lang.ir.printer import print_expr, print_module
+    from stp.lang.ir.program import Program
     from stp.lang.loader import CompileResult, compile_file, compile_text, parse_source
-    from stp.lang.native import parse, parse_expr
-    from stp.lang.printer import print_expr, print_module
-    from stp.lang.program import Program
     from stp.lang.render import render, render_all
+    from stp.lang.typecheck.check import check_modules, lower_module
 
 
 def __getattr__(name: str) -> Any:

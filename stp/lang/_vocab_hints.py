@@ -19,7 +19,7 @@ _BUSY = False
 
 
 def _names_of(prog: object) -> dict[str, set[str]]:
-    from stp.lang.program import Program
+    from stp.lang.ir.program import Program
 
     assert isinstance(prog, Program)
     out: dict[str, set[str]] = {k: set() for k in KINDS}

@@ -21,7 +21,7 @@ __all__ = ["add_arguments", "run"]
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare the options of ``stp compile``."""
-    from stp.lang.dialects import DIALECTS
+    from stp.lang.frontends.dialects import DIALECTS
 
     parser.add_argument("file", metavar="FILE",
                         help="the playbook file to compile (`-` reads standard input)")
@@ -85,14 +85,14 @@ def run(args: argparse.Namespace) -> int:
     if not result.ok:
         return 1
     if args.output_format == "json":
-        from stp.lang.json_ir import dumps
+        from stp.lang.ir.jsonform import dumps
 
         text = dumps(result, own=args.own)
     else:
         if result.root is None:
             print("stp compile: nothing to print", file=sys.stderr)
             return 1
-        from stp.lang.printer import PrintError, print_module
+        from stp.lang.ir.printer import PrintError, print_module
 
         try:
             text = print_module(result.root)

@@ -5,7 +5,7 @@ to standard output. A symbolic link is written through (its target is
 formatted, the link stays). A byte order mark and CRLF line endings are kept;
 mixed endings and lone CRs become LF, and ``stp fmt`` says so.
 
-The layout is the printer's (:mod:`stp.lang.printer`). Comments are kept: the
+The layout is the printer's (:mod:`stp.lang.ir.printer`). Comments are kept: the
 file's header comment, comments before and inside each item (printed before the
 item) and comments at the end. A file is only rewritten if its IR is unchanged
 by the rewrite, which is checked by parsing the result again.
@@ -43,8 +43,8 @@ def format_text(text: str, path: str) -> tuple[str | None, list[Diagnostic]]:
     """The canonical text of native source ``text``, or ``None`` and the
     diagnostics when it does not parse."""
     from stp.lang import ir
-    from stp.lang.native import file_comments, parse
-    from stp.lang.printer import PrintError, print_module
+    from stp.lang.frontends.native import file_comments, parse
+    from stp.lang.ir.printer import PrintError, print_module
 
     module, diags = parse(text, path)
     if any(d.severity >= Severity.ERROR for d in diags):
@@ -82,7 +82,7 @@ def _first_huge_number(module: Any) -> Span | None | bool:
     would not compile again, so the file must not be rewritten."""
     from fractions import Fraction
 
-    from stp.lang.check import MAX_NUMBER_BITS
+    from stp.lang.typecheck.check import MAX_NUMBER_BITS
 
     stack: list[tuple[Any, Span | None]] = [(module.items, None)]
     while stack:
@@ -170,7 +170,7 @@ def _format_stdin(check: bool) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Format (or check) every file; returns the exit code."""
-    from stp.lang.dialects import detect
+    from stp.lang.frontends.dialects import detect
     from stp.lang.render import render_all
     from stp.lang.source import read_source
 

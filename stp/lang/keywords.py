@@ -2,7 +2,7 @@
 write instead of a keyword (``invariant`` for ``inv``).
 
 Every keyword of every dialect ends at a word boundary (see
-:func:`stp.lang._syntax.keyword_boundaries`): ``prewe_have_ball`` is one name.
+:func:`stp.lang.frontends._syntax.keyword_boundaries`): ``prewe_have_ball`` is one name.
 In the native language the words of :data:`RESERVED_WORDS` cannot be names
 anywhere (declarations, references, parameters, arguments), so that a keyword
 always starts its clause: ``inv x > 1 &&`` followed by ``role 0 ...`` is a

@@ -31,14 +31,14 @@ from typing import TYPE_CHECKING, Any
 
 from stp.diagnostics import Diagnostic, Severity, Span, has_errors
 from stp.lang import ir
-from stp.lang._types import suggest
-from stp.lang.check import check_program, lower_module
-from stp.lang.dialects import DIALECTS, FRONT_ENDS, detect, is_playbook_file
-from stp.lang.program import Program, link
+from stp.lang.frontends.dialects import DIALECTS, FRONT_ENDS, detect, is_playbook_file
+from stp.lang.ir.program import Program, link
 from stp.lang.source import read_source
+from stp.lang.typecheck._types import suggest
+from stp.lang.typecheck.check import check_program, lower_module
 
 if TYPE_CHECKING:
-    from stp.lang.resolve import Resolved
+    from stp.lang.ir.resolve import Resolved
 
 __all__ = ["CompileResult", "compile_file", "compile_text", "parse_source", "PRELUDES", "PRELUDE_DIR",
            "prelude_path", "cache_dir"]
@@ -57,7 +57,7 @@ PRELUDE_DISPLAY = _PRELUDE_DISPLAY
 # So would a literal of thousands of digits (Python also refuses to convert those).
 _HUGE_EXPONENT = re.compile(
     r"(?<![\w.])[0-9]+(?:\.[0-9]*)?(?:\([0-9]+\))?[eE][+-]?0*[1-9][0-9]{4,}|[0-9]{401,}")
-_MAX_DIGITS = 400  # stp.lang.native.MAX_NUMBER_DIGITS (not imported here: it loads lark)
+_MAX_DIGITS = 400  # stp.lang.frontends.native.MAX_NUMBER_DIGITS (not imported here: it loads lark)
 
 
 def prelude_path(name: str) -> Path:
@@ -95,12 +95,12 @@ class CompileResult:
 
     @property
     def resolved(self) -> Resolved:
-        """The resolved, typed IR (:mod:`stp.lang.resolved`), built on first use.
+        """The resolved, typed IR (:mod:`stp.lang.ir.resolved`), built on first use.
         Only for a compilation without errors (``ValueError`` otherwise)."""
         if self._resolved is None:
             if not self.ok:
                 raise ValueError(f"{self.path} has errors; it cannot be resolved")
-            from stp.lang.resolve import resolve
+            from stp.lang.ir.resolve import resolve
 
             self._resolved = resolve(self.program, self.modules[-1] if self.modules else None)
         out: Resolved = self._resolved
@@ -227,7 +227,7 @@ class _Loader:
         try:
             with open(file, encoding="utf-8") as fh:
                 data = json.load(fh)
-            from stp.lang._ircodec import decode_diagnostics, decode_module
+            from stp.lang.ir._codec import decode_diagnostics, decode_module
 
             cached = decode_module(data["module"])
             self.diags.extend(decode_diagnostics(data["diagnostics"]))
@@ -315,7 +315,8 @@ def _resolve(path: str, importer_real: str | None) -> tuple[str, bool] | None:
     return None
 
 
-_KEY_FILES = ("native.py", "_syntax.py", "_fastlalr.py", "grammars/stp.lark", "ir.py", "_ircodec.py")
+_KEY_FILES = ("frontends/native.py", "frontends/_syntax.py", "frontends/_fastlalr.py",
+              "frontends/grammars/stp.lark", "ir/__init__.py", "ir/_codec.py")
 
 
 def _cache_key(text: str, display: str, dialect: str) -> str:
@@ -334,7 +335,7 @@ def _cache_key(text: str, display: str, dialect: str) -> str:
 def _write_cache(file: Path, module: ir.Module, diags: list[Diagnostic]) -> None:
     import tempfile  # only when writing (it imports random)
 
-    from stp.lang._ircodec import encode_diagnostics, encode_module
+    from stp.lang.ir._codec import encode_diagnostics, encode_module
 
     try:
         data = json.dumps({"module": encode_module(module), "diagnostics": encode_diagnostics(diags)})
@@ -365,7 +366,7 @@ def _finish(ld: _Loader, path: str, dialect: str, root: ir.Module | None) -> Com
         prog, diags = link(modules)
         ld.diags.extend(diags)
         ld.diags.extend(check_program(prog))
-        from stp.lang._check_expr import BARE_INT_SETTING
+        from stp.lang.typecheck._exprs import BARE_INT_SETTING
 
         setting = prog.settings.get(BARE_INT_SETTING)
         target = setting.value.id if setting is not None and isinstance(setting.value, ir.Name) else None

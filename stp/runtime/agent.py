@@ -33,10 +33,10 @@ from typing import Any
 
 from stp.errors import ConfigError
 from stp.lang import ir
-from stp.lang import resolved as r
-from stp.lang._types import BOOL
-from stp.lang.program import Program
-from stp.lang.resolve import Resolved
+from stp.lang.ir import resolved as r
+from stp.lang.ir.program import Program
+from stp.lang.ir.resolve import Resolved
+from stp.lang.typecheck._types import BOOL
 from stp.robot import Robot, motion_limits_of
 from stp.runtime.agreement import QuorumMode, Tally
 from stp.runtime.assignment import (

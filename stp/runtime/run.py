@@ -15,8 +15,8 @@ import os
 
 from stp.errors import CompileError, ConfigError
 from stp.lang import ir
+from stp.lang.ir.resolve import Resolved
 from stp.lang.loader import compile_file
-from stp.lang.resolve import Resolved
 from stp.runtime.agent import AgentConfig
 from stp.runtime.network import NetworkFaults
 from stp.runtime.sim_team import AgentTeam

@@ -28,7 +28,7 @@ from fractions import Fraction
 
 from stp.errors import ConfigError
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.semantics.selection import choose, weighted_choice
 
 __all__ = ["SelectionMode", "PlayOption", "SelectionSpec", "View", "VoteReason", "choose_vote",

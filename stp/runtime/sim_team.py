@@ -14,9 +14,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from stp.lang import resolved as r
-from stp.lang.program import Program
-from stp.lang.resolve import Resolved
+from stp.lang.ir import resolved as r
+from stp.lang.ir.program import Program
+from stp.lang.ir.resolve import Resolved
 from stp.robot import Command
 from stp.runtime.agent import Agent, AgentConfig, Annotation, decision_params
 from stp.runtime.network import NetworkFaults, SimulatedNetwork, network_rng

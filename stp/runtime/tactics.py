@@ -27,7 +27,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.robot import Robot, SkillStatus, restart_skill
 from stp.semantics import Context, EvalError, compile_expr
 from stp.semantics.events import role_decision

@@ -8,7 +8,7 @@
 - :mod:`stp.semantics.fast`: the fast evaluator (closures over floats);
 - :mod:`stp.semantics.plays`: play robots, applicability, filled roles, tick order.
 
-Both evaluators take the resolved IR (:mod:`stp.lang.resolved`), never text.
+Both evaluators take the resolved IR (:mod:`stp.lang.ir.resolved`), never text.
 """
 
 from __future__ import annotations

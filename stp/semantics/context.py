@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.world import WorldState
 
 __all__ = ["Context", "HoldTimers", "EvalError", "Decide", "STALE_AFTER_S", "held_predicates"]
@@ -46,7 +46,7 @@ class HoldTimers:
     true when its body is true and ``now - since >= hold``.
 
     >>> from fractions import Fraction as F
-    >>> from stp.lang import resolved as r
+    >>> from stp.lang.ir import resolved as r
     >>> p = r.Pred("p", r.Const(True, r.BOOL), F(1, 5))
     >>> h = HoldTimers()
     >>> h.update(0.0, {p: True}); h.held(p, 0.1)

@@ -25,7 +25,7 @@ from typing import Any
 from stp.geometry import Disc as GeoDisc
 from stp.geometry import Polygon as GeoPolygon
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.semantics.context import Context, EvalError
 
 __all__ = ["compile_expr", "compile_zone", "Compiled", "BOUNDARY_TOLERANCE"]

@@ -15,8 +15,8 @@ import enum
 from collections.abc import Sequence
 
 from stp.lang import ir
-from stp.lang import resolved as r
-from stp.lang.resolve import Resolved
+from stp.lang.ir import resolved as r
+from stp.lang.ir.resolve import Resolved
 from stp.semantics.context import Context
 from stp.semantics.fast import compile_expr
 from stp.semantics.reference import evaluate

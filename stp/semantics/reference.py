@@ -26,7 +26,7 @@ from typing import Any
 from stp.geometry import Disc as GeoDisc
 from stp.geometry import Polygon as GeoPolygon
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.semantics.context import Context, EvalError
 from stp.world import RobotState
 

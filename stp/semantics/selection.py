@@ -8,7 +8,7 @@ cycle and the candidate set, so robots with the same view vote alike.
 
 >>> from fractions import Fraction as F
 >>> from stp.lang import ir
->>> from stp.lang.resolved import Playbook
+>>> from stp.lang.ir.resolved import Playbook
 >>> pb = Playbook("b", (("A", F(1)), ("B", F(3)), ("Z", F(0))), ir.SelectionMode.WEIGHTS, None, None)
 >>> choose(pb, ["A", "B", "Z"], current=None, keep=False, seed=7, cycle=12) in ("A", "B")
 True
@@ -25,7 +25,7 @@ from collections.abc import Sequence
 from fractions import Fraction
 
 from stp.lang import ir
-from stp.lang.resolved import Playbook
+from stp.lang.ir.resolved import Playbook
 
 __all__ = ["choose", "weighted_choice", "NO_DEFAULT_FALLBACK"]
 

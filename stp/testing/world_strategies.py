@@ -16,7 +16,7 @@ runtime (``tests/semantics/test_evaluators.py`` uses them)::
 A world state has the declared team sizes, every robot and the ball inside the
 field with its run-off, and any possession and game state. Conditions are built
 from the vocabulary's own names (0-ary predicates, state variables, points, zones,
-enums) and resolved by :func:`stp.lang.resolve.resolve_expr`, so they are what a
+enums) and resolved by :func:`stp.lang.ir.resolve.resolve_expr`, so they are what a
 playbook could say.
 """
 
@@ -29,8 +29,8 @@ from typing import Any
 from hypothesis import strategies as st
 
 from stp.lang import ir
-from stp.lang import resolved as r
-from stp.lang.resolve import Resolved, resolve_expr
+from stp.lang.ir import resolved as r
+from stp.lang.ir.resolve import Resolved, resolve_expr
 from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
 __all__ = ["world_states", "conditions", "condition_irs", "field_box"]

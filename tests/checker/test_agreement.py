@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from stp.checker.encode import Encoding, q
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.lang.loader import compile_file
 from stp.semantics.context import Context
 from stp.semantics.reference import evaluate, read_binding

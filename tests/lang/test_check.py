@@ -15,8 +15,8 @@ import pytest
 
 from stp.diagnostics import Severity
 from stp.lang import ir
-from stp.lang.check import check_modules, lower_module
 from stp.lang.loader import compile_file, compile_text
+from stp.lang.typecheck.check import check_modules, lower_module
 
 FIXTURES = Path(__file__).parent / "fixtures" / "errors"
 # Fixtures with huge numbers are .txt (native by content), so that tools globbing *.stp

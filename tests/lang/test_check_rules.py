@@ -119,9 +119,9 @@ play P {
     assert _codes(failing % ("1..2", 0, 1)) == ["W107"]
 
 
-@pytest.mark.parametrize("name", ["stp.lang._consteval", "stp.lang.check_arith",
-                                  "stp.lang.check_geometry", "stp.lang.check_names",
-                                  "stp.lang.check_roles", "stp.lang.check_states"])
+@pytest.mark.parametrize("name", ["stp.lang.typecheck._consteval", "stp.lang.typecheck.arith",
+                                  "stp.lang.typecheck.geometry", "stp.lang.typecheck.names",
+                                  "stp.lang.typecheck.roles", "stp.lang.typecheck.states"])
 def test_doctests(name: str) -> None:
     import doctest
     import importlib

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from stp.lang.dialects import detect, is_playbook_file, sniff
+from stp.lang.frontends.dialects import detect, is_playbook_file, sniff
 from stp.lang.loader import compile_file
 
 ROOT = Path(__file__).parents[2]

@@ -55,7 +55,7 @@ def test_example(doc: str, line: int, info: list[str], body: str) -> None:
     lang = info[0]
     if "fragment" in info:
         if lang == "stp":  # an excerpt still parses
-            from stp.lang.native import parse
+            from stp.lang.frontends.native import parse
 
             assert parse(body, f"{doc}:{line}")[1] == [], f"{doc}:{line}"
         return

@@ -7,7 +7,7 @@ import importlib
 
 import pytest
 
-MODULES = ["stp.lang.loader", "stp.lang.check", "stp.lang.json_ir", "stp.lang.dialects",
+MODULES = ["stp.lang.loader", "stp.lang.typecheck.check", "stp.lang.ir.jsonform", "stp.lang.frontends.dialects",
            "stp.lang.source", "stp.lang.keywords"]
 
 

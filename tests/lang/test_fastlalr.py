@@ -11,10 +11,10 @@ from hypothesis import HealthCheck, given, settings
 from lark import Token, Tree
 from lark.exceptions import UnexpectedInput
 
-from stp.lang._fastlalr import Bail, FastLALR
-from stp.lang._legacy import ensure_final_newline
-from stp.lang._syntax import get_parser
-from stp.lang.printer import print_module
+from stp.lang.frontends._fastlalr import Bail, FastLALR
+from stp.lang.frontends._legacy import ensure_final_newline
+from stp.lang.frontends._syntax import get_parser
+from stp.lang.ir.printer import print_module
 from stp.testing import modules
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -107,8 +107,8 @@ def test_generated_modules_like_lark(module: Any) -> None:
 def test_fast_path_can_be_switched_off(monkeypatch: pytest.MonkeyPatch) -> None:
     """``STP_NO_FAST_PARSE=1`` makes every parse go through lark's own loop (what
     ``make test``'s second language run uses); the result is the same."""
-    from stp.lang import _syntax
-    from stp.lang.native import parse
+    from stp.lang.frontends import _syntax
+    from stp.lang.frontends.native import parse
 
     text = "const A = 1\npred p = A > 0 && true\n"
     fast = parse(text, "x.stp")

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from stp.cli import main
 from stp.lang.cli_fmt import format_text
-from stp.lang.native import parse
+from stp.lang.frontends.native import parse
 
 MESSY = """# The header of the file.
 

@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from stp.diagnostics import Severity
-from stp.lang import front_cmd02, ir
+from stp.lang import ir
+from stp.lang.frontends import cmd02 as front_cmd02
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "playbooks" / "cmd02"

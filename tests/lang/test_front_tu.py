@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from stp.diagnostics import Severity
-from stp.lang import front_tu, ir
+from stp.lang import ir
+from stp.lang.frontends import tu as front_tu
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "playbooks" / "paper"

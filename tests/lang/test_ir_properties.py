@@ -10,9 +10,9 @@ from hypothesis import given, settings
 
 from stp.diagnostics import Span
 from stp.lang import ir
-from stp.lang._ircodec import decode_module, encode_module
-from stp.lang.check import check_modules, lower_module
-from stp.lang.json_ir import node_to_json
+from stp.lang.ir._codec import decode_module, encode_module
+from stp.lang.ir.jsonform import node_to_json
+from stp.lang.typecheck.check import check_modules, lower_module
 from stp.testing.ir_strategies import modules
 
 

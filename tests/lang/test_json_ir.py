@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from stp.lang import ir
-from stp.lang.json_ir import dumps, node_to_json, result_to_json
+from stp.lang.ir.jsonform import dumps, node_to_json, result_to_json
 from stp.lang.loader import compile_file, compile_text
 from tests.lang._schema import errors
 

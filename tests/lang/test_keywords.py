@@ -87,7 +87,7 @@ def test_whole_keywords_still_work_in_every_dialect() -> None:
 
 def test_every_native_keyword_is_reserved_or_soft() -> None:
     """A keyword added to the grammar must be classified (docs/language.md lists both)."""
-    from stp.lang._syntax import get_parser, keyword_words
+    from stp.lang.frontends._syntax import get_parser, keyword_words
     from stp.lang.keywords import RESERVED_WORDS, SOFT_KEYWORDS
 
     p = get_parser("stp")

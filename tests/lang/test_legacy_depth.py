@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import pytest
 
-from stp.lang import _legacy, ir, native
+from stp.lang import ir
+from stp.lang.frontends import _legacy, native
+from stp.lang.ir.printer import print_module
 from stp.lang.loader import compile_text
-from stp.lang.printer import print_module
 
 
 def test_same_limit_as_the_native_parser() -> None:

@@ -9,7 +9,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from stp.diagnostics import Severity
-from stp.lang import front_cmd, front_cmd02, front_tu, ir
+from stp.lang import ir
+from stp.lang.frontends import cmd as front_cmd
+from stp.lang.frontends import cmd02 as front_cmd02
+from stp.lang.frontends import tu as front_tu
 
 ROOT = Path(__file__).resolve().parents[2]
 SAMPLES = {

@@ -9,8 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from stp.lang import ir, native
-from stp.lang._cmd02_params import TACTICS
+from stp.lang import ir
+from stp.lang.frontends import native
+from stp.lang.frontends._cmd02_params import TACTICS
 
 ROOT = Path(__file__).resolve().parents[2]
 PRELUDE = ROOT / "stp" / "lang" / "prelude"

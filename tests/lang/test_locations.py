@@ -6,8 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from stp.cli import main
+from stp.lang.frontends.native import MAX_NUMBER_DIGITS
 from stp.lang.loader import compile_file, compile_text
-from stp.lang.native import MAX_NUMBER_DIGITS
 
 ROOT = Path(__file__).parents[2]
 

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from stp.diagnostics import Severity
 from stp.lang import ir
-from stp.lang.native import MAX_EXPR_DEPTH, parse, parse_expr, parse_number
+from stp.lang.frontends.native import MAX_EXPR_DEPTH, parse, parse_expr, parse_number
 
 
 def one(text: str) -> ir.Item:

@@ -7,8 +7,8 @@ from fractions import Fraction as F
 import pytest
 
 from stp.lang import ir
-from stp.lang.native import parse
-from stp.lang.printer import PrintError, format_number, print_expr, print_item, print_module
+from stp.lang.frontends.native import parse
+from stp.lang.ir.printer import PrintError, format_number, print_expr, print_item, print_module
 
 a, b, c = ir.Name("a"), ir.Name("b"), ir.Name("c")
 

@@ -11,15 +11,16 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 
 from stp.diagnostics import Diagnostic, has_errors
-from stp.lang import ir, native
+from stp.lang import ir
 from stp.lang.cli_fmt import format_text
-from stp.lang.printer import print_module
+from stp.lang.frontends import native
+from stp.lang.ir.printer import print_module
 from stp.testing import modules
 
 ROOT = Path(__file__).resolve().parents[2]
 SEARCHED = ("playbooks", "tests/fixtures", "tests/lang/fixtures", "stp/lang/prelude")
-FRONT_ENDS = {".stp": "stp.lang.native", ".tu": "stp.lang.front_tu", ".cmd": "stp.lang.front_cmd",
-              ".ply": "stp.lang.front_cmd02", ".plb": "stp.lang.front_cmd02"}
+FRONT_ENDS = {".stp": "stp.lang.frontends.native", ".tu": "stp.lang.frontends.tu", ".cmd": "stp.lang.frontends.cmd",
+              ".ply": "stp.lang.frontends.cmd02", ".plb": "stp.lang.frontends.cmd02"}
 
 
 def _files() -> list[Path]:

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from stp.lang import _syntax
-from stp.lang.native import parse
+from stp.lang.frontends import _syntax
+from stp.lang.frontends.native import parse
 
 
 @pytest.fixture

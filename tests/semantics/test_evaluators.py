@@ -9,7 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.lang.loader import compile_file, compile_text
 from stp.semantics import (
     BOUNDARY_TOLERANCE,

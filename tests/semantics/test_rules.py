@@ -7,7 +7,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from stp.lang import ir
-from stp.lang import resolved as r
+from stp.lang.ir import resolved as r
 from stp.lang.loader import compile_file, compile_text, prelude_path
 from stp.semantics import (
     Context,

@@ -72,7 +72,7 @@ def test_registry_matches_the_vocabulary() -> None:
         pytest.skip(f"{MSL} does not exist yet (written by the native-language helper)")
     try:
         from stp.lang import ir
-        from stp.lang.native import parse
+        from stp.lang.frontends.native import parse
     except ImportError as e:  # pragma: no cover - depends on another helper's progress
         pytest.skip(f"native front end not importable: {e}")
     declared: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {}

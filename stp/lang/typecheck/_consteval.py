@@ -9,7 +9,7 @@ zero nor a value too large to compute (those are reported by other passes).
 
 >>> from fractions import Fraction as F
 >>> from stp.lang import ir
->>> from stp.lang.program import link
+>>> from stp.lang.ir.program import link
 >>> prog, _ = link([ir.Module((ir.ConstDecl("R", ir.NumLit(F(2))),
 ...                            ir.StateVarDecl("b", ir.PointType())))])
 >>> ce = ConstEval(prog)
@@ -25,7 +25,7 @@ from collections.abc import Collection
 from fractions import Fraction
 
 from stp.lang import ir
-from stp.lang.program import Program
+from stp.lang.ir.program import Program
 
 __all__ = ["ConstEval", "Value", "MAX_EVAL_BITS"]
 

@@ -1,4 +1,4 @@
-"""Expression typing and argument checking for :mod:`stp.lang.check`."""
+"""Expression typing and argument checking for :mod:`stp.lang.typecheck.check`."""
 
 from __future__ import annotations
 
@@ -7,7 +7,8 @@ from fractions import Fraction
 
 from stp.diagnostics import Diagnostic, Related, Severity, Span
 from stp.lang import ir
-from stp.lang._types import (
+from stp.lang.ir.program import GAME_STATE_ENUM, GAME_STATE_VAR, Program
+from stp.lang.typecheck._types import (
     ANY,
     BOOL,
     INT,
@@ -24,7 +25,6 @@ from stp.lang._types import (
     show,
     suggest,
 )
-from stp.lang.program import GAME_STATE_ENUM, GAME_STATE_VAR, Program
 
 __all__ = ["ExprChecker", "Scope", "BUILTIN_FUNCTIONS", "ROBOT_ATTRS", "POINT_ATTRS",
            "BARE_INT_SETTING", "non_negative"]

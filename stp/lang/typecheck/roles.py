@@ -2,7 +2,7 @@
 zero robots (``W105``).
 
 >>> from stp.lang import ir
->>> from stp.lang.program import link
+>>> from stp.lang.ir.program import link
 >>> roles = (ir.Role(0, "a", "T", pinned_robot=1), ir.Role(1, "b", "T", pinned_robot=1))
 >>> play = ir.Play("P", ir.BoolLit(True), ir.BoolLit(True), 1, 2, roles)
 >>> prog, _ = link([ir.Module((play,))])
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from stp.diagnostics import Diagnostic, Related, Severity, Span
 from stp.lang import ir
-from stp.lang.program import Program
+from stp.lang.ir.program import Program
 
 __all__ = ["check_roles"]
 

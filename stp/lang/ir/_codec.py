@@ -3,7 +3,7 @@ parsed shipped files (never pickle: the cache is data, and a corrupt or foreign
 cache file can only fail to decode, which the loader then ignores).
 
 This is an internal format; the documented output of ``stp compile`` is
-:mod:`stp.lang.json_ir`.
+:mod:`stp.lang.ir.jsonform`.
 """
 
 from __future__ import annotations

@@ -10,7 +10,7 @@ makes) but runs one tight loop that
   lark's lexer does it, by the state's own keyword table);
 - passes single-child ``?rule`` reductions through without a call;
 - builds the same :class:`lark.Tree` / :class:`lark.Token` values lark builds,
-  with the spans :mod:`stp.lang._syntax` gives them (first to last token of the
+  with the spans :mod:`stp.lang.frontends._syntax` gives them (first to last token of the
   rule, filtered keywords and brackets included).
 
 It never reports errors: on anything it does not expect (a character no

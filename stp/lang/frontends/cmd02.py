@@ -15,8 +15,8 @@ A play file::
 
 ``!pred`` and ``{!pred arg}`` negate a term. Lengths, coordinates and regions
 are millimetres on the 2002 field and are converted to the IR's metres and MSL
-axes (see :mod:`stp.lang._cmd02_params`). The grammar is
-``stp/lang/grammars/cmd02.lark``; the names get their meaning from
+axes (see :mod:`stp.lang.frontends._cmd02_params`). The grammar is
+``stp/lang/frontends/grammars/cmd02.lark``; the names get their meaning from
 ``stp/lang/prelude/cmd02.stp``, which every produced module imports first.
 
 A playbook file holds ``weight<TAB>name`` lines and ``#`` comments, where name
@@ -35,8 +35,8 @@ from fractions import Fraction
 
 from stp.diagnostics import Diagnostic, Span, has_errors
 from stp.lang import ir
-from stp.lang._cmd02_params import LENGTH_PREDICATES, TACTICS, ParamReader, length
-from stp.lang._legacy import (
+from stp.lang.frontends._cmd02_params import LENGTH_PREDICATES, TACTICS, ParamReader, length
+from stp.lang.frontends._legacy import (
     comments_before,
     ensure_final_newline,
     error,
@@ -45,7 +45,7 @@ from stp.lang._legacy import (
     number,
     warning,
 )
-from stp.lang._syntax import SyntaxProblem, Token, Tree, parse_text, span_of
+from stp.lang.frontends._syntax import SyntaxProblem, Token, Tree, parse_text, span_of
 
 __all__ = ["parse", "parse_playbook", "looks_like", "looks_like_playbook", "DIALECT",
            "VOCABULARY", "DEFAULT_TIMEOUT_S"]

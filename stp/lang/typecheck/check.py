@@ -1,7 +1,7 @@
 """The type checker and resolver, and the lowering pass.
 
 Passes are pure functions run in the order of :data:`PASSES`; each takes the
-linked :class:`~stp.lang.program.Program` and returns diagnostics. Every code is
+linked :class:`~stp.lang.ir.program.Program` and returns diagnostics. Every code is
 documented in ``docs/diagnostics.md``. :func:`lower_module` is the one
 ``ir -> ir`` pass: it rewrites the bare integer conjunct of the paper's Table 2
 (``ourBall && ballZone1 && 4``) into ``n >= 4`` when the vocabulary says
@@ -29,15 +29,15 @@ from typing import Any
 
 from stp.diagnostics import Diagnostic, Related, Span
 from stp.lang import ir
-from stp.lang._check_expr import BARE_INT_SETTING, ExprChecker, Scope, non_negative
-from stp.lang._types import POINT, REAL, ROBOT, ROLE, ZONE, from_ir, suggest
-from stp.lang.check_arith import check_arithmetic
-from stp.lang.check_exact import check_exactness
-from stp.lang.check_geometry import check_geometry
-from stp.lang.check_names import check_enum_names
-from stp.lang.check_roles import check_roles
-from stp.lang.check_states import check_states
-from stp.lang.program import Program, link
+from stp.lang.ir.program import Program, link
+from stp.lang.typecheck._exprs import BARE_INT_SETTING, ExprChecker, Scope, non_negative
+from stp.lang.typecheck._types import POINT, REAL, ROBOT, ROLE, ZONE, from_ir, suggest
+from stp.lang.typecheck.arith import check_arithmetic
+from stp.lang.typecheck.exact import check_exactness
+from stp.lang.typecheck.geometry import check_geometry
+from stp.lang.typecheck.names import check_enum_names
+from stp.lang.typecheck.roles import check_roles
+from stp.lang.typecheck.states import check_states
 
 __all__ = ["PASSES", "check_program", "check_modules", "lower_module", "lower_expr",
            "KNOWN_SETTINGS", "MAX_NUMBER_BITS"]

@@ -3,7 +3,7 @@
 Only syntax: names stay unresolved (the type checker resolves them). Numbers
 become exact :class:`~fractions.Fraction` values from the literal's decimal text.
 The language is described in ``docs/language.md``; the grammar is
-``stp/lang/grammars/stp.lark``.
+``stp/lang/frontends/grammars/stp.lark``.
 
 >>> m, diags = parse("const CIRCLERADIUS = 2", "x.stp")
 >>> m.items[0].name, m.items[0].value.value, diags
@@ -19,7 +19,14 @@ from typing import Any
 
 from stp.diagnostics import Diagnostic, Span
 from stp.lang import ir
-from stp.lang._syntax import CODE_TOO_DEEP, SyntaxProblem, Token, Tree, parse_text, span_of
+from stp.lang.frontends._syntax import (
+    CODE_TOO_DEEP,
+    SyntaxProblem,
+    Token,
+    Tree,
+    parse_text,
+    span_of,
+)
 from stp.lang.keywords import RESERVED_WORDS
 
 __all__ = ["parse", "parse_expr", "WORDS", "GROUPS", "parse_number", "unescape", "SHAPES",

@@ -29,10 +29,10 @@ EXTENSIONS = {".stp": "stp", ".tu": "tu", ".cmd": "cmd", ".ply": "cmd02", ".plb"
 """File extension -> dialect."""
 
 FRONT_ENDS = {
-    "stp": "stp.lang.native",
-    "tu": "stp.lang.front_tu",
-    "cmd": "stp.lang.front_cmd",
-    "cmd02": "stp.lang.front_cmd02",
+    "stp": "stp.lang.frontends.native",
+    "tu": "stp.lang.frontends.tu",
+    "cmd": "stp.lang.frontends.cmd",
+    "cmd02": "stp.lang.frontends.cmd02",
 }
 """Dialect -> front-end module (each defines ``parse(text, path)``)."""
 
@@ -98,7 +98,7 @@ def is_playbook_file(path: str, text: str) -> bool:
     if os.path.splitext(path)[1].lower() == ".ply":
         return False
     try:
-        from stp.lang.front_cmd02 import looks_like_playbook
+        from stp.lang.frontends.cmd02 import looks_like_playbook
 
         return float(looks_like_playbook(text)) >= 0.5
     except ImportError:

@@ -15,7 +15,7 @@ Units are metres, seconds and radians; axes are the MSL ones (origin at the
 centre spot, +y towards the opponent goal, own half is y < 0).
 
 The IR is *unresolved*: names are strings, resolved against the vocabulary by
-the type checker (:mod:`stp.lang.check`). A front end only builds the tree.
+the type checker (:mod:`stp.lang.typecheck.check`). A front end only builds the tree.
 """
 
 from __future__ import annotations

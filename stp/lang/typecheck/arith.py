@@ -6,12 +6,12 @@ satisfiability is decidable and fast; a product of two non-constant terms
 (``r * r``, ``ball_pos.x * ball_pos.y``) or a division by a non-constant term
 (``1 / r``) would leave it. A constant times anything is linear: constants are
 literals, ``const`` declarations and expressions of them (see
-:mod:`stp.lang._consteval`). Zones (a point in a disc is quadratic) are the
+:mod:`stp.lang.typecheck._consteval`). Zones (a point in a disc is quadratic) are the
 checker's own business; only arithmetic written by the user is restricted.
 
 >>> from fractions import Fraction as F
 >>> from stp.lang import ir
->>> from stp.lang.program import link
+>>> from stp.lang.ir.program import link
 >>> r = ir.Name("r")
 >>> body = ir.Compare(ir.CmpOp.GT, ir.Arith(ir.ArithOp.MUL, r, r), ir.NumLit(F(1)))
 >>> prog, _ = link([ir.Module((ir.PredicateDecl("q", (ir.Param("r", ir.RealType()),), body),))])
@@ -28,9 +28,9 @@ from typing import Any
 
 from stp.diagnostics import Diagnostic, Severity, Span
 from stp.lang import ir
-from stp.lang._consteval import ConstEval
-from stp.lang._types import show
-from stp.lang.program import Program
+from stp.lang.ir.program import Program
+from stp.lang.typecheck._consteval import ConstEval
+from stp.lang.typecheck._types import show
 
 __all__ = ["check_arithmetic", "program_items", "local_names"]
 

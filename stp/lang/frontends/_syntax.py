@@ -1,9 +1,9 @@
 """Shared parsing machinery for every front end (the only module that imports lark).
 
-A front end ships its grammar as ``stp/lang/grammars/<name>.lark`` and calls
+A front end ships its grammar as ``stp/lang/frontends/grammars/<name>.lark`` and calls
 :func:`parse_text` with a function that turns lark's tree into IR. This module
 
-- parses with :class:`~stp.lang._fastlalr.FastLALR` (lark's tables, a faster loop;
+- parses with :class:`~stp.lang.frontends._fastlalr.FastLALR` (lark's tables, a faster loop;
   the same trees), and with lark itself when that gives up (lark words the errors).
   ``STP_NO_FAST_PARSE=1`` switches the fast path off (``make test`` runs the
   language tests once that way, so that a lark upgrade cannot silently change
@@ -58,7 +58,7 @@ from lark.exceptions import (
 )
 
 from stp.diagnostics import Diagnostic, Severity, Span
-from stp.lang._fastlalr import Bail, FastLALR
+from stp.lang.frontends._fastlalr import Bail, FastLALR
 
 __all__ = [
     "SyntaxProblem",
@@ -123,8 +123,8 @@ def cache_dir() -> Path:
 
 
 def grammar_text(name: str) -> str:
-    """The text of the packaged grammar ``stp/lang/grammars/<name>.lark``."""
-    return (resources.files("stp.lang") / "grammars" / f"{name}.lark").read_text(encoding="utf-8")
+    """The text of the packaged grammar ``stp/lang/frontends/grammars/<name>.lark``."""
+    return (resources.files("stp.lang.frontends") / "grammars" / f"{name}.lark").read_text(encoding="utf-8")
 
 
 _PARSERS: dict[tuple[str, str], Lark] = {}

@@ -1,7 +1,7 @@
 """Resolution: the type-checked program becomes the resolved, typed IR
-(:mod:`stp.lang.resolved`), once, for the checker, the runtime and the tools.
+(:mod:`stp.lang.ir.resolved`), once, for the checker, the runtime and the tools.
 
-:func:`resolve` is pure: it takes a :class:`~stp.lang.program.Program` that the
+:func:`resolve` is pure: it takes a :class:`~stp.lang.ir.program.Program` that the
 type checker accepted (and the root module, for the implied playbook) and returns
 a :class:`Resolved`. It links every name to its declaration, folds constants
 exactly, substitutes the arguments of parameterised predicates, lowers zones to
@@ -28,10 +28,10 @@ from fractions import Fraction
 from typing import Any
 
 from stp.lang import ir
-from stp.lang import resolved as r
-from stp.lang._types import BOOL, INT, POINT, REAL, ROBOT, ZONE, Ty, from_ir
-from stp.lang.check import DEFAULT_PLAY_SETTING
-from stp.lang.program import GAME_STATE_ENUM, GAME_STATE_VAR, Program
+from stp.lang.ir import resolved as r
+from stp.lang.ir.program import GAME_STATE_ENUM, GAME_STATE_VAR, Program
+from stp.lang.typecheck._types import BOOL, INT, POINT, REAL, ROBOT, ZONE, Ty, from_ir
+from stp.lang.typecheck.check import DEFAULT_PLAY_SETTING
 
 __all__ = ["Resolved", "resolve", "resolve_expr", "ResolveError", "DEFAULT_PLAY_SETTING",
            "ACTIVE_BINDINGS"]

@@ -2,7 +2,7 @@
 role (``W106``) and terminal states with outgoing transitions (``W107``).
 
 >>> from stp.lang import ir
->>> from stp.lang.program import link
+>>> from stp.lang.ir.program import link
 >>> s = ir.TacticState("s", emits=(ir.Emit("go"),), transitions=(
 ...     ir.Transition(ir.OnEvent("go", to_me=True), "done"),))
 >>> t = ir.Tactic("T", (), "s", (s, ir.TacticState("done", terminal=ir.TerminalKind.SUCCESS)))
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from stp.diagnostics import Diagnostic, Severity, Span
 from stp.lang import ir
-from stp.lang.program import Program
+from stp.lang.ir.program import Program
 
 __all__ = ["check_states"]
 

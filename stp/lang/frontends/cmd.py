@@ -8,7 +8,7 @@ role's first line is its role type with an optional zone parameter
 (``AttackerAssist front_center``: the AttackerAssist searches its pass position
 in the region ``front_center``); further lines are tactics with parameters (names,
 numbers, ``{x, y}`` points) that replace the role type's own tactic sequence.
-The grammar is ``stp/lang/grammars/cmd.lark``; the names get their meaning from
+The grammar is ``stp/lang/frontends/grammars/cmd.lark``; the names get their meaning from
 ``stp/lang/prelude/cmd.stp``, which every produced module imports first.
 
 >>> module, diags = parse("PRECOND offense\\nROLE 0\\n  Goalkeeper\\n", "plays/keep.cmd")
@@ -24,7 +24,7 @@ from fractions import Fraction
 
 from stp.diagnostics import Diagnostic, Span
 from stp.lang import ir
-from stp.lang._legacy import (
+from stp.lang.frontends._legacy import (
     ExprBuilder,
     base_name,
     comments_before,
@@ -34,7 +34,7 @@ from stp.lang._legacy import (
     identifier,
     integer_of,
 )
-from stp.lang._syntax import SyntaxProblem, Tree, parse_text, span_between
+from stp.lang.frontends._syntax import SyntaxProblem, Tree, parse_text, span_between
 
 __all__ = ["parse", "looks_like", "DIALECT", "VOCABULARY"]
 

@@ -27,7 +27,7 @@ from fractions import Fraction
 
 from stp.diagnostics import Diagnostic, Severity, Span
 from stp.lang import ir
-from stp.lang._syntax import CODE_TOO_DEEP, SyntaxProblem, Token, Tree, span_of
+from stp.lang.frontends._syntax import CODE_TOO_DEEP, SyntaxProblem, Token, Tree, span_of
 
 __all__ = [
     "ExprBuilder",
@@ -143,7 +143,7 @@ _ARITH = {"add": ir.ArithOp.ADD, "sub": ir.ArithOp.SUB, "mul": ir.ArithOp.MUL,
 
 
 MAX_EXPR_DEPTH = 200
-"""The native parser's limit (:data:`stp.lang.native.MAX_EXPR_DEPTH`, equal by a
+"""The native parser's limit (:data:`stp.lang.frontends.native.MAX_EXPR_DEPTH`, equal by a
 test; not imported, to keep compiling legacy files light). A legacy expression
 is refused (``E013``) when it, or its native translation with the parentheses the
 printer adds, would be nested deeper: ``--format stp`` must always compile."""
@@ -156,7 +156,7 @@ _P_OR, _P_AND, _P_NOT, _P_CMP, _P_SUM, _P_PRODUCT, _P_UNARY, _P_ATOM = range(8)
 def _children(e: ir.Expr) -> tuple[int, list[tuple[ir.Expr, int, int]]]:
     """The precedence the printer gives ``e`` and its sub-expressions, each with the
     precedence it must have and extra parentheses forced around it (mirrors
-    :mod:`stp.lang.printer`)."""
+    :mod:`stp.lang.ir.printer`)."""
     if isinstance(e, ir.NumLit):
         return (_P_UNARY if e.value < 0 else _P_ATOM), []
     if isinstance(e, ir.Attr):

@@ -38,8 +38,8 @@ from fractions import Fraction
 
 from stp.diagnostics import Span
 from stp.lang import ir
-from stp.lang._legacy import fraction_of, number
-from stp.lang._syntax import SyntaxProblem, Token, Tree, span_of
+from stp.lang.frontends._legacy import fraction_of, number
+from stp.lang.frontends._syntax import SyntaxProblem, Token, Tree, span_of
 
 __all__ = ["ParamSpec", "TACTICS", "LENGTH_PREDICATES", "ParamReader", "length", "point"]
 

@@ -4,7 +4,7 @@
   is a constant or a linear term (no ``dist`` in it). Both sides are then squared,
   so z3 and both evaluators decide it exactly (``docs/semantics.md``, "Numbers").
 - ``E131``: a rotated rectangle's angle must be a constant; its corners are
-  rounded once, at compile time, to rationals (``stp.lang.resolved.MICROMETRE``).
+  rounded once, at compile time, to rationals (``stp.lang.ir.resolved.MICROMETRE``).
 
 >>> from stp.lang.loader import compile_text
 >>> r = compile_text('import "msl"\\npred far = dist(BALL_POS, OWN_GOAL) + 1 > 3', "<doc>")
@@ -21,8 +21,8 @@ from typing import Any
 
 from stp.diagnostics import Diagnostic, Severity, Span
 from stp.lang import ir
-from stp.lang._consteval import ConstEval
-from stp.lang.program import Program
+from stp.lang.ir.program import Program
+from stp.lang.typecheck._consteval import ConstEval
 
 __all__ = ["check_exactness"]
 

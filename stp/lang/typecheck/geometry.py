@@ -12,7 +12,7 @@ match and are skipped.
 
 >>> from fractions import Fraction as F
 >>> from stp.lang import ir
->>> from stp.lang.program import link
+>>> from stp.lang.ir.program import link
 >>> def pt(x: int, y: int) -> ir.PointLit:
 ...     return ir.PointLit(ir.NumLit(F(x)), ir.NumLit(F(y)))
 >>> z = ir.ZoneDecl("Z", ir.PolygonShape((pt(0, 0), pt(1, 1), pt(2, 2))))
@@ -28,8 +28,8 @@ from fractions import Fraction
 
 from stp.diagnostics import Diagnostic, Severity
 from stp.lang import ir
-from stp.lang._consteval import ConstEval
-from stp.lang.program import Program
+from stp.lang.ir.program import Program
+from stp.lang.typecheck._consteval import ConstEval
 
 __all__ = ["check_geometry", "polygon_problem"]
 

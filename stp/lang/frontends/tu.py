@@ -5,7 +5,7 @@ A play is a name line, ``PRECOND``, ``INVARIANTS`` (or ``INVARIANT``), then
 ``role[i]`` blocks of indented lines: the role type, the target position used
 for role assignment, and an optional zone that bounds the role's positioning.
 Several plays may follow each other in one file. The grammar is
-``stp/lang/grammars/tu.lark``; the names get their meaning from the vocabulary
+``stp/lang/frontends/grammars/tu.lark``; the names get their meaning from the vocabulary
 ``stp/lang/prelude/tu.stp``, which every produced module imports first.
 
 The bare integer conjunct of Table 2 (``&& 4``) is kept as an
@@ -24,7 +24,7 @@ import re
 
 from stp.diagnostics import Diagnostic
 from stp.lang import ir
-from stp.lang._legacy import (
+from stp.lang.frontends._legacy import (
     ExprBuilder,
     base_name,
     comments_before,
@@ -32,7 +32,7 @@ from stp.lang._legacy import (
     error,
     integer_of,
 )
-from stp.lang._syntax import SyntaxProblem, Token, Tree, parse_text, span_between
+from stp.lang.frontends._syntax import SyntaxProblem, Token, Tree, parse_text, span_between
 
 __all__ = ["parse", "looks_like", "DIALECT", "VOCABULARY"]
 

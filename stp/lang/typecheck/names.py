@@ -4,7 +4,7 @@ that is also the name of a constant, point, predicate or other declaration
 mean one thing.
 
 >>> from stp.lang import ir
->>> from stp.lang.program import link
+>>> from stp.lang.ir.program import link
 >>> prog, _ = link([ir.Module((ir.EnumDecl("A", ("x", "none")), ir.EnumDecl("B", ("none",))))])
 >>> [d.message for d in check_enum_names(prog)]
 ['`none` is a member of both enum `A` and enum `B`: a bare `none` would be ambiguous']
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from stp.diagnostics import Diagnostic, Related, Severity, Span
 from stp.lang import ir
-from stp.lang.program import GAME_STATE_ENUM, Program
+from stp.lang.ir.program import GAME_STATE_ENUM, Program
 
 __all__ = ["check_enum_names"]
 

@@ -1,7 +1,7 @@
 """The resolved, typed IR: what a playbook *means*, with every name linked.
 
-:func:`stp.lang.resolve.resolve` builds it from a type-checked
-:class:`~stp.lang.program.Program`. Every expression is a node of this module
+:func:`stp.lang.ir.resolve.resolve` builds it from a type-checked
+:class:`~stp.lang.ir.program.Program`. Every expression is a node of this module
 with its type (``ty``); no node holds a name that a later pass must look up:
 
 - constants are folded to their exact value (the name is kept for messages);
@@ -28,7 +28,7 @@ from fractions import Fraction
 
 from stp.diagnostics import Span
 from stp.lang import ir
-from stp.lang._types import BOOL, INT, POINT, REAL, ROBOT, ROLE, SYMBOL, ZONE, Ty
+from stp.lang.typecheck._types import BOOL, INT, POINT, REAL, ROBOT, ROLE, SYMBOL, ZONE, Ty
 
 __all__ = [
     "Ty", "BOOL", "INT", "REAL", "POINT", "ZONE", "ROLE", "ROBOT", "SYMBOL",
