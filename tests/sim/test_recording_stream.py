@@ -122,11 +122,20 @@ def test_replay_checks_its_outputs_before_reading(rec_path: Path,
     assert code == 1 and "no/such/x.html: cannot write the replay page" in err
 
 
+# The child's own peak: VmHWM of /proc/self/status belongs to the process image
+# after exec. (ru_maxrss does not: Linux carries the parent's high-water mark across
+# the fork and exec, so a pytest process grown to 400 MB by earlier slow tests made
+# this child look as large.)
 _PEAK = """
 import resource, sys
 from stp.cli import main
 rc = main(sys.argv[1:])
-print("PEAK_KB", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)
+try:
+    with open("/proc/self/status") as f:
+        kb = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+except (OSError, StopIteration):
+    kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+print("PEAK_KB", kb, file=sys.stderr)
 sys.exit(rc)
 """
 
