@@ -200,6 +200,11 @@ class Agent:
                     (r.Role(0, o.tactic.tactic, None, (o.tactic,), None, None, self.robot_id),),
                     None, Fraction(1), (), (), ())
         self.current: _PlayState | None = None
+        self._ended_play: tuple[str, int | None] | None = None
+        """The last non-default play that ended here, and the cycle it ended in."""
+        self._carry: dict[int, Any] = {}
+        """Robot -> the kind of role it held in the previous play (hysteresis across
+        a play change, :meth:`_assign`)."""
         self._mats: dict[int, dict[int, tuple[str | None, tuple[int, ...], Any]]] = {}
         self.history: list[PlayRecord] = []
         self.last_world_t: float | None = None
@@ -257,6 +262,8 @@ class Agent:
                 invariant = frozenset({cur.name})
         ended = (frozenset({cur.name}) if cur is not None and cur.ended is not None
                  and not cur.default else frozenset())
+        if ended:
+            self._leave_ended(world, now, robots)
         view = View(applic, invariant, ended, stale)
         beacons = self.node.receive(self.transport.receive())
         for b in beacons:
@@ -309,15 +316,42 @@ class Agent:
         if out is not None:
             self._end(out.value, now)
 
+    def _leave_ended(self, world: WorldState, now: float, robots: tuple[int, ...]) -> None:
+        """The running play ended here (invariant, DONE, timeout, every role done):
+        leave it at once and run the default play until a tally adopts a play
+        (paper, Algorithm 1, lines 9-17: a play not in progress and no play
+        selected means the default play; ``docs/semantics.md``, "Selection and
+        keeping"). Without a default play the robot runs the fallback."""
+        cur = self.current
+        if cur is None or cur.ended is None or cur.default:
+            return
+        self._ended_play = (cur.name, cur.ended_cycle)
+        default = self.pb.default_play
+        if default is None or default not in self.plays:
+            return  # the fallback `stop` (_execute)
+        self._carry = self._kinds(cur)
+        self.current = _PlayState(default, now, default=True)
+        self.events.clear()
+        self._assign(world, robots)
+
+    def _kinds(self, state: _PlayState | None) -> dict[int, Any]:
+        """Robot -> the kind (role type, else tactic sequence) of the role it holds."""
+        if state is None or state.assignment is None:
+            return {}
+        roles = self.plays[state.name].roles
+        return {rob: _kind(roles[i]) for i, rob in state.assignment.roles if i < len(roles)}
+
     def _adopt(self, adopted: str | None, now: float, tallied: int) -> None:
         cur = self.current
-        if (cur is not None and cur.ended is not None and adopted == cur.name
-                and cur.ended_cycle is not None and tallied <= cur.ended_cycle):
+        ep = self._ended_play
+        if (ep is not None and adopted == ep[0] and ep[1] is not None and tallied <= ep[1]
+                and (cur is None or cur.ended is not None or cur.default)):
             return  # votes cast before the play ended here: it is not restarted
         run = adopted if adopted is not None else self.pb.default_play
         if cur is not None and (run != cur.name or cur.ended is not None):
             if not cur.default:
                 self._end("aborted", now)  # the team left it (or it ended: recorded then)
+            self._carry = self._kinds(cur)
             self.current = None
             self.events.clear()
         if run is not None and run in self.plays and self.current is None:
@@ -353,6 +387,12 @@ class Agent:
         method = Method.FIXED if play.fixed_roles else self.config.method
         kw: dict[str, Any] = dict(method=method, previous=cur.assignment,
                                   switch_cost=self.config.switch_cost, fixed_roles=play.fixed_roles)
+        if cur.assignment is None and self._carry:
+            # a new play: hysteresis carries over to the roles of the kind each
+            # robot held in the previous play (docs/runtime.md, "Role assignment")
+            kw["held"] = tuple((role.index, rob) for role in roles
+                               for rob, kind in sorted(self._carry.items())
+                               if rob in robots and _kind(role) == kind)
         own = assign(rs, specs, cost, **kw)
         if self.config.agreement is AgreementMode.LOWEST_ID:
             props = {}
@@ -453,6 +493,12 @@ def decision_params(program: Program) -> dict[str, tuple[str, ...]]:
     interface takes arguments by name; the resolved IR has them by position)."""
     return {d.name: tuple(p.name for p in d.params) for d in program.vocabulary.values()
             if isinstance(d, ir.DecisionDecl)}
+
+
+def _kind(role: r.Role) -> Any:
+    """What makes two roles of different plays alike for hysteresis: the role type,
+    else the tactic sequence."""
+    return role.role_type if role.role_type is not None else tuple(c.tactic for c in role.tactics)
 
 
 def _hash_playbook(res: Resolved, pb: r.Playbook) -> str:

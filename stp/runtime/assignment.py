@@ -17,7 +17,10 @@ Pinned roles (``pin 1``, the goalkeeper) keep their robot when it is one of the
 play robots (if two roles pin one robot, the higher-priority role gets it); when it is not, the role is filled like any other, so the goal is
 never left empty (a choice, stated here). Hysteresis: a robot's cost for the role
 it already holds is lowered by ``switch_cost`` (same unit), so a marginally
-better assignment does not make robots swap back and forth under sensing noise.
+better assignment does not make robots swap back and forth under sensing noise;
+across a play change the caller passes the roles of the kind each robot held
+(``held``), so a new play does not swap robots between like roles for a marginal
+gain either.
 
 Agreement (:func:`agree`): ``lowest-id`` uses the assignment proposed by the
 lowest-id robot heard (Section 4.4); ``averaged-cost`` solves on the element-wise
@@ -164,11 +167,15 @@ def _solve_greedy(cost: np.ndarray) -> list[tuple[int, int]]:
 
 def assign(robots: Sequence[int], roles: Sequence[RoleSpec], cost: Sequence[Sequence[int]], *,
            method: Method = Method.HUNGARIAN, previous: Assignment | None = None,
-           switch_cost: int = 0, fixed_roles: Sequence[Sequence[int]] = ()) -> Assignment:
+           switch_cost: int = 0, fixed_roles: Sequence[Sequence[int]] = (),
+           held: Sequence[tuple[int, int]] = ()) -> Assignment:
     """Assign the first ``len(robots)`` of ``roles`` (priority order) to ``robots``
     (sorted by id) on the integer matrix ``cost`` (row per robot, column per role).
-    ``previous`` and ``switch_cost`` apply the hysteresis; ``fixed_roles`` is the
-    play's ``FIXEDROLES`` list for ``Method.FIXED``."""
+    ``previous`` and ``switch_cost`` apply the hysteresis; ``held`` lists further
+    ``(role index, robot)`` pairs that count as already held for it (across a play
+    change: the roles of the kind the robot held in the previous play; a robot may
+    appear for several roles); ``fixed_roles`` is the play's ``FIXEDROLES`` list
+    for ``Method.FIXED``."""
     robots = list(robots)
     if sorted(robots) != robots or len(set(robots)) != len(robots):
         raise ConfigError("robots must be distinct and sorted by id")
@@ -177,8 +184,9 @@ def assign(robots: Sequence[int], roles: Sequence[RoleSpec], cost: Sequence[Sequ
     if len(cost) != len(robots) or any(len(row) < n for row in cost):
         raise ConfigError(f"cost matrix must be {len(robots)} x {len(roles)}")
     m = np.array([row[:n] for row in cost], dtype=np.int64).reshape(len(robots), n)
-    if previous is not None and switch_cost:
-        for prole, rob in previous.roles:
+    if switch_cost:
+        pairs_held = set(previous.roles if previous is not None else ()) | set(held)
+        for prole, rob in sorted(pairs_held):
             if rob in robots and prole < n:
                 m[robots.index(rob), prole] -= switch_cost
     # pinned roles whose robot plays: fixed; the rest solved
@@ -234,7 +242,8 @@ def agree(mode: AgreementMode, own_id: int, own: Assignment,
           matrices: Sequence[Sequence[Sequence[int]]] = (), *,
           robots: Sequence[int] = (), roles: Sequence[RoleSpec] = (),
           method: Method = Method.HUNGARIAN, previous: Assignment | None = None,
-          switch_cost: int = 0, fixed_roles: Sequence[Sequence[int]] = ()) -> Assignment:
+          switch_cost: int = 0, fixed_roles: Sequence[Sequence[int]] = (),
+          held: Sequence[tuple[int, int]] = ()) -> Assignment:
     """The team assignment this robot executes. ``lowest-id``: the proposal of the
     lowest id among ``proposals`` (teammates' proposals for the same play, by
     sender) and itself. ``averaged-cost``: solve on the integer mean (rounded
@@ -249,7 +258,7 @@ def agree(mode: AgreementMode, own_id: int, own: Assignment,
     arr = np.array(matrices, dtype=np.int64)
     mean = (arr.sum(axis=0) // arr.shape[0]).tolist()
     return assign(robots, roles, mean, method=method, previous=previous, switch_cost=switch_cost,
-                  fixed_roles=fixed_roles)
+                  fixed_roles=fixed_roles, held=held)
 
 
 def brute_force(robots: Sequence[int], roles: Sequence[RoleSpec],
