@@ -274,7 +274,10 @@ class Agent:
         t = self.node.advance(cycle, view)
         if t is not None:
             self._adopt(t.adopted, now, t.cycle)
-            self._assign(world, robots)
+            if self._reassigns(applic, robots):
+                self._assign(world, robots)
+            else:
+                self._own_costs = None
         cur = self.current
         for b in beacons:
             if cur is not None and self._peer_play(b) == cur.name:
@@ -356,6 +359,20 @@ class Agent:
             self.events.clear()
         if run is not None and run in self.plays and self.current is None:
             self.current = _PlayState(run, now, default=adopted is None)
+
+    def _reassigns(self, applic: frozenset[str], robots: tuple[int, ...]) -> bool:
+        """Whether this decision cycle assigns roles: always for a new play, the
+        default play, or a change of the play robots; for a running play only while
+        its precondition holds (paper, Algorithm 1, lines 2-5: roles are assigned
+        when the play is selected on its preconditions). A play kept by its
+        invariant alone keeps its assignment (``docs/semantics.md``, "Selection and
+        keeping")."""
+        cur = self.current
+        if cur is None or cur.default or cur.assignment is None or cur.name in applic:
+            return True
+        held = [rob for _, rob in cur.assignment.roles]
+        n = min(len(robots), len(self.plays[cur.name].roles))
+        return len(held) != n or not set(held) <= set(robots)
 
     def _assign(self, world: WorldState, robots: tuple[int, ...]) -> None:
         """Assign roles for the adopted play (every decision cycle, hysteresis

@@ -113,3 +113,35 @@ def test_a_new_play_keeps_a_robot_in_a_role_of_the_kind_it_held_against_a_margin
     last = ticks[-1]
     assert {a.play for a in last} == {"AttackWithThree"}
     assert last[2].role == 1 and len({a.assignment for a in last}) == 1
+
+
+def test_a_play_kept_by_its_invariant_alone_keeps_its_assignment() -> None:
+    agents, robots, net = _team()
+    ticks = _run(agents, robots, net, 0.0, 0.6, Possession.OURS)
+    assert {a.play for a in ticks[-1]} == {"AttackWithThree"} and ticks[-1][2].role == 1
+    before = ticks[-1][0].assignment
+
+    def run(t0: float, t1: float, ball: tuple[float, float], r3: tuple[float, float]) -> list:  # type: ignore[type-arg]
+        out = []
+        t = t0
+        while t < t1 - 1e-9:
+            net.set_time(t)
+            anns = []
+            for a, rb in zip(agents, robots, strict=True):
+                own = tuple(RobotState(i, r3 if i == 3 else POSITIONS[i], 1.57) for i in range(4))
+                rb.w = WorldState(t, BallState(ball), own, (), Possession.OURS)
+                anns.append(a.tick(t))
+            out.append(anns)
+            t = round(t + 0.05, 6)
+        return out
+
+    # the ball (ours) leaves zone 1 for robot 3: the precondition is false, the
+    # invariant holds, the play is kept, and its roles stay where they were
+    kept = run(0.6, 1.2, (-4.0, 5.0), (-4.0, 5.3))
+    assert all({a.play for a in anns} == {"AttackWithThree"} for anns in kept)
+    assert all(a.assignment == before for anns in kept for a in anns)
+    assert kept[-1][0].reason == "keep"
+    # back in zone 1 (the precondition holds again), roles follow the ball
+    moved = run(1.2, 1.8, (-4.0, -4.0), (-4.0, -4.3))
+    assert {a.play for a in moved[-1]} == {"AttackWithThree"}
+    assert moved[-1][3].role == 1 and len({a.assignment for a in moved[-1]}) == 1
