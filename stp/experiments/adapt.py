@@ -2,14 +2,16 @@
 
 Over a sequence of attacks (alternating the configured zones), the team chooses
 between the zone play (the ``stp`` arm: the Section 5 playbook) and the default
-strategy (the ``default`` arm) by weights, and updates the chosen one's weight
-from the attack's outcome, in the manner of the weighted playbooks of Bowling,
-Browning and Veloso ("Plays as effective multiagent plans enabling
-opponent-adaptive play selection", ICAPS 2004): Exp3 (Auer et al. 2002), with a
-reward of 1 for a goal, 0.5 for an attempt, 0.25 for possession and 0 for a lost
-ball (ours; the paper rewards success and failure), an importance-weighted update
-``w <- w * exp(rate * reward / p)`` and choice probabilities mixed with ``rate``
-of uniform exploration. The opponent is the simulator's fixed scripted defenders.
+strategy (the ``default`` arm) by weights, with the runtime's own adaptation
+(:mod:`stp.runtime.adaptation`, the agents' rule when ``AgentConfig.adaptation`` is
+on): the multiplicative update per outcome of Bowling, Browning and Veloso
+("Plays as effective multiagent plans enabling opponent-adaptive play selection",
+ICAPS 2004), and the agents' deterministic weighted choice
+(:func:`stp.semantics.selection.weighted_choice`, keyed by the team seed and the
+attack number), so the study and the agents adapt alike. An attack's outcome
+becomes the chosen arm's play outcome (ours): a goal ``succeeded``, a lost ball
+``failed``, an attempt or possession ``completed``. The opponent is the
+simulator's fixed scripted defenders.
 
 Each attack's result depends only on its seed and its arm, so both arms are run
 once for every attack (in parallel, stored, resumable), and the adaptation then
@@ -21,6 +23,7 @@ from __future__ import annotations
 
 import json
 import math
+from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
@@ -29,40 +32,48 @@ import numpy as np
 from stp.experiments.config import ARMS, AttackConfig
 from stp.experiments.runner import AttackResult
 from stp.experiments.store import STORE_NAME, Store
+from stp.runtime.adaptation import OUTCOMES, AdaptationRule, PlayWeights
+from stp.semantics.selection import weighted_choice
 
-__all__ = ["REWARD", "adapt_weights", "run_adapt"]
+__all__ = ["REWARD", "PLAY_OUTCOME", "adapt_weights", "run_adapt"]
+
+PLAY_OUTCOME = {"goal": "succeeded", "attempt": "completed", "possession": "completed",
+                "lost": "failed"}
+"""The play outcome an attack outcome counts as for the update (ours)."""
 
 REWARD = {"goal": 1.0, "attempt": 0.5, "possession": 0.25, "lost": 0.0}
-"""Reward per outcome (ours)."""
+"""A score per outcome, used only to summarise the run (ours); the update reads
+:data:`PLAY_OUTCOME`."""
 
 
 def adapt_weights(results: dict[tuple[int, int, str], AttackResult], order: list[tuple[int, int]],
-                  rate: float, seed: int) -> dict[str, Any]:
-    """Run Exp3 over the attacks in ``order`` (``(zone, attack)``); returns the
-    probability of choosing each arm before every attack, the choices and rewards."""
-    if not 0 < rate <= 1:
-        raise ValueError(f"rate must be in (0, 1], got {rate}")
-    rng = np.random.default_rng(np.random.SeedSequence([seed, 0xADA97]))
-    k = len(ARMS)
-    logw = np.zeros(k)
-    probs, choices, rewards = [], [], []
-    for z, n in order:
-        w = np.exp(logw - logw.max())
-        p = (1 - rate) * w / w.sum() + rate / k
-        i = int(rng.choice(k, p=p))
-        r = REWARD[results[(z, n, ARMS[i])].outcome]
-        logw[i] += rate * r / p[i] / k
-        probs.append([round(float(x), 6) for x in p])
-        choices.append(ARMS[i])
-        rewards.append(r)
+                  seed: int, rule: AdaptationRule | None = None) -> dict[str, Any]:
+    """Adapt over the attacks in ``order`` (``(zone, attack)``); returns the weights
+    and the choice probabilities before every attack, the choices and rewards."""
+    rule = rule if rule is not None else AdaptationRule()
+    weights = PlayWeights.of((a, Fraction(1)) for a in ARMS)
+    probs, wts, choices, rewards = [], [], [], []
+    for i, (z, n) in enumerate(order):
+        total = sum(w for _, w in weights.plays)
+        probs.append([round(float(w / total), 6) for _, w in weights.plays])
+        wts.append([str(w) for _, w in weights.plays])
+        arm = weighted_choice(weights.plays, seed, i)
+        assert arm is not None
+        outcome = results[(z, n, arm)].outcome
+        weights = rule.update(weights, arm, PLAY_OUTCOME[outcome])
+        choices.append(arm)
+        rewards.append(REWARD[outcome])
     mean = {a: float(np.mean([REWARD[results[(z, n, a)].outcome] for z, n in order]))
             for a in ARMS}
-    return {"arms": list(ARMS), "probabilities": probs, "choices": choices, "rewards": rewards,
+    return {"arms": list(ARMS), "probabilities": probs, "weights": wts, "choices": choices,
+            "rewards": rewards, "final_weights": weights.as_json(),
+            "rule": {"factors": {o: str(rule.factor(o)) for o in OUTCOMES},
+                     "floor": str(rule.floor)},
             "mean_reward_if_always": mean,
             "mean_reward": float(np.mean(rewards)) if rewards else math.nan}
 
 
-def run_adapt(cfg: AttackConfig, out: Path, *, rate: float = 0.1, jobs: int | None = None,
+def run_adapt(cfg: AttackConfig, out: Path, *, jobs: int | None = None,
               progress: bool = True) -> Path:
     """Run the study; returns the path of ``adapt.md``."""
     from stp.experiments.driver import run_attacks
@@ -72,18 +83,23 @@ def run_adapt(cfg: AttackConfig, out: Path, *, rate: float = 0.1, jobs: int | No
     with Store.open_existing(out / STORE_NAME) as s:
         res = {(r.zone, r.attack, r.arm): r for r in s.results()}
     order = [(z, n) for n in range(cfg.attacks) for z in cfg.zones]
-    doc = {"config": cfg.to_json(), "rate": rate, "reward": REWARD,
-           **adapt_weights(res, order, rate, cfg.seed)}
+    doc = {"config": cfg.to_json(), "play_outcome": PLAY_OUTCOME, "reward": REWARD,
+           **adapt_weights(res, order, cfg.seed)}
     (out / "adapt.json").write_text(json.dumps(doc, indent=2, sort_keys=True) + "\n")
     _plot(out, doc)
     lines = ["# Play-weight adaptation against the scripted defenders", "",
-             f"{len(order)} attacks (zones {', '.join(map(str, cfg.zones))} alternating), Exp3 "
-             f"with rate {rate:g}, seed {cfg.seed}.", "", "![weights](adapt.png)", "",
-             f"- final probability of the zone play: {doc['probabilities'][-1][0]:.2f}",
-             f"- mean reward: {doc['mean_reward']:.3f} (always STP: "
+             f"{len(order)} attacks (zones {', '.join(map(str, cfg.zones))} alternating), "
+             "the runtime's multiplicative update per outcome (`stp.runtime.adaptation`: "
+             f"factors {doc['rule']['factors']}, floor {doc['rule']['floor']}; a goal counts "
+             "as `succeeded`, a lost ball as `failed`, an attempt or possession as "
+             f"`completed`), the agents' seeded weighted choice, seed {cfg.seed}.", "",
+             "![weights](adapt.png)", "",
+             f"- final probability of the zone play: {doc['probabilities'][-1][0]:.2f}"
+             if order else "- no attacks",
+             f"- final weights: {doc['final_weights']}",
+             f"- mean score: {doc['mean_reward']:.3f} (always STP: "
              f"{doc['mean_reward_if_always']['stp']:.3f}, always default: "
-             f"{doc['mean_reward_if_always']['default']:.3f})",
-             f"- rewards: {REWARD}"]
+             f"{doc['mean_reward_if_always']['default']:.3f}; score per outcome {REWARD})"]
     p = out / "adapt.md"
     p.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return p

@@ -52,7 +52,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     ad = sub.add_parser("adapt", help="play-weight adaptation against a fixed opponent")
     _common(ad, attacks=200)
     ad.add_argument("--out", default="adapt-out")
-    ad.add_argument("--rate", type=float, default=0.1, help="learning rate of the weights")
 
 
 def _common(p: argparse.ArgumentParser, attacks: int = 60) -> None:
@@ -136,7 +135,7 @@ def _run(args: argparse.Namespace) -> int:
         return 0
     from stp.experiments.adapt import run_adapt
 
-    out = run_adapt(cfg, Path(args.out), rate=args.rate, jobs=args.jobs, progress=not args.quiet)
+    out = run_adapt(cfg, Path(args.out), jobs=args.jobs, progress=not args.quiet)
     print(f"adaptation report: {out}")
     return 0
 

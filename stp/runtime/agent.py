@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from typing import Any
 
@@ -38,6 +38,7 @@ from stp.lang.ir.program import Program
 from stp.lang.ir.resolve import Resolved
 from stp.lang.typecheck._types import BOOL
 from stp.robot import Robot, motion_limits_of
+from stp.runtime.adaptation import AdaptationRule, PlayWeights
 from stp.runtime.agreement import QuorumMode, Tally
 from stp.runtime.assignment import (
     AgreementMode,
@@ -53,7 +54,7 @@ from stp.runtime.clock import DecisionClock
 from stp.runtime.events import TeamEvents
 from stp.runtime.messages import Beacon, RoleProgress, playbook_hash
 from stp.runtime.node import AgreementNode, NodeConfig
-from stp.runtime.selection import SelectionSpec, View, VoteReason
+from stp.runtime.selection import PlayOption, SelectionSpec, View, VoteReason
 from stp.runtime.tactics import RoleRunner, RoleState
 from stp.runtime.transport import Transport
 from stp.semantics import (
@@ -95,6 +96,9 @@ class AgentConfig:
     agreement: AgreementMode = AgreementMode.LOWEST_ID
     switch_cost: int = DEFAULT_SWITCH_COST
     stale_after_s: float = STALE_AFTER_S
+    adaptation: AdaptationRule | None = None
+    """Play-weight adaptation from outcomes (:mod:`stp.runtime.adaptation`); ``None``:
+    the playbook's weights stay as written."""
 
     def __post_init__(self) -> None:
         if not isinstance(self.key, bytes) or len(self.key) < 8:
@@ -156,7 +160,7 @@ class Agent:
     def __init__(self, res: Resolved, playbook: r.Playbook, robot: Robot, transport: Transport,
                  config: AgentConfig, *, roster: tuple[int, ...] | None = None,
                  epoch: int = 1, decision_params: Mapping[str, tuple[str, ...]] | None = None,
-                 ) -> None:
+                 weights: PlayWeights | None = None) -> None:
         self.res = res
         self.pb = playbook
         self.robot = robot
@@ -170,7 +174,13 @@ class Agent:
         missing = [n for n, _ in playbook.plays if n not in res.plays]
         if missing:
             raise ConfigError(f"playbook `{playbook.name}` names unknown plays {missing}")
-        self.spec = SelectionSpec.from_playbook(playbook)
+        self.weights = weights if weights is not None else PlayWeights.of(playbook.plays)
+        """The play weights selection uses: the playbook's, or ``weights`` (carried over
+        from earlier games), adapted when the config's ``adaptation`` is on."""
+        if [n for n, _ in self.weights.plays] != [n for n, _ in playbook.plays]:
+            raise ConfigError(f"the weights name {[n for n, _ in self.weights.plays]}, the "
+                              f"playbook `{playbook.name}` {[n for n, _ in playbook.plays]}")
+        self.spec = self._spec()
         self.node = AgreementNode(
             NodeConfig(self.roster, self.spec, config.key, _hash_playbook(res, playbook),
                        config.team, config.quorum, config.team_seed), self.robot_id, epoch)
@@ -235,6 +245,16 @@ class Agent:
             cur.ended = outcome
             cur.ended_cycle = self.node.cycle
             self.history.append(PlayRecord(cur.name, cur.start_s, now, outcome))
+            rule = self.config.adaptation
+            if rule is not None and not cur.default:
+                self.weights = rule.update(self.weights, cur.name, outcome)
+                self.spec = self._spec()
+                self.node.config = replace(self.node.config, spec=self.spec)
+
+    def _spec(self) -> SelectionSpec:
+        """The selection spec with the current weights."""
+        return SelectionSpec(tuple(PlayOption(n, w) for n, w in self.weights.plays),
+                             self.pb.selection, self.pb.default_play)
 
     # ------------------------------------------------------------------ the tick
     def tick(self, now_s: float | None = None) -> Annotation:

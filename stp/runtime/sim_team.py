@@ -18,6 +18,7 @@ from stp.lang.ir import resolved as r
 from stp.lang.ir.program import Program
 from stp.lang.ir.resolve import Resolved
 from stp.robot import Command
+from stp.runtime.adaptation import PlayWeights
 from stp.runtime.agent import Agent, AgentConfig, Annotation, decision_params
 from stp.runtime.network import NetworkFaults, SimulatedNetwork, network_rng
 from stp.sim.recording import Scalar
@@ -29,7 +30,8 @@ class AgentTeam:
     """A team policy running one agent per robot."""
 
     def __init__(self, res: Resolved, playbook: r.Playbook, config: AgentConfig, *,
-                 program: Program | None = None, faults: NetworkFaults | None = None) -> None:
+                 program: Program | None = None, faults: NetworkFaults | None = None,
+                 weights: PlayWeights | None = None) -> None:
         self.res = res
         self.playbook = playbook
         self.config = config
@@ -40,6 +42,8 @@ class AgentTeam:
         self.network: SimulatedNetwork | None = None
         self.log: list[dict[int, Annotation]] = []
         """Per control tick, each robot's annotation."""
+        self.initial_weights = weights
+        """The play weights every agent starts from (``None``: the playbook's)."""
 
     def reset(self, env: Any, team: Any, rng: Any) -> None:
         """Make the robots, the network and the agents for a new run."""
@@ -52,8 +56,16 @@ class AgentTeam:
         self.network = SimulatedNetwork(ids, network_rng(seed), self.faults)
         dp = decision_params(self.program) if self.program is not None else None
         self.agents = {i: Agent(self.res, self.playbook, self.robots[i], self.network.endpoint(i),
-                                self.config, roster=ids, decision_params=dp) for i in ids}
+                                self.config, roster=ids, decision_params=dp,
+                                weights=self.initial_weights) for i in ids}
         self.log = []
+
+    @property
+    def weights(self) -> PlayWeights | None:
+        """The team's play weights now: the agents' common weights, or ``None`` when
+        they differ (robots that recorded different play outcomes) or before reset."""
+        ws = {a.weights for a in self.agents.values()}
+        return ws.pop() if len(ws) == 1 else None
 
     def act(self, env: Any, team: Any) -> dict[int, Command]:
         """One control tick of every agent."""

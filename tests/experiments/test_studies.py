@@ -6,9 +6,10 @@ import json
 from pathlib import Path
 
 from stp.cli import main
-from stp.experiments.adapt import REWARD, adapt_weights
+from stp.experiments.adapt import PLAY_OUTCOME, REWARD, adapt_weights
 from stp.experiments.robustness import conditions
 from stp.experiments.runner import AttackResult
+from stp.runtime.adaptation import AdaptationRule, PlayWeights
 
 TINY = ["--attacks", "1", "--zones", "1", "--seed", "2", "--set", "time_limit_s=4",
         "--quiet", "--jobs", "1"]
@@ -41,15 +42,22 @@ def _res(arm: str, outcome: str, n: int) -> AttackResult:
     return AttackResult(1, n, arm, 0, outcome, "", 0, 0, 1.0, "ours", "", False, 1, 0, 0, 0, "")
 
 
-def test_adaptation_moves_towards_the_better_arm() -> None:
-    order = [(1, n) for n in range(400)]
-    res = {(1, n, "stp"): _res("stp", "goal", n) for n in range(400)}
-    res.update({(1, n, "default"): _res("default", "lost", n) for n in range(400)})
-    out = adapt_weights(res, order, 0.1, seed=1)
+def test_adaptation_moves_towards_the_better_arm_by_the_runtimes_rule() -> None:
+    order = [(1, n) for n in range(60)]
+    res = {(1, n, "stp"): _res("stp", "goal", n) for n in range(60)}
+    res.update({(1, n, "default"): _res("default", "lost", n) for n in range(60)})
+    out = adapt_weights(res, order, seed=1)
     assert out["probabilities"][0] == [0.5, 0.5]
     assert out["probabilities"][-1][0] > 0.9
     assert out["mean_reward_if_always"] == {"stp": REWARD["goal"], "default": 0.0}
-    assert adapt_weights(res, order, 0.1, seed=1) == out  # seeded
+    assert adapt_weights(res, order, seed=1) == out  # seeded
+    # replaying the choices with the runtime's own rule gives the recorded weights
+    rule = AdaptationRule()
+    w = PlayWeights.of((("stp", 1), ("default", 1)))
+    for arm in out["choices"]:
+        w = rule.update(w, arm, PLAY_OUTCOME[res[(1, 0, arm)].outcome])
+    assert w.as_json() == out["final_weights"]
+    assert out["weights"][0] == ["1", "1"]
 
 
 def test_adapt_command_plots_the_weights(tmp_path: Path) -> None:

@@ -67,7 +67,7 @@ def _team(switch_cost: int | None = None) -> tuple[list[Agent], list[Recorder], 
 
 
 def _run(agents: list[Agent], robots: list[Recorder], net: SimulatedNetwork, t0: float,
-         t1: float, possession: Possession) -> list[list]:  # type: ignore[type-arg]
+         t1: float, possession: Possession) -> list[list]:
     ticks = []
     t = t0
     while t < t1 - 1e-9:
@@ -121,7 +121,7 @@ def test_a_play_kept_by_its_invariant_alone_keeps_its_assignment() -> None:
     assert {a.play for a in ticks[-1]} == {"AttackWithThree"} and ticks[-1][2].role == 1
     before = ticks[-1][0].assignment
 
-    def run(t0: float, t1: float, ball: tuple[float, float], r3: tuple[float, float]) -> list:  # type: ignore[type-arg]
+    def run(t0: float, t1: float, ball: tuple[float, float], r3: tuple[float, float]) -> list:
         out = []
         t = t0
         while t < t1 - 1e-9:
