@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from stp.experiments.config import AttackConfig
+from stp.experiments.history import HISTORY_HEADER, history_rows, load_history
 from stp.experiments.runner import AttackResult
 from stp.sim.attack_outcome import OUTCOMES
 
@@ -182,10 +183,24 @@ def _blocks(cfg: AttackConfig, doc: dict[str, Any], results: Sequence[AttackResu
                    f"possession\". The zone play was adopted by the whole team in "
                    f"{zp['count']} of {zp['n']} STP attacks ({_pct(zp['share'])}).")
     b.append(("ul", obs))
-    b.append(("p", "The paper's Fig. 5 is a bar chart whose values its text does not state; "
-              "the text we reproduce against says: significantly more goals and attempts with "
-              "STP, an equal number of lost balls, and mostly possession without STP. We do "
-              "not restate numbers read off the figure."))
+    b.append(("p", "The paper's Fig. 5 values are not available to us. The only copy of the "
+              "paper this project has is its text, and the text states no number of Fig. 5 "
+              "(not a count, not a share): it says only that STP gave \"significantly more "
+              "goals and goal attempts\", that the number of lost balls \"is equal for both\", "
+              "and that attacks without the plays \"resulted mostly in ball possession\". So "
+              "there are no paper values to set beside ours, and none are read off the "
+              "figure."))
+    runs = load_history()
+    if runs:
+        b.append(("h2", "Results before and after each fix"))
+        b.append(("p", "Earlier runs of this experiment, each at the commit named (from "
+                  "`stp/experiments/fix_history.json`; `docs/experiments.md` says what each "
+                  "fix changed and why), then this run. Each fix is a rule of the runtime "
+                  "that was wrong against the paper's Algorithm 1 or `docs/semantics.md`; "
+                  "the simulator, the opponents, the plays, the time limit and the outcome "
+                  "rules were not changed."))
+        b.append(("table", (HISTORY_HEADER, history_rows(
+            runs, doc, str(env.get("git_commit") or "unknown")))))
     b.append(("h2", "The same start with and without STP (Fig. 4)"))
     if fig4 is not None:
         b.append(("img", (fig4.name, "Fig. 4: attack 0 of the first zone, with STP (left) "

@@ -53,6 +53,8 @@ def test_results_json_has_what_the_issue_lists(two_runs: tuple[Path, Path]) -> N
     assert t["table"]["resamples"] == 99
     report = (two_runs[0] / "report.md").read_text()
     assert "The paper's claim" in report and "![" in report
+    assert "Fig. 5 values are not available to us" in report
+    assert "Results before and after each fix" in report and "(this run)" in report
     rows = (two_runs[0] / "attacks.csv").read_text().splitlines()
     assert rows[0].startswith("zone,attack,arm,seed,outcome") and len(rows) == 5
 
