@@ -22,6 +22,7 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
     "diff": ("stp.checker.cli_diff", "where the selected play changes between two playbook versions"),
     "sim": ("stp.sim.cli_sim", "run a simulated scenario headless"),
     "replay": ("stp.sim.cli_replay", "turn a recording into a self-contained HTML replay"),
+    "agents": ("stp.runtime.cli_agents", "run a playbook with one process per agent over Zenoh"),
     "experiment": ("stp.experiments.cli", "the paper's attack experiment and other studies"),
     "demo": ("stp.demo", "the main demo (what `make run` shows)"),
 }

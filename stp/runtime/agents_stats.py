@@ -24,7 +24,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["AgreementStats", "agreement_stats", "Reassignment", "reassignment"]
+__all__ = ["AgreementStats", "agreement_stats", "Reassignment", "reassignment",
+           "reassignment_bound_cycles"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -122,3 +123,18 @@ def reassignment(records: Mapping[int, Sequence[Mapping[str, Any]]], robot: int,
                 c_last = int(r["c"])
                 break
     return Reassignment(robot, last_tick, first, int(c_first) - c_last, relapses)
+
+
+def reassignment_bound_cycles(peer_timeout_s: float, decision_rate_hz: float) -> int:
+    """The decision cycles within which the survivors of a dead robot run an agreed
+    assignment without it, counted from the cycle of its last command:
+    ``ceil(peer_timeout_s * rate)`` cycles of silence before it is inactive
+    (:class:`~stp.runtime.liveness.PeerLiveness`), plus one because its last beacon is
+    heard a control tick after it was sent (two if that frame arrives a tick late),
+    one to reach the lowest-id survivor's next tally, where its own assignment
+    leaves the dead robot out, and one for the other survivors to adopt that
+    proposal (``lowest-id`` agreement) at their next tally: 9 with the defaults
+    (0.5 s, 10 Hz)."""
+    import math
+
+    return math.ceil(peer_timeout_s * decision_rate_hz - 1e-9) + 4

@@ -153,6 +153,7 @@ def sim_main(spec: ProcSpec) -> int:
             "last_answered": {str(k): v for k, v in s.last_answered.items()},
             "deaths": {str(k): v for k, v in s.deaths.items()},
             "drops": {k.value: v for k, v in s.drops.items()}, "resends": s.resends,
+            "duplicates": s.duplicates,
             "wait_s": s.wait_s, "start_s": s.start_s, "overflow": link.overflow}})
     finally:
         link.close()

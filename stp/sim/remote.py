@@ -338,6 +338,9 @@ class RemoteStats:
     deaths: Counter[int] = field(default_factory=Counter)
     """Times each robot was declared dead (``dead_after`` missed deadlines in a row)."""
     drops: Counter[LinkDrop] = field(default_factory=Counter)
+    duplicates: int = 0
+    """Second answers to a tick already answered (the reply to a re-sent
+    observation crossing the first reply): expected, not an error."""
     resends: int = 0
     wait_s: float = 0.0
     """Wall time spent waiting for commands (the first tick's wait included)."""
@@ -413,11 +416,14 @@ class RemoteTeam:
                 self.stats.drops[LinkDrop.REPLAYED] += 1
                 continue
             self._seen[m.robot] = (m.epoch, m.seq)
-            if m.tick < tick:
+            if m.tick <= self.stats.last_answered.get(m.robot, -1) or (m.tick == tick
+                                                                        and m.robot in got):
+                self.stats.duplicates += 1
+            elif m.tick < tick:
                 self.stats.drops[LinkDrop.LATE] += 1
             elif m.tick > tick:
                 self.stats.drops[LinkDrop.MALFORMED] += 1  # answers a tick not yet sent
-            elif m.robot not in got:
+            else:
                 got[m.robot] = m.command
 
     def act(self, env: Any, team: Team) -> dict[int, Command]:
