@@ -17,6 +17,7 @@ for comparison.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import secrets
@@ -103,19 +104,15 @@ def _read_json_lines(path: Path) -> list[dict[str, Any]]:
 def _stop(procs: Sequence[subprocess.Popen[bytes]]) -> None:
     for p in procs:
         if p.poll() is None:
-            try:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
                 os.killpg(p.pid, signal.SIGTERM)
-            except (ProcessLookupError, PermissionError):
-                pass
     end = time.monotonic() + 2.0
     for p in procs:
         try:
             p.wait(timeout=max(0.05, end - time.monotonic()))
         except subprocess.TimeoutExpired:
-            try:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
                 os.killpg(p.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                pass
             p.wait(timeout=5)
 
 
@@ -200,10 +197,8 @@ def run_agents(playbook_file: str, *, playbook: str | None = None, robots: int =
         end = time.monotonic() + 15.0
         for rid, p in by_robot.items():
             if rid not in killed:
-                try:
+                with contextlib.suppress(subprocess.TimeoutExpired):
                     p.wait(timeout=max(0.1, end - time.monotonic()))
-                except subprocess.TimeoutExpired:
-                    pass
         summary = [r["summary"] for r in _read_json_lines(out / "sim.out") if "summary" in r]
         if not summary:
             raise ConfigError(f"the simulator process printed no summary: {_tail(out / 'sim.err')}")
@@ -256,7 +251,7 @@ def run_in_process(playbook_file: str, *, playbook: str | None = None, robots: i
                   "team_accepted": a.node.inbox.accepted, "link_drops": {}}
               for i, a in team.agents.items()}
     wall = time.monotonic() - wall0
-    sim = {"t_s": env.t_s, "wall_s": wall, "ticks": len(team.log), "outcome": env.outcome,
+    sim: dict[str, Any] = {"t_s": env.t_s, "wall_s": wall, "ticks": len(team.log), "outcome": env.outcome,
            "missed": {}, "last_answered": {}, "deaths": {}, "drops": {}, "resends": 0}
     return AgentsRun(name, "sim", ids, sim, agents, records, {}, wall)
 

@@ -74,24 +74,20 @@ class Pipe:
 
 def test_a_silent_teammate_becomes_inactive_and_forgeries_do_not_keep_it_alive() -> None:
     pipe = Pipe()
-    live = PeerLiveness(pipe, Inbox(KEY, 0, "00000000000000aa", frozenset({1, 2, 3}), 1), 0.5)
-    seq = 0
+    pb = "00000000000000aa"
+    live = PeerLiveness(pipe, Inbox(KEY, 0, pb, frozenset({1, 2, 3}), 1), 0.5)
+    replay = encode(Beacon(0, 3, 1, 1, 0, pb), KEY)
     for n in range(40):
         t = n * 0.05
         live.now_s = t
         w = live.world(_world(t), t)
         if n < 20:
             assert all(r.active for r in w.own), n
-        seq += 1
-        pipe.frames.append(encode(Beacon(0, 2, 1, seq, n // 2, "00000000000000aa"), KEY))
+        pipe.frames.append(encode(Beacon(0, 2, 1, n + 1, n // 2, pb), KEY))
         if n < 10:  # robot 3 speaks for half a second, then only forgeries and replays
-            pipe.frames.append(encode(Beacon(0, 3, 1, seq, n // 2, "00000000000000aa"), KEY))
-            first3 = pipe.frames[-1] if n == 0 else None
-            if first3 is not None:
-                replay = first3
+            pipe.frames.append(replay if n == 0 else encode(Beacon(0, 3, 1, n + 1, n // 2, pb), KEY))
         else:
-            pipe.frames.append(encode(Beacon(0, 3, 1, 10**6 + n, n // 2, "00000000000000aa"),
-                                      b"not the key"))
+            pipe.frames.append(encode(Beacon(0, 3, 1, 10**6 + n, n // 2, pb), b"not the key"))
             pipe.frames.append(replay)
         live.receive()
     w = live.world(_world(2.0), 2.0)

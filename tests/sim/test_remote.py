@@ -5,6 +5,7 @@ or a deadline, a dead robot stops being waited for and is stopped by its watchdo
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 
@@ -118,10 +119,8 @@ def test_bad_world_models_are_malformed() -> None:
 @settings(max_examples=200, deadline=None)
 @given(st.binary(max_size=300))
 def test_random_bytes_never_raise_anything_else(data: bytes) -> None:
-    try:
+    with contextlib.suppress(LinkError):
         decode_link(LINK_MAGIC + data, KEYS)
-    except LinkError:
-        pass
 
 
 # --------------------------------------------------------------------- the clock
