@@ -14,7 +14,7 @@ import traceback
 from pathlib import Path
 
 BENCHES = ("bench_compile", "bench_eval", "bench_sim", "bench_skills", "bench_recording",
-           "bench_runtime", "bench_checker", "bench_experiment")
+           "bench_runtime", "bench_agents", "bench_checker", "bench_experiment")
 
 
 def _load(name: str):  # type: ignore[no-untyped-def]
