@@ -1,6 +1,7 @@
 """``stp agents PLAYBOOK [--playbook NAME] [--robots N] [--transport zenoh|sim]
 [--duration SECONDS] [--scenario attack|match] [--zone 1|2] [--seed S]
-[--quorum roster|heard] [--kill ID@SECONDS]... [--deadline SECONDS] [--json]``.
+[--quorum roster|heard] [--kill ID@SECONDS]... [--deadline SECONDS] [--intruder]
+[--json]``.
 
 Runs the playbook with one process per agent and one simulator process, talking
 over Zenoh on loopback (``--transport zenoh``, the default; peer mode, explicit
@@ -91,6 +92,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "SECONDS (zenoh only; repeatable)")
     parser.add_argument("--deadline", type=_duration, default=0.5, metavar="SECONDS",
                         help="wall time the simulator waits for a tick's commands (default 0.5)")
+    parser.add_argument("--intruder", action="store_true",
+                        help="add a process that knows the endpoints but no key and floods "
+                             "every channel with forged and junk frames and replays (zenoh only)")
     parser.add_argument("--json", action="store_true", help="print the statistics as JSON")
 
 
@@ -167,8 +171,9 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         if args.transport == "sim":
-            if args.kill:
-                print("stp agents: error: --kill needs --transport zenoh", file=sys.stderr)
+            if args.kill or args.intruder:
+                print("stp agents: error: --kill and --intruder need --transport zenoh",
+                      file=sys.stderr)
                 return 2
             r = run_in_process(args.playbook_file, playbook=args.playbook, robots=args.robots,
                                scenario=args.scenario, zone=args.zone, seed=args.seed,
@@ -183,7 +188,7 @@ def run(args: argparse.Namespace) -> int:
             r = run_agents(args.playbook_file, playbook=args.playbook, robots=args.robots,
                            scenario=args.scenario, zone=args.zone, seed=args.seed,
                            duration_s=args.duration, quorum=args.quorum, kills=dict(args.kill),
-                           deadline_s=args.deadline)
+                           deadline_s=args.deadline, intruder=args.intruder)
     except CompileError as exc:
         from stp.lang.render import render_all
 

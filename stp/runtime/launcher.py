@@ -121,8 +121,9 @@ def run_agents(playbook_file: str, *, playbook: str | None = None, robots: int =
                quorum: str = "roster", kills: Mapping[int, float] | None = None,
                deadline_s: float = 0.5, dead_after: int = 3, peer_timeout_s: float = 0.5,
                start_timeout_s: float = 60.0, wall_timeout_s: float | None = None,
-               workdir: str | None = None) -> AgentsRun:
-    """Run the simulator and ``robots`` agent processes over Zenoh on loopback."""
+               workdir: str | None = None, intruder: bool = False) -> AgentsRun:
+    """Run the simulator and ``robots`` agent processes over Zenoh on loopback;
+    ``intruder`` adds :func:`stp.runtime.procs.intruder_main`'s process."""
     from stp.runtime.agreement import QuorumMode
     from stp.sim.remote import robot_key
 
@@ -139,9 +140,11 @@ def run_agents(playbook_file: str, *, playbook: str | None = None, robots: int =
             raise ConfigError(f"--kill: time {t} s is outside the run (0 to {duration_s} s)")
     if wall_timeout_s is None:
         wall_timeout_s = start_timeout_s + 30.0 + duration_s * 20.0
-    ports = free_ports(robots + 1)
+    ports = free_ports(robots + 2)
     endpoints = {"sim": f"tcp/127.0.0.1:{ports[0]}"}
-    endpoints.update({str(i): f"tcp/127.0.0.1:{p}" for i, p in zip(ids, ports[1:], strict=True)})
+    endpoints.update({str(i): f"tcp/127.0.0.1:{p}" for i, p in zip(ids, ports[1:-1], strict=True)})
+    if intruder:
+        endpoints["intruder"] = f"tcp/127.0.0.1:{ports[-1]}"
     run_id = secrets.randbits(48)
     master = secrets.token_bytes(32)
     base = dict(playbook_file=path, playbook=name, robots=ids, scenario=scenario, zone=zone,
@@ -175,6 +178,10 @@ def run_agents(playbook_file: str, *, playbook: str | None = None, robots: int =
                             link_keys={str(i): robot_key(master, i).hex()}, out_dir=str(out))
             write_spec(spec, out / f"agent-{i}.json")
             by_robot[i] = start(["agent", str(i), str(out / f"agent-{i}.json")], f"agent-{i}")
+        if intruder:
+            write_spec(ProcSpec(**base, link_keys={}, out_dir=str(out)),  # type: ignore[arg-type]
+                       out / "intruder.json")
+            start(["intruder", str(out / "intruder.json")], "intruder")
         sim_t = 0.0
         while sim.poll() is None:
             if time.monotonic() - wall0 > wall_timeout_s:

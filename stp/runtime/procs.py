@@ -21,6 +21,10 @@ agent ID SPEC.json`` are started by :mod:`stp.runtime.launcher`; ``SPEC.json`` i
   re-send) is answered again without ticking again. Per tick it appends a record
   to ``agent-ID.jsonl`` in the run directory; at the end it prints ``{"summary": ...}``.
   It exits on the end of the run, or after ``idle_exit_s`` without observations.
+- **An intruder** (``python -m stp.runtime.procs intruder SPEC``, ``stp agents
+  --intruder``) knows the endpoints but no key, and floods every key expression
+  with forged and junk frames and with replays of what it overheard
+  (:func:`intruder_main`).
   Before it answers its first observation it waits until its session is connected
   to every other process of the run (at most ``start_timeout_s``), so that no
   agent starts playing before it can hear its team.
@@ -225,7 +229,7 @@ def agent_main(spec: ProcSpec, robot_id: int) -> int:
     agent.transport = live
     # start barrier: connected to the simulator and every teammate (or give up
     # waiting after start_timeout_s and play with whoever is there)
-    expected = len(spec.robots)
+    expected = len(spec.robots) + (1 if "intruder" in ep else 0)
     barrier_end = time.monotonic() + spec.start_timeout_s
     while len(session.info.peers_zid()) < expected and time.monotonic() < barrier_end:
         time.sleep(0.02)
@@ -289,11 +293,62 @@ def agent_main(spec: ProcSpec, robot_id: int) -> int:
     return 0
 
 
+def intruder_main(spec: ProcSpec) -> int:
+    """An outsider on the run's network: it knows the endpoints and the key
+    expressions but no key. Every 50 ms of wall time it publishes, for every robot,
+    a forged beacon, a forged command and a forged observation (tagged with a key of
+    its own), junk bytes on each key, and every frame it overheard one second
+    earlier, unchanged (replays). It runs until it is stopped."""
+    import secrets
+    from collections import deque
+
+    import zenoh
+
+    from stp.robot import Command
+    from stp.runtime.messages import Beacon, encode
+    from stp.runtime.zenoh_transport import open_peer_session
+    from stp.sim.remote import CommandMsg, Observation, encode_command, encode_observation
+    from stp.world import BallState, WorldState
+
+    ep = spec.endpoints
+    session = open_peer_session([ep["intruder"]], [e for k, e in ep.items() if k != "intruder"])
+    p = spec.prefix
+    heard: deque[tuple[float, str, bytes]] = deque(maxlen=20000)
+
+    def overhear(sample: Any) -> None:
+        heard.append((time.monotonic(), str(sample.key_expr), bytes(sample.payload.to_bytes())))
+
+    sub = session.declare_subscriber(f"{p}/**", overhear, allowed_origin=zenoh.Locality.REMOTE)
+    bad = secrets.token_bytes(32)
+    n = 0
+    try:
+        while True:
+            n += 1
+            for i in spec.robots:
+                session.put(f"{p}/team/{i}", encode(Beacon(0, i, 1 << 40, n, n // 2, "0" * 16), bad))
+                session.put(f"{p}/cmd/{i}", encode_command(CommandMsg(i, 1 << 40, n, 0,
+                                                                      Command((9.0, 9.0))), bad))
+                w = WorldState(0.0, BallState((0.0, 0.0)), (), ())
+                session.put(f"{p}/obs/{i}", encode_observation(Observation(0, i, 0, 0.0, w), bad))
+                for key in (f"{p}/team/{i}", f"{p}/cmd/{i}", f"{p}/obs/{i}"):
+                    session.put(key, b"\x00junk" * (n % 7))
+            now = time.monotonic()
+            while heard and now - heard[0][0] >= 1.0:
+                _, key, data = heard.popleft()
+                session.put(key, data)
+            time.sleep(0.05)
+    finally:
+        sub.undeclare()
+        session.close()
+
+
 def main(argv: list[str]) -> int:
     """``sim SPEC`` or ``agent ID SPEC``; errors are one line on stderr, exit 1."""
     try:
         if len(argv) == 2 and argv[0] == "sim":
             return sim_main(load_spec(argv[1]))
+        if len(argv) == 2 and argv[0] == "intruder":
+            return intruder_main(load_spec(argv[1]))
         if len(argv) == 3 and argv[0] == "agent":
             try:
                 rid = int(argv[1])

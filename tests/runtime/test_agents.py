@@ -1,8 +1,10 @@
 """``stp agents``: one simulator process and one process per agent over Zenoh on
 loopback. The default run executes the command shown in docs/runtime.md: five agent
-processes, one killed mid-run; the survivors keep playing and reassign its role
-within the stated bound of decision cycles. Every process is gone afterwards, also
-when a run fails. Ports are chosen free; every wait has a timeout."""
+processes, one killed mid-run, and an intruder flooding every channel with forged,
+junk and replayed frames; the survivors keep playing and reassign its role within
+the stated bound of decision cycles, and every bad frame is dropped and counted.
+Every process is gone afterwards, also when a run fails. Ports are chosen free;
+every wait has a timeout."""
 
 from __future__ import annotations
 
@@ -64,7 +66,6 @@ def _check_kill_run(s: dict, killed: int, robots: int) -> None:
     assert a["cycles"] >= 0.9 * s["simulated_s"] * DEFAULT_DECISION_RATE_HZ
     assert a["split"] == 0  # roster quorum: never two plays in one cycle
     assert a["agreed"] >= 0.8 * a["cycles"], a
-    assert s["dropped"]["team"] == {}, s["dropped"]  # nothing forged or malformed on loopback
     (k,) = s["kills"]
     assert k["robot"] == killed and k["bound_cycles"] == BOUND
     # the survivors agree on an assignment without the dead robot within the bound
@@ -84,10 +85,16 @@ def test_the_documented_command_with_a_killed_agent(tmp_path: Path,
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     args = _docs_command()
     assert "--kill" in args and "--robots" in args
+    assert "--intruder" in args
     s = _run_cli(args, capsys)
     robots = int(args[args.index("--robots") + 1])
     killed = int(args[args.index("--kill") + 1].split("@")[0])
     _check_kill_run(s, killed, robots)
+    # the intruder's forged, junk and replayed frames reached the agents and the
+    # simulator over Zenoh and were each dropped and counted
+    for side in ("team", "link"):
+        d = s["dropped"][side]
+        assert d.get("forged", 0) > 0 and d.get("malformed", 0) > 0 and d.get("replayed", 0) > 0, d
     assert _leftovers(str(tmp_path)) == []
 
 
@@ -119,12 +126,14 @@ def test_bad_options_fail_before_any_process_starts(tmp_path: Path) -> None:
 def test_cli_usage_errors(capsys: pytest.CaptureFixture[str]) -> None:
     from stp.cli import main
 
-    for bad in (["--kill", "3"], ["--duration", "-1"], ["--robots", "0"]):
+    for bad in (["--kill", "3"], ["--duration", "-1"], ["--robots", "0"], ["--kill", "x@1"]):
         with pytest.raises(SystemExit) as exc:
             main(["agents", "playbooks/paper/section5.stp", *bad])
         assert exc.value.code == 2
     assert main(["agents", "playbooks/paper/section5.stp", "--transport", "sim", "--kill",
                  "2@1"]) == 2
+    assert main(["agents", "playbooks/paper/section5.stp", "--transport", "sim",
+                 "--intruder"]) == 2
     capsys.readouterr()
 
 
@@ -150,6 +159,7 @@ def test_longer_run_killing_the_lowest_id_robot(capsys: pytest.CaptureFixture[st
     s = _run_cli(["playbooks/paper/section5.stp", "--robots", "5", "--duration", "12",
                   "--kill", "1@5", "--seed", "2"], capsys)
     _check_kill_run(s, 1, 5)
+    assert s["dropped"]["team"] == {}, s["dropped"]  # nothing forged or malformed on loopback
     assert _leftovers(str(tmp_path)) == []
 
 
