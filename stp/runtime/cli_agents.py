@@ -1,7 +1,7 @@
 """``stp agents PLAYBOOK [--playbook NAME] [--robots N] [--transport zenoh|sim]
 [--duration SECONDS] [--scenario attack|match] [--zone 1|2] [--seed S]
 [--quorum roster|heard] [--kill ID@SECONDS]... [--deadline SECONDS] [--intruder]
-[--json]``.
+[--record FILE] [--json]``.
 
 Runs the playbook with one process per agent and one simulator process, talking
 over Zenoh on loopback (``--transport zenoh``, the default; peer mode, explicit
@@ -95,6 +95,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--intruder", action="store_true",
                         help="add a process that knows the endpoints but no key and floods "
                              "every channel with forged and junk frames and replays (zenoh only)")
+    parser.add_argument("--record", metavar="FILE", default=None,
+                        help="write a recording with every robot's play, vote, role, tactic "
+                             "and state (docs/recording-format.md; `stp replay` shows it)")
     parser.add_argument("--json", action="store_true", help="print the statistics as JSON")
 
 
@@ -177,7 +180,8 @@ def run(args: argparse.Namespace) -> int:
                 return 2
             r = run_in_process(args.playbook_file, playbook=args.playbook, robots=args.robots,
                                scenario=args.scenario, zone=args.zone, seed=args.seed,
-                               duration_s=args.duration, quorum=args.quorum)
+                               duration_s=args.duration, quorum=args.quorum,
+                               record=args.record)
         else:
             from stp.runtime.zenoh_transport import zenoh_available
 
@@ -188,7 +192,8 @@ def run(args: argparse.Namespace) -> int:
             r = run_agents(args.playbook_file, playbook=args.playbook, robots=args.robots,
                            scenario=args.scenario, zone=args.zone, seed=args.seed,
                            duration_s=args.duration, quorum=args.quorum, kills=dict(args.kill),
-                           deadline_s=args.deadline, intruder=args.intruder)
+                           deadline_s=args.deadline, intruder=args.intruder,
+                           record=args.record)
     except CompileError as exc:
         from stp.lang.render import render_all
 

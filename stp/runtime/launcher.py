@@ -121,9 +121,11 @@ def run_agents(playbook_file: str, *, playbook: str | None = None, robots: int =
                quorum: str = "roster", kills: Mapping[int, float] | None = None,
                deadline_s: float = 0.5, dead_after: int = 3, peer_timeout_s: float = 0.5,
                start_timeout_s: float = 60.0, wall_timeout_s: float | None = None,
-               workdir: str | None = None, intruder: bool = False) -> AgentsRun:
+               workdir: str | None = None, intruder: bool = False,
+               record: str | None = None) -> AgentsRun:
     """Run the simulator and ``robots`` agent processes over Zenoh on loopback;
-    ``intruder`` adds :func:`stp.runtime.procs.intruder_main`'s process."""
+    ``intruder`` adds :func:`stp.runtime.procs.intruder_main`'s process; ``record``
+    is a recording the simulator process writes (with every robot's annotations)."""
     from stp.runtime.agreement import QuorumMode
     from stp.sim.remote import robot_key
 
@@ -140,6 +142,7 @@ def run_agents(playbook_file: str, *, playbook: str | None = None, robots: int =
             raise ConfigError(f"--kill: time {t} s is outside the run (0 to {duration_s} s)")
     if wall_timeout_s is None:
         wall_timeout_s = start_timeout_s + 30.0 + duration_s * 20.0
+    rec = _check_output(record)
     ports = free_ports(robots + 2)
     endpoints = {"sim": f"tcp/127.0.0.1:{ports[0]}"}
     endpoints.update({str(i): f"tcp/127.0.0.1:{p}" for i, p in zip(ids, ports[1:-1], strict=True)})
@@ -151,7 +154,8 @@ def run_agents(playbook_file: str, *, playbook: str | None = None, robots: int =
                 seed=seed, duration_s=duration_s, prefix=f"stp/agents/{run_id:x}",
                 endpoints=endpoints, team_key=secrets.token_bytes(32).hex(), quorum=quorum,
                 deadline_s=deadline_s, dead_after=dead_after, start_timeout_s=start_timeout_s,
-                peer_timeout_s=peer_timeout_s, run_id=run_id)
+                peer_timeout_s=peer_timeout_s, run_id=run_id,
+                extra={"record": rec} if rec is not None else {})
     tmp = tempfile.TemporaryDirectory(prefix="stp-agents-", dir=workdir)
     out = Path(tmp.name)
     procs: list[subprocess.Popen[bytes]] = []
@@ -222,6 +226,21 @@ def run_agents(playbook_file: str, *, playbook: str | None = None, robots: int =
         tmp.cleanup()
 
 
+def _check_output(path: str | None) -> str | None:
+    """``path`` made absolute, if its directory exists and is writable; else a
+    :class:`ConfigError` worded like ``stp sim``'s."""
+    if path is None:
+        return None
+    p = Path(path).resolve()
+    if p.is_dir():
+        raise ConfigError(f"{path}: cannot write the recording: it is a directory")
+    if not p.parent.is_dir():
+        raise ConfigError(f"{path}: cannot write the recording: no such directory {p.parent}")
+    if not os.access(p.parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise ConfigError(f"{path}: cannot write the recording: permission denied")
+    return str(p)
+
+
 def _tail(path: Path, lines: int = 3) -> str:
     try:
         text = path.read_text(errors="replace").strip().splitlines()
@@ -232,7 +251,8 @@ def _tail(path: Path, lines: int = 3) -> str:
 
 def run_in_process(playbook_file: str, *, playbook: str | None = None, robots: int = 5,
                    scenario: str = "attack", zone: int = 1, seed: int = 0,
-                   duration_s: float = 10.0, quorum: str = "roster") -> AgentsRun:
+                   duration_s: float = 10.0, quorum: str = "roster",
+                   record: str | None = None) -> AgentsRun:
     """The same run with the agents in this process over ``SimulatedNetwork``."""
     from stp.runtime.agent import AgentConfig
     from stp.runtime.agreement import QuorumMode
@@ -243,11 +263,13 @@ def run_in_process(playbook_file: str, *, playbook: str | None = None, robots: i
     comp, res, name = resolve_playbook(playbook_file, playbook)
     cfg = AgentConfig(key=secrets.token_bytes(32), quorum=QuorumMode.parse(quorum), team_seed=seed)
     team = AgentTeam(res, res.playbook(name), cfg, program=comp.program)
+    from stp.sim.runner import run_simulation
+
+    rec = _check_output(record)
     env = SimEnv(sc, own_policy=team)
     wall0 = time.monotonic()
-    env.reset(seed=seed)
-    for _ in range(int(round(duration_s / env.dt_s))):
-        env.step()
+    result = run_simulation(env, seed=seed, duration_s=duration_s, record_path=rec,
+                            meta={"playbook": name, "playbook_ran": True, "transport": "sim"})
     ids = tuple(sorted(team.agents))
     records: dict[int, list[dict[str, Any]]] = {i: [] for i in ids}
     for n, tick in enumerate(team.log):
@@ -258,7 +280,9 @@ def run_in_process(playbook_file: str, *, playbook: str | None = None, robots: i
                   "team_accepted": a.node.inbox.accepted, "link_drops": {}}
               for i, a in team.agents.items()}
     wall = time.monotonic() - wall0
-    sim: dict[str, Any] = {"t_s": env.t_s, "wall_s": wall, "ticks": len(team.log), "outcome": env.outcome,
-           "missed": {}, "last_answered": {}, "deaths": {}, "drops": {}, "resends": 0}
+    sim: dict[str, Any] = {"t_s": env.t_s, "wall_s": wall, "ticks": len(team.log),
+                           "outcome": result.outcome,
+                           "missed": {}, "last_answered": {}, "deaths": {}, "drops": {},
+                           "resends": 0}
     return AgentsRun(name, "sim", ids, sim, agents, records, {}, wall)
 

@@ -129,6 +129,7 @@ def sim_main(spec: ProcSpec) -> int:
     from stp.runtime.zenoh_transport import open_peer_session
     from stp.sim.env import SimEnv
     from stp.sim.remote import RemoteTeam
+    from stp.sim.runner import run_simulation
 
     scenario = build_scenario(spec.scenario, len(spec.robots), spec.zone)
     session = open_peer_session([spec.endpoints["sim"]], [])
@@ -139,20 +140,22 @@ def sim_main(spec: ProcSpec) -> int:
                       start_timeout_s=spec.start_timeout_s)
     env = SimEnv(scenario, own_policy=team)
     wall0 = time.monotonic()
+    record = spec.extra.get("record")
+
+    def progress(t_s: float, horizon_s: float) -> None:
+        _emit({"t": round(t_s, 3), "dead": sorted(team.dead)})
+
     try:
-        env.reset(seed=spec.seed)
-        steps = int(round(spec.duration_s / env.dt_s))
-        next_report = 1.0
-        for _ in range(steps):
-            env.step()
-            if env.t_s + 1e-9 >= next_report:
-                _emit({"t": round(env.t_s, 3), "dead": sorted(team.dead)})
-                next_report += 1.0
+        result = run_simulation(env, seed=spec.seed, duration_s=spec.duration_s,
+                                record_path=record if isinstance(record, str) else None,
+                                on_progress=progress,
+                                meta={"playbook": spec.playbook, "playbook_ran": True,
+                                      "transport": "zenoh", "processes": len(spec.robots) + 1})
         team.finish()
         s = team.stats
         _emit({"summary": {
             "t_s": env.t_s, "wall_s": time.monotonic() - wall0, "ticks": s.ticks,
-            "outcome": env.outcome, "answered": {str(k): v for k, v in s.answered.items()},
+            "outcome": result.outcome, "answered": {str(k): v for k, v in s.answered.items()},
             "missed": {str(k): v for k, v in s.missed.items()},
             "last_answered": {str(k): v for k, v in s.last_answered.items()},
             "deaths": {str(k): v for k, v in s.deaths.items()},
@@ -191,6 +194,7 @@ def agent_main(spec: ProcSpec, robot_id: int) -> int:
     from stp.runtime.liveness import PeerLiveness
     from stp.runtime.run import choose_playbook
     from stp.runtime.sim_link import ZenohRobotLink
+    from stp.runtime.sim_team import annotation_fields
     from stp.runtime.zenoh_transport import ZenohTransport, open_peer_session
     from stp.sim.env import SimConfig
     from stp.sim.remote import (
@@ -239,6 +243,7 @@ def agent_main(spec: ProcSpec, robot_id: int) -> int:
     run: int | None = None
     last_tick = -1
     last_cmd = Command()
+    last_ann: tuple[tuple[str, Any], ...] = ()
     seq = 0
     ticks = answered_again = 0
     ended = False
@@ -274,13 +279,14 @@ def agent_main(spec: ProcSpec, robot_id: int) -> int:
                         robot.observe(live.world(m.world, m.now_s))
                         ann = agent.tick(m.now_s)
                         last_cmd, last_tick = robot.command, m.tick
+                        last_ann = tuple(annotation_fields(res, ann, robot.skill).items())
                         ticks += 1
                         rec.write(json.dumps(record_of(m.tick, ann), separators=(",", ":")) + "\n")
                     else:
                         answered_again += 1
                     seq += 1
-                    link.send(encode_command(CommandMsg(robot_id, epoch, seq, m.tick, last_cmd),
-                                             keys[robot_id]))
+                    link.send(encode_command(CommandMsg(robot_id, epoch, seq, m.tick, last_cmd,
+                                                        last_ann), keys[robot_id]))
         _emit({"summary": {
             "robot": robot_id, "ticks": ticks, "ended": ended, "answered_again": answered_again,
             "team_drops": {k.value: v for k, v in agent.node.inbox.drops.items()},

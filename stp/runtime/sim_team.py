@@ -22,7 +22,7 @@ from stp.runtime.agent import Agent, AgentConfig, Annotation, decision_params
 from stp.runtime.network import NetworkFaults, SimulatedNetwork, network_rng
 from stp.sim.recording import Scalar
 
-__all__ = ["AgentTeam"]
+__all__ = ["AgentTeam", "annotation_fields"]
 
 
 class AgentTeam:
@@ -75,18 +75,21 @@ class AgentTeam:
         ``play``, ``vote``, ``vote_reason``, ``role`` (the role type, or the role's
         name), ``role_index``, ``tactic``, ``state``, ``skill``, ``cycle``,
         ``stale``, and the play predicates' values as ``pred:<name>``."""
-        out: dict[int, dict[str, Scalar]] = {}
         if not self.log:
-            return out
-        for i, a in self.log[-1].items():
-            ann: dict[str, Scalar] = {"play": a.play, "vote": a.vote, "vote_reason": a.reason,
-                                      "cycle": a.cycle, "stale": a.stale, "tactic": a.tactic,
-                                      "state": a.state, "skill": self.robots[i].skill}
-            if a.role is not None and a.play is not None and a.play in self.res.plays:
-                role = self.res.plays[a.play].roles[a.role]
-                ann["role"] = role.role_type or role.name
-                ann["role_index"] = a.role
-            for name, value in a.predicates:
-                ann[f"pred:{name}"] = value
-            out[i] = ann
-        return out
+            return {}
+        return {i: annotation_fields(self.res, a, self.robots[i].skill)
+                for i, a in self.log[-1].items()}
+
+
+def annotation_fields(res: Resolved, a: Annotation, skill: str | None) -> dict[str, Scalar]:
+    """One robot's annotation as recording fields (see :meth:`AgentTeam.annotations`)."""
+    ann: dict[str, Scalar] = {"play": a.play, "vote": a.vote, "vote_reason": a.reason,
+                              "cycle": a.cycle, "stale": a.stale, "tactic": a.tactic,
+                              "state": a.state, "skill": skill}
+    if a.role is not None and a.play is not None and a.play in res.plays:
+        role = res.plays[a.play].roles[a.role]
+        ann["role"] = role.role_type or role.name
+        ann["role_index"] = a.role
+    for name, value in a.predicates:
+        ann[f"pred:{name}"] = value
+    return ann

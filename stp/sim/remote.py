@@ -46,6 +46,7 @@ import hashlib
 import hmac
 import json
 import math
+import re
 import time
 from collections import Counter
 from collections.abc import Callable, Mapping
@@ -54,6 +55,7 @@ from typing import Any, Protocol
 
 from stp.errors import ConfigError, STPError
 from stp.robot import Command
+from stp.sim.recording import Scalar
 from stp.sim.teams import Team
 from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
@@ -127,6 +129,9 @@ class CommandMsg:
     seq: int
     tick: int
     command: Command
+    annotations: tuple[tuple[str, Scalar], ...] = ()
+    """What the robot decided this tick, for recordings (play, vote, role, tactic,
+    state...; :class:`stp.sim.recording.Frame`'s annotations)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -177,9 +182,12 @@ def encode_observation(obs: Observation, key: bytes) -> bytes:
 def encode_command(msg: CommandMsg, key: bytes) -> bytes:
     """The authenticated frame of ``msg`` under the robot's key."""
     c = msg.command
-    return _frame(key, {"y": "c", "s": msg.robot, "e": msg.epoch, "q": msg.seq, "n": msg.tick,
-                        "v": [c.vel[0], c.vel[1]], "o": c.omega, "f": c.kick_speed_mps,
-                        "d": c.dribble})
+    d: dict[str, Any] = {"y": "c", "s": msg.robot, "e": msg.epoch, "q": msg.seq, "n": msg.tick,
+                         "v": [c.vel[0], c.vel[1]], "o": c.omega, "f": c.kick_speed_mps,
+                         "d": c.dribble}
+    if msg.annotations:
+        d["a"] = dict(msg.annotations)
+    return _frame(key, d)
 
 
 def encode_end(msg: EndOfRun, key: bytes) -> bytes:
@@ -285,7 +293,7 @@ def decode_link(data: bytes, keys: Mapping[int, bytes]) -> Observation | Command
     kind = d.get("y")
     if kind not in _KEYS:
         raise _bad("y", "o, c or x", kind)
-    if set(d) != _KEYS[kind]:
+    if set(d) - ({"a"} if kind == "c" else set()) != _KEYS[kind]:
         raise LinkError(LinkDrop.MALFORMED, f"fields {sorted(d)}, expected {sorted(_KEYS[kind])}")
     tick = _int(d["n"], "n", 0, _INT_MAX)
     if kind == "o":
@@ -304,7 +312,34 @@ def decode_link(data: bytes, keys: Mapping[int, bytes]) -> Observation | Command
     if type(d["d"]) is not bool:
         raise _bad("d", "a boolean", d["d"])
     return CommandMsg(rid, _int(d["e"], "e", 0, _INT_MAX), _int(d["q"], "q", 0, _INT_MAX), tick,
-                      Command((vx, vy), om, kick, d["d"]))
+                      Command((vx, vy), om, kick, d["d"]), _annotations(d.get("a", {})))
+
+
+MAX_ANNOTATIONS = 64
+"""Annotation entries one command may carry (a play's predicates and a dozen fields)."""
+_ANN_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_:.\-]{0,79}\Z")
+
+
+def _annotations(a: object) -> tuple[tuple[str, Scalar], ...]:
+    if not isinstance(a, dict) or len(a) > MAX_ANNOTATIONS:
+        raise _bad("a", f"an object of at most {MAX_ANNOTATIONS} annotations", a)
+    out: list[tuple[str, Scalar]] = []
+    for k, v in a.items():
+        if not _ANN_KEY.match(k):
+            raise _bad("a", "annotation names", k)
+        if isinstance(v, str):
+            if len(v) > 80:
+                raise _bad("a", "strings of at most 80 characters", v)
+        elif type(v) is int:
+            if abs(v) > _INT_MAX:
+                raise _bad("a", "exact integers", v)
+        elif type(v) is float:
+            if not math.isfinite(v):
+                raise _bad("a", "finite numbers", v)
+        elif v is not None and type(v) is not bool:
+            raise _bad("a", "scalars (string, number, boolean, null)", v)
+        out.append((k, v))
+    return tuple(sorted(out))
 
 
 # --------------------------------------------------------------------- the simulator's side
@@ -383,6 +418,8 @@ class RemoteTeam:
         self._dead: set[int] = set()
         self._seen: dict[int, tuple[int, int]] = {}
         self._tick = -1
+        self._ann: dict[int, dict[str, Scalar]] = {}
+        self._got_ann: dict[int, tuple[tuple[str, Scalar], ...]] = {}
 
     def reset(self, env: Any, team: Team, rng: Any) -> None:
         """A new run: the robots of ``team``, their keys, fresh statistics."""
@@ -395,6 +432,8 @@ class RemoteTeam:
         self._dead = set()
         self._seen = {}
         self._tick = -1
+        self._ann = {}
+        self._got_ann = {}
 
     @property
     def dead(self) -> frozenset[int]:
@@ -425,6 +464,7 @@ class RemoteTeam:
                 self.stats.drops[LinkDrop.MALFORMED] += 1  # answers a tick not yet sent
             else:
                 got[m.robot] = m.command
+                self._got_ann[m.robot] = m.annotations
 
     def act(self, env: Any, team: Team) -> dict[int, Command]:
         """Send this tick's observations, collect the commands (see the clock)."""
@@ -459,6 +499,8 @@ class RemoteTeam:
         if tick == 0:
             self.stats.start_s = waited
         out: dict[int, Command] = {}
+        self._ann = {i: dict(self._got_ann.get(i, ())) for i in sorted(got)}
+        self._got_ann = {}
         for i in self.ids:
             c = got.get(i)
             if c is not None:
@@ -476,6 +518,11 @@ class RemoteTeam:
                 self.stats.deaths[i] += 1
             out[i] = self._last[i] if self._since[i] < self.watchdog_ticks else _STOP
         return out
+
+    def annotations(self, env: Any, team: Team) -> dict[int, dict[str, Scalar]]:
+        """The annotations of the robots that answered the last tick (the runner's
+        recording hook): a robot whose command did not arrive has none."""
+        return self._ann
 
     def finish(self, repeats: int = 3) -> None:
         """Tell every robot the run is over (sent ``repeats`` times against loss)."""

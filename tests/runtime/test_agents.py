@@ -156,9 +156,21 @@ def test_longer_run_killing_the_lowest_id_robot(capsys: pytest.CaptureFixture[st
     takes over."""
     monkeypatch.chdir(ROOT)
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    rec = tmp_path / "run.jsonl.gz"
     s = _run_cli(["playbooks/paper/section5.stp", "--robots", "5", "--duration", "12",
-                  "--kill", "1@5", "--seed", "2"], capsys)
+                  "--kill", "1@5", "--seed", "2", "--record", str(rec)], capsys)
     _check_kill_run(s, 1, 5)
+    # the recording shows every live robot's play, role, tactic and state; after the
+    # kill robot 1 has none and a survivor holds the goalkeeper's role
+    from stp.sim.recording import load_recording
+
+    r = load_recording(rec)
+    first, last = r.frames[5], r.frames[-1]
+    assert set(first.annotations) == {1, 2, 3, 4, 5}
+    assert set(last.annotations) == {2, 3, 4, 5}
+    assert all(a["play"] and a["tactic"] and a["state"] for a in last.annotations.values())
+    assert "Goalkeeper" in {a.get("role") for a in last.annotations.values()}
+    rec.unlink()
     assert s["dropped"]["team"] == {}, s["dropped"]  # nothing forged or malformed on loopback
     assert _leftovers(str(tmp_path)) == []
 

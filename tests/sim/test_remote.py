@@ -56,6 +56,10 @@ def test_observation_round_trips_the_world_model_exactly() -> None:
 def test_command_and_end_round_trip() -> None:
     msg = CommandMsg(2, 1234, 5, 9, Command((0.5, -1.25), 0.3, 4.0, True))
     assert decode_link(encode_command(msg, KEYS[2]), KEYS) == msg
+    ann = (("cycle", 4), ("play", "AttackWithThree"), ("pred:invariant", True), ("role", None),
+           ("x", 0.25))
+    with_ann = CommandMsg(2, 1234, 6, 9, Command(), ann)
+    assert decode_link(encode_command(with_ann, KEYS[2]), KEYS) == with_ann
     end = EndOfRun(7, 3, 100)
     assert decode_link(encode_end(end, KEYS[3]), KEYS) == end
 
@@ -90,7 +94,8 @@ def test_each_bad_frame_has_its_kind() -> None:
         is LinkDrop.WRONG_ROBOT
     base = {"y": "c", "s": 2, "e": 1, "q": 1, "n": 0, "v": [0.0, 0.0], "o": 0.0, "f": 0.0, "d": False}
     for change in ({"v": [1e9, 0.0]}, {"o": "fast"}, {"f": -1.0}, {"d": 1}, {"n": -1},
-                   {"s": 3}, {"z": 1}, {"y": "?"}, {"v": [0.0]}):
+                   {"s": 3}, {"z": 1}, {"y": "?"}, {"v": [0.0]}, {"a": []}, {"a": {"bad key": 1}},
+                   {"a": {"k": [1]}}, {"a": {"k": "x" * 81}}, {"a": {f"k{i}": 1 for i in range(65)}}):
         assert _kind(_reframe(2, {**base, **change})) is LinkDrop.MALFORMED, change
     raw = b'{"y":"c","s":2,"e":1,"q":1,"n":0,"v":[NaN,0.0],"o":0.0,"f":0.0,"d":false}'
     import hashlib
@@ -194,6 +199,19 @@ def test_a_dead_robot_costs_dead_after_deadlines_once_and_is_stopped() -> None:
     link.answer[3] = True
     team.act(env, Team.OURS)
     assert team.dead == frozenset()
+
+
+def test_annotations_of_the_robots_that_answered_reach_the_recording_hook() -> None:
+    link = FakeLink({1: True, 2: True, 3: True, 4: True})
+    team, env = _team(link)
+    env.step()
+    assert set(team.annotations(env, Team.OURS)) == {1, 2, 3, 4}
+    link.answer[2] = False
+    link.queue.append(encode_command(CommandMsg(1, 1, 10**5, 1, Command(), (("play", "P"),)),
+                                     KEYS[1]))
+    team.act(env, Team.OURS)
+    ann = team.annotations(env, Team.OURS)
+    assert ann[1] == {"play": "P"} and 2 not in ann
 
 
 def test_first_tick_waits_for_everyone_up_to_the_start_timeout() -> None:
