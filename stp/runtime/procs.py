@@ -304,7 +304,8 @@ def intruder_main(spec: ProcSpec) -> int:
     expressions but no key. Every 50 ms of wall time it publishes, for every robot,
     a forged beacon, a forged command and a forged observation (tagged with a key of
     its own), junk bytes on each key, and every frame it overheard one second
-    earlier, unchanged (replays). It runs until it is stopped."""
+    earlier, unchanged (replays). It runs until it is stopped, or until its parent
+    (the launcher) is gone, or after ``start_timeout_s + 20 * duration_s``."""
     import secrets
     from collections import deque
 
@@ -327,8 +328,10 @@ def intruder_main(spec: ProcSpec) -> int:
     sub = session.declare_subscriber(f"{p}/**", overhear, allowed_origin=zenoh.Locality.REMOTE)
     bad = secrets.token_bytes(32)
     n = 0
+    parent = os.getppid()
+    end = time.monotonic() + spec.start_timeout_s + 20.0 * spec.duration_s
     try:
-        while True:
+        while os.getppid() == parent and time.monotonic() < end:
             n += 1
             for i in spec.robots:
                 session.put(f"{p}/team/{i}", encode(Beacon(0, i, 1 << 40, n, n // 2, "0" * 16), bad))
@@ -346,6 +349,7 @@ def intruder_main(spec: ProcSpec) -> int:
     finally:
         sub.undeclare()
         session.close()
+    return 0
 
 
 def main(argv: list[str]) -> int:

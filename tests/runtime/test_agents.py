@@ -31,8 +31,8 @@ BOUND = reassignment_bound_cycles(PEER_TIMEOUT_S, DEFAULT_DECISION_RATE_HZ)
 
 
 def _docs_command() -> list[str]:
-    m = re.search(r"^\$ (stp agents .*)$", DOC.read_text(), re.M)
-    assert m is not None, "docs/runtime.md shows an `stp agents` command"
+    m = re.search(r"^(stp agents .*--kill.*)$", DOC.read_text(), re.M)
+    assert m is not None, "docs/runtime.md shows an `stp agents` command with --kill"
     return shlex.split(m.group(1))[2:]
 
 
