@@ -62,7 +62,8 @@ def _files(paths: list[str]) -> tuple[list[str], list[str]]:
     return files, missing
 
 
-def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None
+def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None,
+               consensus: Any = None
                ) -> tuple[list[Any], dict[str, str], dict[str, Any], dict[str, Any]]:
     """Compile and check every file; returns (findings, sources, summary, the spans of
     the plays by name)."""
@@ -103,7 +104,8 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
                      if d.code not in _REPLACED]
         if not cr.ok:
             continue
-        res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done)
+        res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done,
+                             consensus=consensus)
         spans.update({p.name: p.span for p in cr.resolved.plays.values()})
         findings += list(res.findings)
         shares.update(res.shares)
@@ -147,7 +149,7 @@ def run(args: argparse.Namespace) -> int:
         return 2
     try:
         findings, sources, summary, spans = lint_paths(
-            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms)
+            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms, cfg.consensus)
         findings = suppress(findings, spans, sources)
         findings = apply_config(findings, cfg)
         findings = sorted(_dedupe(findings), key=_order)

@@ -11,6 +11,12 @@ Configuration comes from ``--config FILE``, else ``stp.toml``, else the
     timeout-ms = 5000
     [tool.stp.severity]
     coverage-gap = "error"
+    [tool.stp.consensus]         # the consensus checks' assumptions (docs/checker.md)
+    k = 2                        # standard errors each sensed value may be off
+    clock-skew-s = 0.01          # between two robots' snapshots
+    ball-speed-mps = 10          # the ball's travel during the skew
+    robot-speed-mps = 1.8        # the opponents' travel during the skew
+    warn-share = 0.1             # consensus-fragility is a warning above this share
 
 Bad configuration is a :class:`ConfigError` with the file and the key (exit 2).
 """
@@ -28,12 +34,13 @@ from typing import Any
 from stp.diagnostics import Severity
 
 from .findings import CHECKS, Finding, make
+from .views import ConsensusSettings, parse_settings
 
 __all__ = ["Config", "ConfigError", "load_config", "apply_config", "suppress", "load_baseline",
            "SEVERITIES"]
 
 SEVERITIES = {"error": Severity.ERROR, "warning": Severity.WARNING, "note": Severity.NOTE}
-_KEYS = {"select", "ignore", "fail-level", "timeout-ms", "severity"}
+_KEYS = {"select", "ignore", "fail-level", "timeout-ms", "severity", "consensus"}
 
 
 class ConfigError(Exception):
@@ -50,6 +57,7 @@ class Config:
     timeout_ms: int | None = None
     severity: Mapping[str, Severity] = field(default_factory=dict)
     source: str | None = None
+    consensus: ConsensusSettings = field(default_factory=ConsensusSettings)
 
 
 def _checks(v: Any, where: str) -> frozenset[str]:
@@ -84,7 +92,11 @@ def _parse(table: Mapping[str, Any], where: str) -> Config:
         if v not in SEVERITIES:
             raise ConfigError(f"{where}: severity.{k} must be error, warning or note")
         sev[k] = SEVERITIES[v]
-    return Config(sel, ign, SEVERITIES[fl] if fl else None, tm, sev, where)
+    try:
+        cons = parse_settings(table.get("consensus", {}), "consensus")
+    except ValueError as exc:
+        raise ConfigError(f"{where}: {exc}") from None
+    return Config(sel, ign, SEVERITIES[fl] if fl else None, tm, sev, where, cons)
 
 
 def load_config(path: str | None, cwd: Path | None = None) -> Config:

@@ -31,6 +31,13 @@ def claims(res: Resolved, f: Finding) -> list[tuple[str, bool]]:
     """What the finding says about its witness, as (statement, expected truth)."""
     c = f.check
     p = f.plays
+    if f.pair is not None and c == "consensus-fragility":
+        v1, v2 = f.data["votes"]
+        return [(f"robot 1 votes {v1}", True), (f"robot 2 votes {v2}", True),
+                ("one moment", True)]
+    if f.pair is not None and c == "chattering":
+        return [(f"applies {p[0]} (robot state 1)", True),
+                (f"invariant {p[0]} (robot state 2)", False), ("one moment", True)]
     if c in ("precondition-overlap", "boundary-only") and "overlaps" in f.data:
         return [(f"applies {p[0]}", True), (f"applies {p[1]}", True)]
     if c in ("coverage-gap", "boundary-only"):
@@ -87,6 +94,10 @@ def confirm(res: Resolved, f: Finding, nudge_m: float = 0.0) -> list[str]:
     """What of the finding's claims its witness does not show (reference and fast
     evaluator); with ``nudge_m``, also with the ball moved that far each way (a
     witness away from boundaries keeps its claims)."""
+    if f.pair is not None:
+        from .confirm_pair import confirm_pair
+
+        return confirm_pair(res, f, nudge_m)
     if f.witness is None:
         return ["no witness"]
     problems: list[str] = []

@@ -56,6 +56,10 @@ CHECKS: Mapping[str, CheckInfo] = {c.name: c for c in (
     CheckInfo("C204", "no-exit", _W, "a reachable state from which no terminal state is reachable"),
     CheckInfo("C301", "starved-role", _W,
               "a filled role waits for an event no filled role sends it"),
+    CheckInfo("C401", "consensus-fragility", _N,
+              "two robots' views, differing by sensing noise and clock skew, select different plays"),
+    CheckInfo("C402", "chattering", _W,
+              "a play's invariant fails within sensing error of where its precondition holds"),
     CheckInfo("C900", "solver-unknown", _W, "the solver could not decide within its time limit"),
     CheckInfo("C901", "unused-suppression", _N, "an inline suppression that matches no finding"),
 )}
@@ -71,6 +75,8 @@ class Finding:
     trace: tuple[Mapping[str, Any], ...] = ()
     data: Mapping[str, Any] = field(default_factory=dict)
     key: str = ""
+    pair: tuple[Witness, Witness] | None = None
+    """Two robots' world states at one moment (the consensus checks)."""
 
     @property
     def check(self) -> str:
@@ -93,9 +99,9 @@ def make(check: str, span: Span | None, message: str, *, plays: tuple[str, ...] 
          witness: Witness | None = None, notes: tuple[str, ...] = (),
          related: tuple[Related, ...] = (), severity: Severity | None = None,
          trace: tuple[Mapping[str, Any], ...] = (), data: Mapping[str, Any] | None = None,
-         key: str = "") -> Finding:
+         key: str = "", pair: tuple[Witness, Witness] | None = None) -> Finding:
     """A finding of ``check`` (its code and default severity from :data:`CHECKS`)."""
     info = CHECKS[check]
     diag = Diagnostic(info.code, info.severity if severity is None else severity, span, message,
                       check=check, notes=notes, related=related)
-    return Finding(diag, plays, witness, trace, dict(data or {}), key)
+    return Finding(diag, plays, witness, trace, dict(data or {}), key, pair)

@@ -56,6 +56,7 @@ def _diag_json(f: Finding) -> dict[str, Any]:
         "end_column": sp.end_column if sp else None,
         "plays": list(f.plays),
         "witness": f.witness.to_json() if f.witness is not None else None,
+        "witness_pair": [w.to_json() for w in f.pair] if f.pair is not None else None,
         "trace": [dict(step) for step in f.trace],
         "related": [{"message": r.message, "file": r.span.file if r.span else None,
                      "line": r.span.line if r.span else None,
@@ -139,6 +140,8 @@ def render_sarif(findings: Sequence[Finding], version: str = "0") -> str:
             "message": {"text": d.message + "".join(f"\n{n}" for n in d.notes)},
             "partialFingerprints": {"stpFingerprint/v1": f.fingerprint},
         }
+        if f.pair is not None:
+            res["properties"] = {"witnessPair": [w.to_json() for w in f.pair]}
         if d.span is not None:
             res["locations"] = [_sarif_loc(d.span)]
         related = [_sarif_loc(r.span, r.message) for r in d.related if r.span is not None]
@@ -189,7 +192,10 @@ def render_github(findings: Sequence[Finding]) -> str:
                       f"col={d.span.column}", f"endLine={d.span.end_line}",
                       f"endColumn={d.span.end_column}"]
         props.append(f"title={_gh_escape(f'{d.code} {d.check}', True)}")
-        lines.append(f"::{level} {','.join(props)}::{_gh_escape(d.message)}")
+        msg = d.message
+        if f.pair is not None and d.notes:
+            msg += f" ({d.notes[0]})"  # the witness pair in words
+        lines.append(f"::{level} {','.join(props)}::{_gh_escape(msg)}")
     if left:
         rest = ", ".join(f"{n} more {lv}{'s' if n != 1 else ''}" for lv, n in sorted(left.items()))
         lines.append(f"::notice title=stp lint::{rest} not shown (GitHub's annotation limit); "

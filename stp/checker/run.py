@@ -17,11 +17,13 @@ from stp.lang.ir.resolve import Resolved
 from stp.lang.loader import PRELUDE_DISPLAY, CompileResult, compile_file
 
 from .context import Analysis
+from .disagree import check_disagreement
 from .findings import Finding
 from .fsm import check_tactics
 from .play_logic import check_playbook, check_plays
 from .rare import play_shares
 from .solver import DEFAULT_TIMEOUT_MS
+from .views import ConsensusSettings
 
 __all__ = ["CheckResult", "check_file", "check_resolved", "user_plays"]
 
@@ -47,8 +49,8 @@ def user_plays(res: Resolved) -> list[r.Play]:
 
 
 def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
-                   shares: bool = True, done: set[tuple[str, str]] | None = None
-                   ) -> CheckResult:
+                   shares: bool = True, done: set[tuple[str, str]] | None = None,
+                   consensus: ConsensusSettings | None = None) -> CheckResult:
     """Run every analysis on a resolved program. ``done`` (shared between the files
     of one ``stp lint`` run) names the playbooks already checked, by file and name:
     a playbook that several checked files import is checked once."""
@@ -57,6 +59,7 @@ def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
     plays = user_plays(res)
     findings: list[Finding] = []
     findings += check_plays(an, plays)
+    checked: list[r.Playbook] = []
     for pb in res.playbooks.values():
         if pb.implied or _own(pb.span):
             key = (str(pb.span.file) if pb.span else "", pb.name)
@@ -65,7 +68,11 @@ def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
                     continue
                 done.add(key)
             findings += check_playbook(an, pb)
+            checked.append(pb)
     findings += check_tactics(an, plays)
+    extra, n_views = check_disagreement(res, plays, checked, consensus or ConsensusSettings(),
+                                        timeout_ms)
+    findings += extra
     findings += an.unknown
     share_map: dict[str, float] = {}
     if shares and plays:
@@ -76,7 +83,7 @@ def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
                                                and f.key == "none"))}
         findings += _rare(res, [p for p in plays if p.name not in never], share_map)
     findings = sorted(_dedupe(findings), key=_order)
-    return CheckResult(tuple(findings), share_map, an.solver.queries, an.solver.seconds,
+    return CheckResult(tuple(findings), share_map, an.solver.queries + n_views, an.solver.seconds,
                        time.perf_counter() - t0)
 
 
