@@ -12,16 +12,19 @@ from .conftest import FIXTURES, SHIPPED, checked
 
 ALL = [*SHIPPED, *(str(p) for p in sorted(FIXTURES.glob("*.stp")))]
 WITH_WITNESS = {"precondition-overlap", "boundary-only", "coverage-gap", "invariant-not-implied",
-                "shadowed-play", "starved-role", "transient-gap"}
+                "shadowed-play", "starved-role", "transient-gap", "consensus-fragility",
+                "chattering"}
 
 
 @pytest.mark.parametrize("path", ALL)
 def test_witnesses_show_their_findings(path: str) -> None:
     cr, res = checked(path)
     for f in res.findings:
-        if f.check not in WITH_WITNESS:
+        if f.check not in WITH_WITNESS or "capped" in f.data:
             continue
         assert f.witness is not None, f.diagnostic.message
+        if f.check in ("consensus-fragility", "chattering"):
+            assert f.pair is not None and f.pair[0] == f.witness
         assert claims(cr.resolved, f), f.check
         assert confirm(cr.resolved, f, nudge_m=0.02) == [], f.diagnostic.message
 
