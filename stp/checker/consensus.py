@@ -111,11 +111,12 @@ def ball_box(e: Any) -> tuple[Fraction | None, ...]:
 def _zone_points(z: Any) -> list[tuple[Fraction, Fraction]]:
     if isinstance(z, r.Polygon) and z.constant:
         return [v.value for v in z.vertices if isinstance(v, r.Const)
-                and isinstance(v.value, tuple)]  # type: ignore[misc]
+                and isinstance(v.value, tuple)]
     if isinstance(z, r.Disc) and z.constant and isinstance(z.center, r.Const) and \
             isinstance(z.radius, r.Const):
-        (cx, cy), rad = z.center.value, z.radius.value  # type: ignore[misc]
-        return [(cx - rad, cy - rad), (cx + rad, cy + rad)]
+        c: Any = z.center.value
+        rad: Any = z.radius.value
+        return [(c[0] - rad, c[1] - rad), (c[0] + rad, c[1] + rad)]
     return []
 
 

@@ -1,11 +1,13 @@
 """Test helpers shipped for users: Hypothesis strategies over the IR (syntactic,
 :mod:`stp.testing.ir_strategies`) and over a vocabulary's meaning (type-correct
-world states and conditions, :mod:`stp.testing.world_strategies`).
+world states and conditions, :mod:`stp.testing.world_strategies`; small playbooks
+over finite vocabularies for brute-force tests, :mod:`stp.testing.finite_strategies`).
 
 >>> from stp.testing import modules
 >>> m = modules().example()  # doctest: +SKIP
 """
 
+from stp.testing.finite_strategies import FinitePlaybook, finite_conditions, finite_playbooks
 from stp.testing.ir_strategies import (
     comments,
     exprs,
@@ -39,4 +41,5 @@ __all__ = [
     "playbooks", "modules", "comments",
     "network_faults", "partitions", "views", "FaultStep", "fault_schedules", "run_schedule",
     "agreement_machine", "SplitFound", "CONVERGENCE_CYCLES",
+    "finite_playbooks", "finite_conditions", "FinitePlaybook",
 ]

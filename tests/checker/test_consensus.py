@@ -45,6 +45,7 @@ def test_fragility_pairs_and_shares() -> None:
     assert wide.severity == Severity.WARNING and wide.data["share"] > 0.1
     assert wide.data["when"] == "selecting" and wide.plays == ("Build", "Press")
     # the strip is at least as wide as the views may differ: 2 x 2 x 0.03 + 0.1 m
+    assert strip.pair is not None
     w1, w2 = strip.pair
     assert abs(w1.world.ball.pos[1] - w2.world.ball.pos[1]) <= 0.22 + 1e-9
     assert w1.world.possession == w2.world.possession
@@ -77,6 +78,7 @@ def test_forged_pair_fails_confirmation() -> None:
     f = next(f for f in res.findings if f.check == "consensus-fragility"
              and f.data["pair"] == ["Press", "Attack"])
     assert confirm(cr.resolved, f, nudge_m=0.02) == []
+    assert f.pair is not None
     w1, w2 = f.pair
     same = replace(f, pair=(w1, w1))  # both robots see the same: they agree
     assert confirm(cr.resolved, same)
