@@ -56,6 +56,8 @@ def chattering(views: Views, res: Resolved, plays: list[r.Play]) -> tuple[
     if not sensed:
         return out, unknown
     for play in plays:
+        if not views.reads_sensed(play.invariant):
+            continue  # the same in both states: it fails in both or in neither
         views.touch(play.precondition)
         views.touch(play.invariant)
         start = _applies(views, 0, play, False)

@@ -33,7 +33,7 @@ from stp.lang import ir
 from stp.lang.ir import resolved as r
 from stp.lang.ir.resolve import Resolved
 
-from .encode import q
+from .encode import DEFAULT_MARGIN_M, q
 from .findings import Finding, make
 from .selection_terms import SelectionTerms
 from .show import num
@@ -47,12 +47,16 @@ MAX_PAIRS = 32
 """At most this many disagreeing pairs per playbook and way (the finding on the
 playbook says when the enumeration stopped there)."""
 
-CELL_BUDGET = 160
+CELL_BUDGET = 64
 """Solver queries per playbook spent on refining the shares (beyond it, a pair's
 share is the bound of its unsplit cells)."""
 
-PAIR_CELLS = 32
+PAIR_CELLS = 16
 """Solver queries per pair spent on refining its share."""
+
+NEAR_M = Fraction(1, 2)
+"""A witness pair at the margin is searched within this distance (per axis) of the
+first pair z3 finds: only the plays that can apply there are encoded at the margin."""
 
 Rect = tuple[Fraction, Fraction, Fraction, Fraction]
 
@@ -182,38 +186,43 @@ class _Run:
         self.cells = CELL_BUDGET
         self.pair_cells = PAIR_CELLS
         self.unknown: list[str] = []
+        self._coords: tuple[set[Fraction], set[Fraction]] | None = None
+        self._boxes: list[tuple[Fraction | None, ...]] | None = None
 
     # -- the pairs ------------------------------------------------------------------
     def pairs(self) -> tuple[list[tuple[_Pair, z3.ModelRef]], list[str]]:
         v, sel = self.views, self.sel
         out: list[tuple[_Pair, z3.ModelRef]] = []
         capped: list[str] = []
-        blocked: list[Any] = []
+        # the big terms are asserted once, behind literals; blocked pairs too
+        differ = v.lit(("differ", self.pb.name), sel.differ())
+        guard = z3.Bool(f"__block_select_{self.pb.name}")
         while True:
             if len(out) >= MAX_PAIRS:
                 capped.append("selecting")
                 break
-            m = self._model(v.skew, sel.differ(), *blocked)
+            m = self._model(lits=(v.skew, differ, guard))
             if m is None:
                 break
             i, j = _int(m, sel.sel(0)), _int(m, sel.sel(1))
             a, b = sorted((i, j), key=lambda n: (n == 0, n))
             out.append((_Pair(None, sel.name(a), sel.name(b), (sel.name(i), sel.name(j))), m))
-            blocked.append(z3.Not(self._pair_cond(a, b)))
+            v.s.add(z3.Implies(guard, z3.Not(self._pair_cond(a, b))))
+        if not sel.live:
+            return out, capped
         cur = z3.Int(f"__current_{self.pb.name}")
         keeper = z3.Bool(f"__keeper_{self.pb.name}")
         other = z3.If(keeper, sel.sel(1), sel.sel(0))
-        keeps = z3.And(z3.Or([z3.And(cur == i + 1, z3.If(keeper, self._keep(i, 0),
-                                                         self._keep(i, 1)))
-                              for i in sel.live]), other != cur) if sel.live \
-            else z3.BoolVal(False)
-        blocked = []
+        keeps = v.lit(("keeps", self.pb.name), z3.And(z3.Or(
+            [z3.And(cur == i + 1, z3.If(keeper, self._keep(i, 0), self._keep(i, 1)))
+             for i in sel.live]), other != cur))
+        guard = z3.Bool(f"__block_keep_{self.pb.name}")
         n_keep = 0
         while True:
             if n_keep >= MAX_PAIRS:
                 capped.append("running")
                 break
-            m = self._model(v.skew, keeps, *blocked)
+            m = self._model(lits=(v.skew, keeps, guard))
             if m is None:
                 break
             c = _int(m, cur)
@@ -223,26 +232,28 @@ class _Run:
             orient = (name, sel.name(o)) if kv == 0 else (sel.name(o), name)
             out.append((_Pair(name, name, sel.name(o), orient, kv), m))
             n_keep += 1
-            blocked.append(z3.Not(z3.And(cur == c, other == o)))
+            v.s.add(z3.Implies(guard, z3.Not(z3.And(cur == c, other == o))))
         return out, capped
 
     def _keep(self, i: int, keeper: int) -> z3.BoolRef:
         return z3.And(self.inv[keeper][i], z3.Not(self.inv[1 - keeper][i]))
 
-    def _model(self, *conds: Any) -> z3.ModelRef | None:
+    def _model(self, *conds: Any, lits: tuple[Any, ...] = ()) -> z3.ModelRef | None:
         v = self.views
         v.finish()
-        v.s.push()
+        if conds:
+            v.s.push()
         try:
             v.s.add(*conds)
             v.queries += 1
-            res = v.s.check()
+            res = v.s.check(*lits)
             if res == z3.unknown:
                 self.unknown.append(v.s.reason_unknown())
                 return None
             return v.s.model() if res == z3.sat else None
         finally:
-            v.s.pop()
+            if conds:
+                v.s.pop()
 
     def _num(self, name: str | None) -> int:
         return 0 if name is None else self.sel.names.index(name) + 1
@@ -262,14 +273,38 @@ class _Run:
             z3.And(self._keep(i, 0), self.sel.sel(1) == o),
             z3.And(self._keep(i, 1), self.sel.sel(0) == o)))
 
-    def robust(self, p: _Pair) -> z3.BoolRef:
-        """The pair, in its witness's orientation, with every atom at the margin."""
+    def near(self, m: z3.ModelRef) -> tuple[frozenset[int] | None, list[Any]]:
+        """The plays that can apply within :data:`NEAR_M` of the model's two ball
+        estimates (by their ball boxes, with the margin), and that neighbourhood as
+        constraints on both views' balls; every play without a ball."""
+        ball = self.views.ball
+        if ball is None:
+            return None, []
+        pts = [_frac(m, self.views.e[v].state_var(ball)[i]) for v in (0, 1) for i in (0, 1)]
+        if any(x is None for x in pts):
+            return None, []
+        x0, x1 = min(pts[0], pts[2]) - NEAR_M, max(pts[0], pts[2]) + NEAR_M  # type: ignore[type-var,operator]
+        y0, y1 = min(pts[1], pts[3]) - NEAR_M, max(pts[1], pts[3]) + NEAR_M  # type: ignore[type-var,operator]
+        cons: list[Any] = []
+        for v in (0, 1):
+            bx, by = self.views.e[v].state_var(ball)
+            cons += [bx >= q(x0), bx <= q(x1), by >= q(y0), by <= q(y1)]
+        d = DEFAULT_MARGIN_M
+        if self._boxes is None:
+            self._boxes = [ball_box(pl.precondition) for pl in self.sel.plays]
+        near = frozenset(i for i, bb in enumerate(self._boxes)
+                         if _meets(bb, (x0 - d, x1 + d, y0 - d, y1 + d)))
+        return near, cons
+
+    def robust(self, p: _Pair, near: frozenset[int] | None = None) -> z3.BoolRef:
+        """The pair, in its witness's orientation, with every atom at the margin (of
+        the ``near`` plays' preconditions: the others cannot apply there)."""
         sel = self.sel
         n1, n2 = self._num(p.orient[0]), self._num(p.orient[1])
         if p.when is None:
-            parts = [sel.robust_sel(0, n1), sel.robust_sel(1, n2)]
+            parts = [sel.robust_sel(0, n1, near), sel.robust_sel(1, n2, near)]
             if not sel.priority:
-                parts.append(sel.robust_sets_differ())
+                parts.append(sel.robust_sets_differ(near))
             return z3.And(self.views.skew, *parts, *self.views.robust_domain())
         i = self._num(p.when) - 1
         kv = p.keeper
@@ -278,7 +313,7 @@ class _Run:
         other = n2 if kv == 0 else n1
         return z3.And(self.views.skew, encs[kv].robust(play.invariant),
                       encs[1 - kv].robust(play.invariant, positive=False),
-                      sel.robust_sel(1 - kv, other), *self.views.robust_domain())
+                      sel.robust_sel(1 - kv, other, near), *self.views.robust_domain())
 
     # -- the share ------------------------------------------------------------------
     def share(self, p: _Pair, field: Rect | None) -> tuple[Fraction | None, int]:
@@ -300,9 +335,10 @@ class _Run:
             _clip(box, ball_box(self.res.plays[p.when].invariant), e2)
         if box[0] >= box[1] or box[2] >= box[3]:
             return Fraction(0), 0
-        exprs = [pl.precondition for pl in self.sel.plays] + [pl.invariant for pl in
-                                                              self.sel.plays]
-        xs0, ys0 = _coords(exprs)
+        if self._coords is None:
+            self._coords = _coords([pl.precondition for pl in self.sel.plays]
+                                   + [pl.invariant for pl in self.sel.plays])
+        xs0, ys0 = self._coords
         xs = sorted({c + d for c in xs0 for d in (e2, -e2)})
         ys = sorted({c + d for c in ys0 for d in (e2, -e2)})
         cond = self.views.lit(("pair", self.pb.name, p), self.cond(p))
@@ -354,6 +390,20 @@ def _clip(box: list[Fraction], bb: tuple[Fraction | None, ...], d: Fraction) -> 
         box[3] = min(box[3], bb[3] + d)
 
 
+def _meets(bb: tuple[Fraction | None, ...], box: Rect) -> bool:
+    """Whether a ball box (``None``: unbounded) meets ``box``."""
+    return not ((bb[1] is not None and bb[1] < box[0]) or (bb[0] is not None and bb[0] > box[1])
+                or (bb[3] is not None and bb[3] < box[2])
+                or (bb[2] is not None and bb[2] > box[3]))
+
+
+def _frac(m: z3.ModelRef, t: Any) -> Fraction | None:
+    v = m.eval(t, model_completion=True)
+    if z3.is_rational_value(v):
+        return Fraction(v.numerator_as_long(), v.denominator_as_long())
+    return None
+
+
 def _int(m: z3.ModelRef, t: Any) -> int:
     return int(m.eval(t, model_completion=True).as_long())
 
@@ -378,8 +428,10 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
     for p, m in sorted(pairs, key=lambda pm: (pm[0].when is not None, run._num(pm[0].when),
                                               run._num(pm[0].a) or 10 ** 6,
                                               run._num(pm[0].b) or 10 ** 6)):
-        robust = run.robust(p)
-        rm = run._model(robust, views.calm()) or run._model(robust)
+        near, around = run.near(m)
+        robust = views.lit(("robust", pb.name, p), z3.And(run.robust(p, near), *around))
+        calm = views.lit("calm", views.calm())
+        rm = run._model(lits=(robust, calm)) or run._model(lits=(robust,))
         boundary = rm is None
         mm = m if rm is None else rm
         w1 = from_model(views.e[0], mm, boundary_only=boundary)

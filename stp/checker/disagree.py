@@ -8,6 +8,7 @@ from stp.lang.ir.resolve import Resolved
 
 from .chattering import chattering
 from .consensus import consensus_fragility
+from .encode import Encoding
 from .findings import Finding, make
 from .views import ConsensusSettings, Views
 
@@ -15,11 +16,12 @@ __all__ = ["check_disagreement"]
 
 
 def check_disagreement(res: Resolved, plays: list[r.Play], playbooks: list[r.Playbook],
-                       settings: ConsensusSettings, timeout_ms: int) -> tuple[
-                           list[Finding], int]:
+                       settings: ConsensusSettings, timeout_ms: int,
+                       enc: Encoding | None = None) -> tuple[list[Finding], int]:
     """The findings of both checks (undecided queries as ``solver-unknown``) and the
-    number of solver queries."""
-    views = Views(res, settings, timeout_ms)
+    number of solver queries. ``enc``: an encoding of one world state to reuse as
+    the first view (the play-logic checks')."""
+    views = Views(res, settings, timeout_ms, enc)
     out: list[Finding] = []
     found, unknown = chattering(views, res, plays)
     out += found

@@ -71,7 +71,7 @@ def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
             checked.append(pb)
     findings += check_tactics(an, plays)
     extra, n_views = check_disagreement(res, plays, checked, consensus or ConsensusSettings(),
-                                        timeout_ms)
+                                        timeout_ms, an.enc)
     findings += extra
     findings += an.unknown
     share_map: dict[str, float] = {}

@@ -45,7 +45,10 @@ class SelectionTerms:
                 t: Any = z3.IntVal(0)
                 for i in reversed(self.live):
                     t = z3.If(self.app[v][i], i + 1, t)
-                self._sel.append(t)
+                # a variable defined once: pair conditions and blocking clauses stay small
+                sv = z3.Int(f"__select{v}_{pb.name}")
+                views.s.add(sv == t)
+                self._sel.append(sv)
             else:
                 c = z3.Int(f"__choice{v}_{pb.name}")
                 allowed = [c == 0] + [c == i + 1 for i in self.live]
@@ -96,24 +99,29 @@ class SelectionTerms:
             return z3.And(count, enc.robust(p.precondition))
         return z3.Or(z3.Not(count), enc.robust(p.precondition, positive=False))
 
-    def robust_sel(self, v: int, num: int) -> z3.BoolRef:
+    def robust_sel(self, v: int, num: int, near: frozenset[int] | None = None) -> z3.BoolRef:
         """View ``v`` selects play ``num`` (priority) or may select it (weights), with
-        every atom of every play's precondition at the margin."""
+        every atom of every play's precondition at the margin. ``near``: only these
+        plays' preconditions (the others cannot apply where the caller looks, by at
+        least the margin)."""
         if self.priority:
-            before = [i for i in self.live if num == 0 or i < num - 1]
+            before = [i for i in self.live if (num == 0 or i < num - 1)
+                      and (near is None or i in near)]
             parts = [self._rapp(v, i, False) for i in before]
             if num:
                 parts.append(self._rapp(v, num - 1, True))
             return z3.And(parts) if parts else z3.BoolVal(True)
         if num == 0:
-            return z3.And([self._rapp(v, i, False) for i in self.live]) if self.live \
+            live = [i for i in self.live if near is None or i in near]
+            return z3.And([self._rapp(v, i, False) for i in live]) if live \
                 else z3.BoolVal(True)
         return self._rapp(v, num - 1, True)
 
-    def robust_sets_differ(self) -> z3.BoolRef:
+    def robust_sets_differ(self, near: frozenset[int] | None = None) -> z3.BoolRef:
         """The candidate sets differ, each play clearly in or clearly out."""
-        if not self.live:
+        live = [i for i in self.live if near is None or i in near]
+        if not live:
             return z3.BoolVal(False)
         return z3.Or([z3.Or(z3.And(self._rapp(0, i, True), self._rapp(1, i, False)),
                             z3.And(self._rapp(0, i, False), self._rapp(1, i, True)))
-                      for i in self.live])
+                      for i in live])

@@ -129,10 +129,14 @@ def _abs_le(a: Any, b: Any, bound: Any) -> z3.BoolRef:
 class Views:
     """Two views of one world, in one solver (see the module's docstring)."""
 
-    def __init__(self, res: Resolved, settings: ConsensusSettings, timeout_ms: int) -> None:
+    def __init__(self, res: Resolved, settings: ConsensusSettings, timeout_ms: int,
+                 first: Encoding | None = None) -> None:
         self.res = res
         self.settings = settings
-        self.e = (Encoding(res), Encoding(res, prefix="view2:"))
+        # view 1 may be the play-logic checks' encoding (its terms are made already)
+        if first is not None and (first.prefix or first.transient):
+            first = None
+        self.e = (first or Encoding(res), Encoding(res, prefix="view2:"))
         self.s = z3.Solver()
         self.s.set("timeout", timeout_ms)
         self.s.set("random_seed", 0)
@@ -166,6 +170,30 @@ class Views:
         if self.res.team.opponents and self.res.team.opponent_error is not None:
             out.append(("opponents", self.res.team.opponent_error))
         return out
+
+    def reads_sensed(self, e: r.Expr) -> bool:
+        """Whether ``e`` can differ between the two views: it reads a sensed value,
+        an opponent, or something free in each view (a decision-made zone)."""
+        seen: set[int] = set()
+        stack: list[Any] = [e]
+        while stack:
+            x = stack.pop()
+            if x is None or isinstance(x, str | int | float | bool | Fraction) or id(x) in seen:
+                continue
+            if isinstance(x, tuple):
+                stack.extend(x)
+                continue
+            seen.add(id(x))
+            if isinstance(x, r.StateVar) and x.sensed_error is not None:
+                return True
+            if isinstance(x, r.Count) and x.collection.value != "own":
+                return True
+            if isinstance(x, r.OpaqueZone | r.Decision):
+                return True
+            for name in getattr(x, "__slots__", ()):
+                if name != "span":
+                    stack.append(getattr(x, name, None))
+        return False
 
     def touch(self, e: r.Expr) -> None:
         """Encode ``e`` in both views (so that its free values exist in both, tied)."""

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 import os
+import subprocess
+import sys
 from dataclasses import replace
 from fractions import Fraction
 from pathlib import Path
@@ -16,7 +18,7 @@ from stp.checker import check_resolved
 from stp.checker.config import ConfigError, load_config
 from stp.checker.confirm import confirm
 from stp.checker.consensus import MAX_PAIRS
-from stp.checker.report import render_json, render_sarif, render_text
+from stp.checker.report import render_json, render_sarif
 from stp.checker.views import ConsensusSettings
 from stp.diagnostics import Severity
 from stp.lang.loader import compile_file
@@ -156,14 +158,17 @@ def test_pair_cap_is_reported() -> None:
 
 
 @pytest.mark.parametrize("name", ["consensus_fragility", "chattering"])
-def test_text_snapshot(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.chdir(ROOT)
-    rel = f"tests/checker/fixtures/{name}.stp"
-    cr = compile_file(rel)
-    res = check_resolved(cr.resolved)
-    text = render_text([f for f in res.findings if f.check in NEW], dict(cr.sources))
+def test_text_snapshot(name: str, tmp_path: Path) -> None:
+    # in a process of its own, as `stp lint` runs (z3's choice of model depends on the
+    # terms a process has built before; docs/checker.md, "Determinism")
+    cfg = tmp_path / "stp.toml"
+    cfg.write_text('select = ["consensus-fragility", "chattering"]\n')
+    out = subprocess.run([sys.executable, "-m", "stp.cli", "lint",
+                          f"tests/checker/fixtures/{name}.stp", "--config", str(cfg)],
+                         cwd=ROOT, capture_output=True, text=True, check=False)
+    assert out.returncode == 0, out.stderr
     snap = SNAPSHOTS / f"{name}.txt"
     if os.environ.get("STP_UPDATE_SNAPSHOTS"):
         snap.parent.mkdir(exist_ok=True)
-        snap.write_text(text)
-    assert text == snap.read_text()
+        snap.write_text(out.stdout)
+    assert out.stdout == snap.read_text()
