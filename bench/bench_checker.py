@@ -51,6 +51,36 @@ def _tactic_text() -> str:
     return "\n".join(lines)
 
 
+class _Timed:
+    """Wraps ``stp.checker.run.check_disagreement`` (the consensus checks) to add up
+    its wall time and solver queries inside a whole check."""
+
+    def __init__(self) -> None:
+        import stp.checker.run as run
+
+        self.run = run
+        self.orig = run.check_disagreement
+        self.seconds = 0.0
+        self.queries = 0
+        self.findings = 0
+        run.check_disagreement = self  # type: ignore[assignment]
+
+    def __call__(self, *args: object, **kw: object) -> object:
+        t0 = time.perf_counter()
+        out, q = self.orig(*args, **kw)  # type: ignore[arg-type]
+        self.seconds += time.perf_counter() - t0
+        self.queries += q
+        self.findings += len(out)
+        return out, q
+
+    def reset(self) -> None:
+        self.seconds, self.queries, self.findings = 0.0, 0, 0
+
+    def words(self) -> str:
+        return (f"consensus-fragility + chattering {self.seconds:.2f} s ({self.queries} z3 "
+                f"queries, {self.findings} findings)")
+
+
 def main() -> int:
     """Print the figures."""
     from stp.checker import check_resolved
@@ -61,6 +91,13 @@ def main() -> int:
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1, 5 min; 2 cores shared)")
     w = _lint_wall(["playbooks"])
     print(f"stp lint playbooks/ (start-up included): {w:.2f} s wall  [target < 1 s]")
+    timed = _Timed()
+    from stp.checker.cli_lint import lint_paths
+
+    t0 = time.perf_counter()
+    lint_paths([str(ROOT / "playbooks")])
+    print(f"  of which, in-process ({time.perf_counter() - t0:.2f} s without start-up): "
+          f"{timed.words()}")
     with tempfile.TemporaryDirectory() as d:
         sizes = [(200, 2.0)]
         if os.environ.get("STP_BENCH_LARGE"):
@@ -72,12 +109,14 @@ def main() -> int:
             p = Path(d) / f"gen{n}.stp"
             p.write_text(generate(n))
             cr = compile_file(p)
+            timed.reset()
             t0 = time.perf_counter()
             res = check_resolved(cr.resolved, shares=True)
             dt = time.perf_counter() - t0
             print(f"generated {n} plays: check {dt:.2f} s ({res.queries} z3 queries, "
                   f"{res.solver_s:.2f} s in z3, {len(res.findings)} findings)  "
                   f"[target < {target:g} s]")
+            print(f"  of which {timed.words()}")
         p = Path(d) / "tactics.stp"
         p.write_text(_tactic_text())
         cr = compile_file(p)

@@ -27,7 +27,6 @@ from .consensus import describe_pair
 from .findings import Finding, make
 from .show import num
 from .views import Views
-from .witness import from_model
 
 __all__ = ["chattering", "BISECTIONS"]
 
@@ -91,8 +90,7 @@ def chattering(views: Views, res: Resolved, plays: list[r.Play]) -> tuple[
         if m is None:  # the solver gave up on the witness
             unknown.append(f"the chattering witness of `{play.name}`")
             continue
-        w1 = from_model(views.e[0], m, boundary_only=boundary)
-        w2 = from_model(views.e[1], m, boundary_only=boundary)
+        w1, w2 = views.witnesses(m, boundary)
         need = two_k - lo
         margins = {name: float(need * err) for name, err in sensed}
         words = ", ".join(f"{n} {num(v)}" for n, v in margins.items())

@@ -38,7 +38,7 @@ from .findings import Finding, make
 from .selection_terms import SelectionTerms
 from .show import num
 from .views import Views
-from .witness import Witness, describe_world, from_model
+from .witness import Witness, describe_world
 
 __all__ = ["consensus_fragility", "MAX_PAIRS", "CELL_BUDGET", "field_rect", "ball_box",
            "describe_pair", "Rect"]
@@ -434,8 +434,7 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
         rm = run._model(lits=(robust, calm)) or run._model(lits=(robust,))
         boundary = rm is None
         mm = m if rm is None else rm
-        w1 = from_model(views.e[0], mm, boundary_only=boundary)
-        w2 = from_model(views.e[1], mm, boundary_only=boundary)
+        w1, w2 = views.witnesses(mm, boundary)
         share, ncells = run.share(p, field)
         over = share is not None and share > st.warn_share
         first = p.a if p.a is not None else p.b

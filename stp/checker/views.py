@@ -37,6 +37,7 @@ from stp.lang.ir.resolve import Resolved
 from stp.lang.typecheck._types import INT, POINT, REAL
 
 from .encode import Encoding, RobotSlot, q
+from .witness import Witness, from_model
 
 __all__ = ["ConsensusSettings", "Views", "DEFAULT_K", "DEFAULT_CLOCK_SKEW_S",
            "DEFAULT_BALL_SPEED_MPS", "DEFAULT_ROBOT_SPEED_MPS", "DEFAULT_WARN_SHARE",
@@ -340,6 +341,11 @@ class Views:
             self.s.add(z3.Implies(hit, term))
             self._lits[key] = hit
         return hit
+
+    def witnesses(self, model: z3.ModelRef, boundary_only: bool) -> tuple[Witness, Witness]:
+        """The two views of a model as witnesses."""
+        return (from_model(self.e[0], model, boundary_only=boundary_only),
+                from_model(self.e[1], model, boundary_only=boundary_only))
 
     def scaled(self, m: Fraction) -> z3.BoolRef:
         """The ``scaled`` ties with ``m`` standard errors (a condition for :meth:`check`)."""
