@@ -172,3 +172,17 @@ def test_text_snapshot(name: str, tmp_path: Path) -> None:
         snap.parent.mkdir(exist_ok=True)
         snap.write_text(out.stdout)
     assert out.stdout == snap.read_text()
+
+
+def test_boundary_only_pairs_are_marked() -> None:
+    # one standard error of a hundredth and no skew: the two views differ by 1.2 mm,
+    # less than twice the 5 cm margin, so no pair lies clear of the boundary
+    cr = compile_file(FIXTURES / "consensus_fragility.stp")
+    tiny = ConsensusSettings(k=Fraction(1, 100), clock_skew_s=Fraction(0))
+    res = check_resolved(cr.resolved, consensus=tiny)
+    fs = [f for f in res.findings if f.check == "consensus-fragility" and "pair" in f.data]
+    assert fs
+    for f in fs:
+        assert f.data["boundary_only"] and f.pair is not None and f.pair[0].boundary_only
+        assert "(on a boundary)" in f.diagnostic.notes[0]
+        assert confirm(cr.resolved, f, nudge_m=0.02) == [], f.diagnostic.message
