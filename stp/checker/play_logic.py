@@ -178,7 +178,8 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
     pairs: dict[str, list[str]] = {}
     out += _overlaps(an, pb, live, weights, pairs)
     if pb.selection == ir.SelectionMode.PRIORITY:
-        out += _shadowed(an, live, plays, pairs)
+        # a play of weight 0 is never chosen, under priority too (docs/semantics.md)
+        out += _shadowed(an, live, plays, pairs, weights)
     out += an.guarded(f"the coverage of `{pb.name}`", pb.span, tuple(p.name for p in plays),
                       lambda: gap_regions(an, pb, plays)) or []
     out += transient_gaps(an, pb, plays)
@@ -315,7 +316,15 @@ def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
             more = f" and {len(names) - OVERLAP_CAP} more" if len(names) > OVERLAP_CAP else ""
             sev = None
             if pb.selection == ir.SelectionMode.PRIORITY:
-                tail = f"; in priority order {shown} win{'s' if len(names) == 1 else ''} there"
+                win = [n for n in names if weights.get(n, Fraction(1)) > 0]
+                if len(win) == len(names):
+                    tail = f"; in priority order {shown} win{'s' if len(names) == 1 else ''} there"
+                else:  # weight 0: never chosen, under priority too (docs/semantics.md)
+                    never = ", ".join(f"`{n}`" for n in names if n not in win)
+                    first = f"`{win[0]}`" if win else f"`{bname}`"
+                    tail = (f"; {never} ha{'s' if len(names) - len(win) == 1 else 've'} weight 0 "
+                            f"and {'is' if len(names) - len(win) == 1 else 'are'} never chosen: "
+                            f"in priority order {first} wins there")
             else:
                 zero = [n for n in [bname, *names] if weights.get(n, Fraction(1)) == 0]
                 tail = "; the weighted choice picks among them (intended)"
@@ -348,14 +357,16 @@ def _overlap(an: Analysis, a: r.Play, b: r.Play, have: bool) -> tuple[bool, Any]
 
 
 def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
-              overlapping: dict[str, list[str]]) -> list[Finding]:
+              overlapping: dict[str, list[str]],
+              weights: dict[str, Fraction] | None = None) -> list[Finding]:
     out: list[Finding] = []
     for j, b in enumerate(plays):
         if b not in live or j == 0:
             continue
         # only the earlier plays that overlap it can take it
         names = set(overlapping.get(b.name, ()))
-        higher = [a for a in plays[:j] if a in live and a.name in names]
+        higher = [a for a in plays[:j] if a in live and a.name in names
+                  and (weights is None or weights.get(a.name, Fraction(1)) > 0)]
         if not higher:
             continue
         free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])

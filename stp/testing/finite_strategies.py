@@ -18,7 +18,7 @@ bounded int, ``staleness`` in ``0..3``, bound to ``ball.age_s`` so that a world
 state carries it (sensed with standard error 1: with ``k = 1`` each robot's value
 is within one step of the truth). Plays have type-correct conditions over these
 names, robot ranges within their roles, and the playbook a selection mode (weights
-of 0 only under ``weights``) and sometimes a domain constraint.
+of 0 in either mode) and sometimes a domain constraint.
 """
 
 from __future__ import annotations
@@ -130,8 +130,10 @@ def finite_playbooks(draw: Any, sensed: bool = False, max_plays: int = 4) -> Fin
             inv = f"({inv}) || {draw(_stale)}"
         lines.append(f"play {name} {{\n  pre {pre}\n  inv {inv}\n"
                      f"  robots {lo}..{hi}\n{roles}\n}}")
-        w = draw(st.sampled_from((0, 1, 2))) if weights_mode else 1
-        entries.append(f"  play {name} weight {w}" if weights_mode else f"  play {name}")
+        # weight 0 (never chosen, under priority too) in either mode
+        w = draw(st.sampled_from((0, 1, 2) if weights_mode else (1, 1, 0)))
+        entries.append(f"  play {name} weight {w}" if weights_mode or w != 1
+                       else f"  play {name}")
     body = "\n".join(entries)
     mode = "weights" if weights_mode else "priority"
     lines.append(f"playbook main {{\n  select {mode}\n{body}\n}}")

@@ -59,6 +59,30 @@ def _compile(fp: FinitePlaybook) -> Resolved:
 @settings(_BASE, max_examples=40)
 @given(finite_playbooks())
 def test_play_logic_verdicts_match_enumeration(fp: FinitePlaybook) -> None:
+    _play_logic(fp)
+
+
+_VOCAB = ("team { own 2; opponents 1 }\nenum Possession { ours, theirs, none }\n"
+          "state possession: Possession\nstate n_own_active: int\npred p0\n"
+          "skill stop() outcomes none\ntactic Hold { state s { do stop() } }\n")
+
+
+def test_weight_zero_never_takes_a_play_under_priority() -> None:
+    # P0 (weight 0) applies wherever P1 does, but is never chosen: P1 is not shadowed
+    fp = FinitePlaybook(
+        _VOCAB + "play P0 {\n  pre possession == ours\n  inv p0\n  robots 1..1\n"
+        "  role 0 r0 { tactics Hold }\n}\n"
+        "play P1 {\n  pre possession == ours && p0\n  inv p0\n  robots 1..1\n"
+        "  role 0 r0 { tactics Hold }\n}\n"
+        "playbook main {\n  select priority\n  play P0 weight 0\n  play P1\n}\n",
+        2, ("p0",), False, ("P0", "P1"))
+    found = _play_logic(fp)
+    assert not [f for f in found if f.check == "shadowed-play"]
+    [ov] = [f for f in found if f.check == "precondition-overlap"]
+    assert "never chosen: in priority order `P1` wins there" in ov.diagnostic.message
+
+
+def _play_logic(fp: FinitePlaybook) -> Any:
     res = _compile(fp)
     found = check_resolved(res, shares=False).findings
     states = _states(fp, res)
@@ -82,12 +106,16 @@ def test_play_logic_verdicts_match_enumeration(fp: FinitePlaybook) -> None:
            for o in f.data["overlaps"]}
     assert got == overlaps, fp.source
     if pb.selection == ir.SelectionMode.PRIORITY:
+        # taken by an earlier play that can be chosen: weight 0 never is (semantics)
+        w = dict(pb.plays)
         shadowed = {b for j, b in enumerate(order) if j > 0
                     and any(s.app[b] for s in states)
-                    and all(any(s.app[a] for a in order[:j]) for s in states if s.app[b])}
+                    and all(any(s.app[a] and w[a] > 0 for a in order[:j])
+                            for s in states if s.app[b])}
         assert named("shadowed-play") == shadowed, fp.source
     gap = any(not any(s.app[p] for p in order) for s in states)
     assert any(f.check == "coverage-gap" for f in found) == gap, fp.source
+    return found
 
 
 def _votes(pb: Any, s: _State, names: list[str]) -> list[str | None]:
@@ -130,6 +158,10 @@ def _fragile_pairs(res: Resolved, states: list[_State]) -> set[tuple[Any, ...]]:
 @settings(_BASE, max_examples=25)
 @given(finite_playbooks(sensed=True, max_plays=3))
 def test_consensus_fragility_matches_enumeration(fp: FinitePlaybook) -> None:
+    _fragility(fp)
+
+
+def _fragility(fp: FinitePlaybook) -> None:
     res = _compile(fp)
     one_step = ConsensusSettings(k=Fraction(1))  # standard error 1: within one step
     found = check_resolved(res, shares=False, consensus=one_step).findings
@@ -170,11 +202,11 @@ def test_enumeration_sees_a_known_disagreement() -> None:
 @settings(_BASE, max_examples=300)
 @given(finite_playbooks(max_plays=5))
 def test_play_logic_verdicts_match_enumeration_long(fp: FinitePlaybook) -> None:
-    test_play_logic_verdicts_match_enumeration.hypothesis.inner_test(fp)  # type: ignore[attr-defined]
+    _play_logic(fp)
 
 
 @pytest.mark.slow
 @settings(_BASE, max_examples=150)
 @given(finite_playbooks(sensed=True, max_plays=4))
 def test_consensus_fragility_matches_enumeration_long(fp: FinitePlaybook) -> None:
-    test_consensus_fragility_matches_enumeration.hypothesis.inner_test(fp)  # type: ignore[attr-defined]
+    _fragility(fp)
