@@ -203,6 +203,9 @@ class Agent:
         self._mats: dict[int, dict[int, tuple[str | None, tuple[int, ...], Any]]] = {}
         self.history: list[PlayRecord] = []
         self.last_world_t: float | None = None
+        self._pred_labels = tuple(sorted((f"applicable:{p}", p) for p in self.plays
+                                         if p != playbook.default_play))
+        """The annotation's applicability entries, sorted by label (fixed per playbook)."""
 
     # ------------------------------------------------------------------ helpers
     def _ctx(self, world: WorldState, now: float) -> Context:
@@ -286,8 +289,7 @@ class Agent:
         extra.update(self.events.beacon_fields(cycle))
         self.transport.send(self.node.frame(**extra))
         role = cur.assignment.role_of(self.robot_id) if cur and cur.assignment else None
-        preds = tuple(sorted((f"applicable:{p}", p in applic) for p in self.plays
-                             if p != self.pb.default_play))
+        preds = tuple((label, p in applic) for label, p in self._pred_labels)
         if cur is not None:
             preds += (("invariant", bool(invariant)),)
         return Annotation(now, cycle, self.node.vote, self.node.reason.value,
@@ -347,7 +349,8 @@ class Agent:
                     target = None
             specs.append(RoleSpec(role.index, target, role.pinned_robot))
         pos = {x.id: x.pos for x in world.own if x.id in robots}
-        lim = {self.robot_id: motion_limits_of(self.robot)}
+        lim = ({self.robot_id: motion_limits_of(self.robot)} if self.config.cost is CostKind.TIME
+               else None)  # distances need no limits (and the protocol check is slow)
         rs = list(robots)
         cost = cost_matrix(rs, pos, specs, self.config.cost, lim)
         method = Method.FIXED if play.fixed_roles else self.config.method
@@ -384,7 +387,7 @@ class Agent:
     def _execute(self, world: WorldState, now: float, robots: tuple[int, ...],
                  ) -> tuple[str | None, str | None]:
         """Run this robot's tactic for one control tick; returns (tactic, state)."""
-        if self.robot_id in outside_robots(self.res, world) and self._outside_play is not None:
+        if self._outside_play is not None and self.robot_id in outside_robots(self.res, world):
             play, role, roles = self._outside_play, 0, {0: self.robot_id}
         else:
             cur = self.current

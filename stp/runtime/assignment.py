@@ -129,19 +129,26 @@ def cost_matrix(robots: Sequence[int], positions: Mapping[int, Vec], roles: Sequ
                 limits: Mapping[int, MotionLimits] | None = None) -> tuple[tuple[int, ...], ...]:
     """Integer costs, row per robot (in ``robots`` order), column per role."""
     rows = []
+    targets = [role.target for role in roles]
+    hypot, isfinite = math.hypot, math.isfinite
     for rid in robots:
         p = positions.get(rid)
         if p is None:
             raise ConfigError(f"no position for robot {rid}")
+        px, py = p[0], p[1]
+        if kind is CostKind.DISTANCE:  # _quantise inlined (the hot path)
+            row = []
+            for tg in targets:
+                if tg is None:
+                    row.append(0)
+                    continue
+                d = hypot(tg[0] - px, tg[1] - py)
+                row.append(min(COST_CAP, int(round(d * 1000.0))) if isfinite(d) else COST_CAP)
+            rows.append(tuple(row))
+            continue
         lim = (limits or {}).get(rid, DEFAULT_MOTION_LIMITS)
-        row = []
-        for role in roles:
-            if role.target is None:
-                row.append(0)
-                continue
-            d = math.hypot(role.target[0] - p[0], role.target[1] - p[1])
-            row.append(_quantise(d if kind is CostKind.DISTANCE else lim.travel_time_s(d)))
-        rows.append(tuple(row))
+        rows.append(tuple(0 if tg is None else _quantise(lim.travel_time_s(hypot(tg[0] - px, tg[1] - py)))
+                          for tg in targets))
     return tuple(rows)
 
 
@@ -176,11 +183,12 @@ def assign(robots: Sequence[int], roles: Sequence[RoleSpec], cost: Sequence[Sequ
     filled = list(roles[:n])
     if len(cost) != len(robots) or any(len(row) < n for row in cost):
         raise ConfigError(f"cost matrix must be {len(robots)} x {len(roles)}")
-    m = np.array([row[:n] for row in cost], dtype=np.int64).reshape(len(robots), n)
+    # plain lists while the matrix is small and edited (numpy only for the solver)
+    m = [[int(x) for x in row[:n]] for row in cost]
     if previous is not None and switch_cost:
         for prole, rob in previous.roles:
             if rob in robots and prole < n:
-                m[robots.index(rob), prole] -= switch_cost
+                m[robots.index(rob)][prole] -= switch_cost
     # pinned roles whose robot plays: fixed; the rest solved
     fixed_pairs: list[tuple[int, int]] = []
     free_rows = list(range(len(robots)))
@@ -195,14 +203,17 @@ def assign(robots: Sequence[int], roles: Sequence[RoleSpec], cost: Sequence[Sequ
     if not fixed_pairs:
         sub = m
     elif free_rows and free_cols:
-        sub = m[np.ix_(free_rows, free_cols)]
+        sub = [[m[i][j] for j in free_cols] for i in free_rows]
     else:
-        sub = np.zeros((0, 0), np.int64)
+        sub = []
     if method is Method.FIXED and fixed_roles:
-        pairs = _solve_fixed(m, robots, n, fixed_roles, fixed_pairs)
+        pairs = _solve_fixed(np.array(m, dtype=np.int64).reshape(len(robots), n), robots, n,
+                             fixed_roles, fixed_pairs)
     else:
-        solved = (_solve_hungarian(sub) if method is Method.HUNGARIAN or method is Method.FIXED
-                  else _solve_greedy(sub)) if sub.size else []
+        size = len(sub) * len(sub[0]) if sub else 0
+        arr = np.array(sub, dtype=np.int64).reshape(len(sub), len(sub[0])) if size else None
+        solved = (_solve_hungarian(arr) if method is Method.HUNGARIAN or method is Method.FIXED
+                  else _solve_greedy(arr)) if arr is not None else []
         pairs = fixed_pairs + [(free_rows[a], free_cols[b]) for a, b in solved]
     total = int(sum(int(cost[i][j]) for i, j in pairs))
     out = tuple(sorted((filled[j].index, robots[i]) for i, j in pairs))

@@ -133,12 +133,99 @@ def playbook_hash(text: str | bytes) -> str:
 # --------------------------------------------------------------------- encoding
 
 
+class _Mac:
+    """HMAC-SHA256 (RFC 2104) under one key, with the keyed inner and outer SHA-256
+    states computed once: a tag is two ``copy()`` s, two updates and two digests.
+    It equals ``hmac.new(key, MAGIC + body, hashlib.sha256).digest()`` (tested)."""
+
+    __slots__ = ("inner", "outer")
+
+    def __init__(self, key: bytes) -> None:
+        k = hashlib.sha256(key).digest() if len(key) > 64 else key
+        k = k.ljust(64, b"\0")
+        self.inner = hashlib.sha256(k.translate(_IPAD))
+        self.inner.update(MAGIC)
+        self.outer = hashlib.sha256(k.translate(_OPAD))
+
+    def tag(self, body: bytes) -> bytes:
+        """The tag of ``MAGIC + body``."""
+        i = self.inner.copy()
+        i.update(body)
+        o = self.outer.copy()
+        o.update(i.digest())
+        return o.digest()
+
+
+_IPAD = bytes(x ^ 0x36 for x in range(256))
+_OPAD = bytes(x ^ 0x5C for x in range(256))
+_macs: dict[bytes, _Mac] = {}
+
+
+def _mac(key: bytes) -> _Mac:
+    m = _macs.get(key)
+    if m is None:
+        if len(_macs) >= 64:
+            _macs.clear()
+        m = _macs[key] = _Mac(bytes(key))
+    return m
+
+
 def _tag(key: bytes, body: bytes) -> bytes:
-    return hmac.new(key, MAGIC + body, hashlib.sha256).digest()
+    return _mac(key).tag(body)
+
+
+_jstr = json.encoder.encode_basestring_ascii  # what json.dumps uses (ensure_ascii)
+_jint = int.__repr__  # raises TypeError for anything that is not an int
+
+
+def _ints_json(xs: tuple[int, ...]) -> str:
+    return "[" + ",".join(map(_jint, xs)) + "]"
+
+
+def _body(msg: Beacon) -> str:
+    """The beacon's compact JSON, written field by field in sorted key order: the
+    same text as :func:`_body_json` (tested), several times faster."""
+    p = []
+    if msg.assignment:
+        p.append('"a":' + _ints_json(msg.assignment))
+    p.append('"c":' + _jint(msg.cycle))
+    p.append('"e":' + _jint(msg.epoch))
+    g = msg.progress
+    if g is not None:
+        p.append(f'"g":[{_jint(g.role)},{_jint(g.tactic)},{_jstr(g.state)}]')
+    p.append('"h":' + _jstr(msg.playbook))
+    if msg.consumed:
+        p.append('"k":[' + ",".join(map(_ints_json, msg.consumed)) + "]")
+    if msg.cost_robots:
+        p.append('"m":[' + ",".join(map(_ints_json, msg.costs)) + "]")
+    if msg.play is not None:
+        p.append('"p":' + _jstr(msg.play))
+    p.append('"q":' + _jint(msg.seq))
+    if msg.cost_robots:
+        p.append('"r":' + _ints_json(msg.cost_robots))
+    p.append('"s":' + _jint(msg.sender))
+    p.append('"t":' + _jint(msg.team))
+    if msg.vote is not None:
+        p.append('"v":' + _jstr(msg.vote))
+    if msg.events:
+        p.append('"x":[' + ",".join(
+            f'[{_jint(ev.event_id)},{_jstr(ev.name)},'
+            f'{"null" if ev.role is None else _jint(ev.role)},{_jint(ev.cycle)}]'
+            for ev in msg.events) + "]")
+    return "{" + ",".join(p) + "}"
 
 
 def encode(msg: Beacon, key: bytes) -> bytes:
     """The authenticated wire form of ``msg`` under ``key``."""
+    try:
+        body = _body(msg).encode()
+    except (TypeError, AttributeError):  # not the schema's types: json decides
+        body = _body_json(msg)
+    return MAGIC + _tag(key, body) + body
+
+
+def _body_json(msg: Beacon) -> bytes:
+    """The body by :func:`json.dumps` (the reference for :func:`_body`)."""
     d: dict[str, Any] = {"t": msg.team, "s": msg.sender, "e": msg.epoch, "q": msg.seq,
                          "c": msg.cycle, "h": msg.playbook}
     if msg.vote is not None:
@@ -156,8 +243,7 @@ def encode(msg: Beacon, key: bytes) -> bytes:
         d["k"] = [list(c) for c in msg.consumed]
     if msg.progress is not None:
         d["g"] = [msg.progress.role, msg.progress.tactic, msg.progress.state]
-    body = json.dumps(d, separators=(",", ":"), sort_keys=True).encode()
-    return MAGIC + _tag(key, body) + body
+    return json.dumps(d, separators=(",", ":"), sort_keys=True).encode()
 
 
 def decode(data: bytes, key: bytes) -> Beacon:
@@ -195,7 +281,7 @@ def _decode(data: bytes, key: bytes) -> Beacon:
     if not hmac.compare_digest(tag, _tag(key, body)):
         raise MessageError(DropKind.FORGED, "authentication tag does not match the team key")
     try:
-        d = json.loads(body, parse_constant=_no_constant)
+        d = _DECODER.decode(body.decode(json.detect_encoding(body), "surrogatepass"))
     except (ValueError, RecursionError) as exc:
         raise MessageError(DropKind.MALFORMED, f"body is not JSON ({exc})") from None
     return _validate(d)
@@ -203,6 +289,10 @@ def _decode(data: bytes, key: bytes) -> Beacon:
 
 def _no_constant(name: str) -> Any:
     raise ValueError(f"{name} is not allowed")
+
+
+_DECODER = json.JSONDecoder(parse_constant=_no_constant)
+"""What ``json.loads(body, parse_constant=_no_constant)`` builds at every call."""
 
 
 _KEYS = frozenset("tseqchvparmxkg")

@@ -20,7 +20,7 @@ The node never sees the simulator or the playbook text; the agent of
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 from stp.runtime.agreement import QuorumMode, Tally, VoteBook, tally
 from stp.runtime.inbox import Inbox
@@ -109,9 +109,9 @@ class AgreementNode:
         fields (assignment, costs, events, progress)."""
         c = self.config
         self.seq += 1
-        b = Beacon(c.team, self.robot_id, self.epoch, self.seq,
-                   self.cycle if self.cycle is not None else 0, c.playbook, self.vote, self.current)
-        return replace(b, **extra) if extra else b  # type: ignore[arg-type]
+        return Beacon(c.team, self.robot_id, self.epoch, self.seq,  # type: ignore[arg-type]
+                      self.cycle if self.cycle is not None else 0, c.playbook, self.vote,
+                      self.current, **extra)
 
     def frame(self, **extra: object) -> bytes:
         """This tick's beacon, encoded and authenticated."""

@@ -23,7 +23,7 @@ resolved IR marks ``tick`` (cmd02 ``dynamic(...)``), evaluated every tick.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 from stp.lang import ir
@@ -37,6 +37,19 @@ __all__ = ["RoleState", "RoleRunner"]
 
 _OUTCOME = {ir.SkillOutcome.SUCCEEDED: SkillStatus.SUCCEEDED,
             ir.SkillOutcome.FAILED: SkillStatus.FAILED}
+
+
+_CONTEXT_SLOTS = Context.__slots__
+
+
+def _with_locals(ctx: Context, local: dict[str, Any]) -> Context:
+    """``dataclasses.replace(ctx, locals=local)`` without its per-call field
+    introspection (every control tick)."""
+    c = object.__new__(Context)
+    for name in _CONTEXT_SLOTS:
+        object.__setattr__(c, name, getattr(ctx, name))
+    c.locals = local
+    return c
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,6 +82,7 @@ class RoleRunner:
     locals: dict[str, Any] = field(default_factory=dict)
     _tick_args: dict[str, Compiled] = field(default_factory=dict)
     _cache: dict[int, Compiled] = field(default_factory=dict)
+    _states: dict[tuple[int, str], r.State] = field(default_factory=dict)
 
     # ------------------------------------------------------------------ helpers
     def _f(self, e: Any) -> Compiled:
@@ -84,7 +98,16 @@ class RoleRunner:
         return self.res.tactics[self._calls()[self.tactic].tactic]
 
     def _ctx(self, ctx: Context) -> Context:
-        return replace(ctx, locals={**ctx.locals, **self.locals})
+        if not self.locals:
+            return ctx  # nothing to add: the same bindings
+        return _with_locals(ctx, {**ctx.locals, **self.locals})
+
+    def _state(self) -> r.State:
+        key = (self.tactic, self.state)
+        st = self._states.get(key)
+        if st is None:
+            st = self._states[key] = self._tactic().state(self.state)
+        return st
 
     def progress(self) -> RoleState:
         """The role's current position (for messages and annotations)."""
@@ -166,7 +189,7 @@ class RoleRunner:
                 self.locals[k] = f(self._ctx(ctx))
             except EvalError:
                 self.locals[k] = None
-        st = self._tactic().state(self.state)
+        st = self._state()
         status = None
         if st.action is not None:
             status = self._run_skill(st.action, ctx)
