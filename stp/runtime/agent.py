@@ -177,17 +177,18 @@ class Agent:
         self.plays = {n: res.plays[n] for n, _ in playbook.plays}
         if playbook.default_play and playbook.default_play in res.plays:
             self.plays.setdefault(playbook.default_play, res.plays[playbook.default_play])
-        self._pre = {n: compile_expr(p.precondition) for n, p in self.plays.items()}
-        self._inv = {n: compile_expr(p.invariant) for n, p in self.plays.items()}
-        self._done = {n: tuple((o.value, compile_expr(e)) for o, e in p.done)
+        self._pre = {n: _compiled(p.precondition) for n, p in self.plays.items()}
+        self._inv = {n: _compiled(p.invariant) for n, p in self.plays.items()}
+        self._done = {n: tuple((o.value, _compiled(e)) for o, e in p.done)
                       for n, p in self.plays.items()}
         self._targets: dict[tuple[str, int], Compiled | None] = {
-            (n, role.index): (compile_expr(role.target) if role.target is not None else None)
+            (n, role.index): (_compiled(role.target) if role.target is not None else None)
             for n, p in self.plays.items() for role in p.roles}
         exprs: list[Any] = []
         for p in self.plays.values():
             exprs += [p.precondition, p.invariant] + [e for _, e in p.done]
-        self._held = [(p, compile_expr(p.body)) for p in held_predicates(exprs) if p.body is not None]
+        self._held = [(p, _compiled(p.body)) for p in _held_predicates(res, playbook, exprs)
+                      if p.body is not None]
         self.holds = HoldTimers()
         self.events = TeamEvents(self.robot_id, epoch)
         self.runner: RoleRunner | None = None
@@ -458,7 +459,53 @@ def decision_params(program: Program) -> dict[str, tuple[str, ...]]:
             if isinstance(d, ir.DecisionDecl)}
 
 
+_COMPILED: dict[int, tuple[Any, Compiled]] = {}
+_HASHES: dict[tuple[int, int], tuple[Resolved, r.Playbook, str]] = {}
+
+
+def _compiled(e: Any) -> Compiled:
+    """:func:`compile_expr`, once per resolved node and process (a compiled
+    expression is a pure closure; the node is kept alive so its id stays its own).
+    Every attack of an experiment makes new agents for the same playbook."""
+    hit = _COMPILED.get(id(e))
+    if hit is not None and hit[0] is e:
+        return hit[1]
+    if len(_COMPILED) >= 4096:
+        _COMPILED.clear()
+    f = compile_expr(e)
+    _COMPILED[id(e)] = (e, f)
+    return f
+
+
+_HELD: dict[tuple[int, int], tuple[Resolved, r.Playbook, tuple[r.Pred, ...]]] = {}
+
+
+def _held_predicates(res: Resolved, pb: r.Playbook, exprs: list[Any]) -> tuple[r.Pred, ...]:
+    """:func:`held_predicates` of the playbook's conditions, once per (resolved
+    program, playbook) and process."""
+    hit = _HELD.get((id(res), id(pb)))
+    if hit is not None and hit[0] is res and hit[1] is pb:
+        return hit[2]
+    if len(_HELD) >= 64:
+        _HELD.clear()
+    held = held_predicates(exprs)
+    _HELD[(id(res), id(pb))] = (res, pb, held)
+    return held
+
+
 def _hash_playbook(res: Resolved, pb: r.Playbook) -> str:
+    """:func:`_playbook_hash`, once per (resolved program, playbook) and process."""
+    hit = _HASHES.get((id(res), id(pb)))
+    if hit is not None and hit[0] is res and hit[1] is pb:
+        return hit[2]
+    if len(_HASHES) >= 64:
+        _HASHES.clear()
+    h = _playbook_hash(res, pb)
+    _HASHES[(id(res), id(pb))] = (res, pb, h)
+    return h
+
+
+def _playbook_hash(res: Resolved, pb: r.Playbook) -> str:
     """A hash of what the team must share: the playbook's plays (names, weights,
     conditions, roles) and selection rule, from their resolved form."""
     parts = [pb.name, pb.selection.value, str(pb.default_play)]

@@ -313,9 +313,17 @@ def _int(d: dict[str, Any], k: str, lo: int, hi: int) -> int:
 
 
 def _name(v: object, field: str) -> str:
+    if type(v) is str and v in _good_names:
+        return v
     if not isinstance(v, str) or not _NAME.match(v):
         raise _bad(field, "an identifier", v)
+    if len(_good_names) < 1024:
+        _good_names.add(v)
     return v
+
+
+_good_names: set[object] = set()
+"""Names that passed :data:`_NAME` (a team sends the same few every tick)."""
 
 
 def _ints(v: object, field: str, lo: int, hi: int, max_len: int) -> tuple[int, ...]:
@@ -330,8 +338,8 @@ def _ints(v: object, field: str, lo: int, hi: int, max_len: int) -> tuple[int, .
 def _validate(d: object) -> Beacon:
     if not isinstance(d, dict):
         raise _bad("(body)", "an object", d)
-    extra = set(d) - _KEYS
-    if extra:
+    if not _KEYS.issuperset(d):
+        extra = set(d) - _KEYS
         raise MessageError(DropKind.MALFORMED, f"unknown field(s) {sorted(extra)}")
     team = _int(d, "t", 0, 255)
     sender = _int(d, "s", 0, 255)

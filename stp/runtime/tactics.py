@@ -40,6 +40,21 @@ _OUTCOME = {ir.SkillOutcome.SUCCEEDED: SkillStatus.SUCCEEDED,
 
 
 _CONTEXT_SLOTS = Context.__slots__
+_COMPILED: dict[int, tuple[Any, Compiled]] = {}
+
+
+def _compiled(e: Any) -> Compiled:
+    """:func:`compile_expr`, once per resolved node and process (compiled
+    expressions are pure closures; the node is kept so that its id stays its own):
+    every play start makes new runners for the same tactics."""
+    hit = _COMPILED.get(id(e))
+    if hit is not None and hit[0] is e:
+        return hit[1]
+    if len(_COMPILED) >= 4096:
+        _COMPILED.clear()
+    f = compile_expr(e)
+    _COMPILED[id(e)] = (e, f)
+    return f
 
 
 def _with_locals(ctx: Context, local: dict[str, Any]) -> Context:
@@ -88,7 +103,7 @@ class RoleRunner:
     def _f(self, e: Any) -> Compiled:
         f = self._cache.get(id(e))
         if f is None:
-            f = self._cache[id(e)] = compile_expr(e)
+            f = self._cache[id(e)] = _compiled(e)
         return f
 
     def _calls(self) -> tuple[r.TacticCall, ...]:
