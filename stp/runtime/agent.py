@@ -353,11 +353,9 @@ class Agent:
         lim = ({self.robot_id: motion_limits_of(self.robot)} if self.config.cost is CostKind.TIME
                else None)  # distances need no limits (and the protocol check is slow)
         rs = list(robots)
-        cost = cost_matrix(rs, pos, specs, self.config.cost, lim)
         method = Method.FIXED if play.fixed_roles else self.config.method
         kw: dict[str, Any] = dict(method=method, previous=cur.assignment,
                                   switch_cost=self.config.switch_cost, fixed_roles=play.fixed_roles)
-        own = assign(rs, specs, cost, **kw)
         if self.config.agreement is AgreementMode.LOWEST_ID:
             props = {}
             for sender, b in self.node.peers.items():
@@ -365,8 +363,15 @@ class Agent:
                         and len(b.assignment) == len(play.roles)):
                     pairs = tuple((i, rob) for i, rob in enumerate(b.assignment) if rob >= 0)
                     props[sender] = Assignment(pairs, 0)
+            lowest = min(props, default=None)
+            if lowest is not None and lowest < self.robot_id:
+                cur.assignment = props[lowest]  # what agree() picks: its own is not needed
+                return
+            own = assign(rs, specs, cost_matrix(rs, pos, specs, self.config.cost, lim), **kw)
             cur.assignment = agree(AgreementMode.LOWEST_ID, self.robot_id, own, props)
         else:
+            cost = cost_matrix(rs, pos, specs, self.config.cost, lim)
+            own = assign(rs, specs, cost, **kw)
             # average the matrices every robot sent in the previous cycle (its own
             # included), so that robots that received the same ones agree exactly
             c = self.node.cycle if self.node.cycle is not None else 0
