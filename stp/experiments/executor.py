@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from stp.errors import ConfigError
-from stp.experiments.runner import run_attack
+from stp.experiments.runner import preload, run_attack
 
 __all__ = ["Task", "run_tasks", "default_jobs", "code_digest", "WorkerMismatch", "BACKENDS",
            "RAY_RETRIES"]
@@ -84,7 +84,10 @@ def _context() -> Any:
 
 def _run_pool(cfg_json: dict[str, Any], tasks: Sequence[Task], jobs: int,
               on_result: Callable[[dict[str, Any]], None]) -> None:
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=_context())
+    ctx = _context()
+    if ctx.get_start_method() == "fork":
+        preload(cfg_json, tasks)  # the workers inherit the imports and compiled arms
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
     pending: set[Future[dict[str, Any]]] = set()
     it = iter(tasks)
     try:

@@ -29,7 +29,7 @@ from stp.errors import ConfigError
 from stp.experiments.config import AttackConfig, attack_seed
 
 __all__ = ["AttackResult", "run_attack", "arm_spec", "playbook_digest", "build_env",
-           "compiled_arm", "RESULT_FIELDS"]
+           "compiled_arm", "preload", "RESULT_FIELDS"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -171,6 +171,20 @@ def build_env(cfg: AttackConfig, zone: int, arm: str) -> tuple[Any, Any]:
                       passes_for_possession=cfg.passes_for_possession)
     env = SimEnv(scenario, _sim_config(cfg), own_policy=team)
     return env, team
+
+
+def preload(cfg_json: dict[str, Any], tasks: Any) -> None:
+    """Import and compile everything the attacks of ``tasks`` (``(zone, attack,
+    arm)``) need, in this process, so that worker processes forked from it start
+    warm instead of each importing the runtime and the simulator again (about 1 s
+    of CPU per worker on this machine, more under load)."""
+    import numpy.random  # noqa: F401  (the sim's streams)
+
+    import stp.sim.robot_impl  # noqa: F401  (imported at the agents' first reset)
+
+    cfg = AttackConfig.from_json(cfg_json)
+    for zone, arm in sorted({(z, arm) for z, _a, arm in tasks}):
+        build_env(cfg, zone, arm)
 
 
 def run_attack(cfg_json: dict[str, Any], zone: int, attack: int, arm: str) -> dict[str, Any]:
