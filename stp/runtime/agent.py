@@ -357,18 +357,21 @@ class Agent:
         kw: dict[str, Any] = dict(method=method, previous=cur.assignment,
                                   switch_cost=self.config.switch_cost, fixed_roles=play.fixed_roles)
         if self.config.agreement is AgreementMode.LOWEST_ID:
-            props = {}
+            # agree() executes the proposal of the lowest id among this robot and the
+            # teammates that propose for this play: only that one is built, and this
+            # robot solves only when it is the lowest itself
+            lowest: Beacon | None = None
             for sender, b in self.node.peers.items():
-                if (self._peer_play(b) == cur.name and sender in robots
+                if (sender < self.robot_id and (lowest is None or sender < lowest.sender)
+                        and self._peer_play(b) == cur.name and sender in robots
                         and len(b.assignment) == len(play.roles)):
-                    pairs = tuple((i, rob) for i, rob in enumerate(b.assignment) if rob >= 0)
-                    props[sender] = Assignment(pairs, 0)
-            lowest = min(props, default=None)
-            if lowest is not None and lowest < self.robot_id:
-                cur.assignment = props[lowest]  # what agree() picks: its own is not needed
+                    lowest = b
+            if lowest is not None:
+                pairs = tuple((i, rob) for i, rob in enumerate(lowest.assignment) if rob >= 0)
+                cur.assignment = Assignment(pairs, 0)
                 return
             own = assign(rs, specs, cost_matrix(rs, pos, specs, self.config.cost, lim), **kw)
-            cur.assignment = agree(AgreementMode.LOWEST_ID, self.robot_id, own, props)
+            cur.assignment = agree(AgreementMode.LOWEST_ID, self.robot_id, own, {})
         else:
             cost = cost_matrix(rs, pos, specs, self.config.cost, lim)
             own = assign(rs, specs, cost, **kw)

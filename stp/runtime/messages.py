@@ -254,9 +254,10 @@ def decode(data: bytes, key: bytes) -> Beacon:
     Decoding is a pure function of the bytes and the key, so results are memoised
     (:data:`DECODE_CACHE` frames): in one process, the agents of a simulated team
     receive the same frame and check it once. Failures are not cached."""
-    if not isinstance(data, bytes | bytearray | memoryview):
-        raise MessageError(DropKind.MALFORMED, f"expected bytes, got {type(data).__name__}")
-    data = bytes(data)
+    if type(data) is not bytes:
+        if not isinstance(data, bytes | bytearray | memoryview):
+            raise MessageError(DropKind.MALFORMED, f"expected bytes, got {type(data).__name__}")
+        data = bytes(data)
     hit = _cache.get((data, key))
     if hit is not None:
         return hit
