@@ -10,7 +10,9 @@
 3. Zenoh round trip between two processes on loopback: median and p99.
 
 Targets (issue 9): the decision cycle (selection, vote, assignment) under 100 us
-with 5 robots and under 300 us with 11; selection is not included here yet.
+with 5 robots and under 300 us with 11 (the attack's figure 4 has selection, with
+4 robots); a control tick of the simulator and 4 agents within 500 us; a full
+attack at 100x real time on one core.
 """
 
 from __future__ import annotations
@@ -157,45 +159,74 @@ def zenoh_round_trip(count: int = 2000) -> tuple[float, float] | None:
     return statistics.median(rtts) / 1000.0, rtts[int(0.99 * len(rtts))] / 1000.0
 
 
-def attack_speed(seeds: tuple[int, ...] = (1, 2, 4, 5)) -> tuple[float, float, float]:
-    """Real-time factor of full attacks from zone 1 (4 agents over SimulatedNetwork
-    against the 2 scripted defenders, Section 5 playbook), and the median cost of one
-    agent tick (conditions, vote, assignment, tactic and skill) in microseconds, and
-    its share of the wall time."""
+def attack_speed(seeds: tuple[int, ...] = (1, 2, 4, 5, 7, 8)) -> dict[str, float]:
+    """Full attacks from zone 1 (4 agents over SimulatedNetwork against the 2
+    scripted defenders, Section 5 playbook, the experiment's sensing): the
+    real-time factor by wall and by CPU time of this process, and medians of one
+    agent tick (microseconds) split into its parts: receiving and authenticating
+    the teammates' frames, encoding and authenticating its own, executing its
+    tactic (interpreter and the simulator's skill), and the rest, which is the
+    decision cycle proper (hold timers, the playbook's conditions, vote and tally,
+    role assignment, event bookkeeping, the annotation)."""
     from stp.lang.loader import compile_file
     from stp.runtime.agent import Agent, AgentConfig
+    from stp.runtime.node import AgreementNode
     from stp.runtime.sim_team import AgentTeam
     from stp.sim.env import SimEnv
     from stp.sim.scenarios import Attack
 
     comp = compile_file("playbooks/paper/section5.stp")
     res = comp.resolved
-    sim_s = wall_s = 0.0
-    ticks: list[int] = []
-    orig = Agent.tick
+    sim_s = wall_s = cpu_s = 0.0
+    parts: dict[str, list[int]] = {"tick": [], "receive": [], "frame": [], "execute": []}
+    acc = {"receive": 0, "frame": 0, "execute": 0}
+    originals = (Agent.tick, Agent._execute, AgreementNode.receive, AgreementNode.frame)
 
-    def timed(self: Agent, now_s: float | None = None):  # type: ignore[no-untyped-def]
+    def timed(name: str, fn):  # type: ignore[no-untyped-def]
+        def wrapper(*a, **kw):  # type: ignore[no-untyped-def]
+            t0 = time.perf_counter_ns()
+            out = fn(*a, **kw)
+            acc[name] += time.perf_counter_ns() - t0
+            return out
+        return wrapper
+
+    def timed_tick(self: Agent, now_s: float | None = None):  # type: ignore[no-untyped-def]
+        for k in acc:
+            acc[k] = 0
         t0 = time.perf_counter_ns()
-        out = orig(self, now_s)
-        ticks.append(time.perf_counter_ns() - t0)
+        out = originals[0](self, now_s)
+        parts["tick"].append(time.perf_counter_ns() - t0)
+        for k, v in acc.items():
+            parts[k].append(v)
         return out
 
-    Agent.tick = timed  # type: ignore[method-assign]
+    Agent.tick = timed_tick  # type: ignore[method-assign]
+    Agent._execute = timed("execute", originals[1])  # type: ignore[method-assign]
+    AgreementNode.receive = timed("receive", originals[2])  # type: ignore[method-assign]
+    AgreementNode.frame = timed("frame", originals[3])  # type: ignore[method-assign]
     try:
         for seed in seeds:
             team = AgentTeam(res, res.playbook("section5"), AgentConfig(key=b"bench team key"),
                              program=comp.program)
             env = SimEnv(Attack(zone=1), own_policy=team)
             env.reset(seed=seed)
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             for _ in range(int(20.0 / env.dt_s)):
                 if env.step().terminated:
                     break
             wall_s += time.perf_counter() - t0
+            cpu_s += time.process_time() - c0
             sim_s += env.t_s
     finally:
-        Agent.tick = orig  # type: ignore[method-assign]
-    return sim_s / wall_s, statistics.median(ticks) / 1000.0, sum(ticks) / 1e9 / wall_s
+        Agent.tick, Agent._execute, AgreementNode.receive, AgreementNode.frame = originals  # type: ignore[method-assign]
+    rest = [t - r - f - e for t, r, f, e in zip(parts["tick"], parts["receive"], parts["frame"],
+                                                 parts["execute"], strict=True)]
+    med = {k: statistics.median(v) / 1000.0 for k, v in parts.items()}
+    return {"rtf_wall": sim_s / wall_s, "rtf_cpu": sim_s / cpu_s, "sim_s": sim_s,
+            "control_tick_us": cpu_s / (sim_s / 0.05) * 1e6,
+            "agents_share": sum(parts["tick"]) / 1e9 / wall_s,
+            "tick_us": med["tick"], "receive_us": med["receive"], "frame_us": med["frame"],
+            "execute_us": med["execute"], "decision_us": statistics.median(rest) / 1000.0}
 
 
 def main() -> int:
@@ -214,10 +245,16 @@ def main() -> int:
         b = role_switches(noise, 100)
         print(f"role switches/min, 5 robots still, sensing noise {noise * 100:.0f} cm: "
               f"{a:.2f} without hysteresis, {b:.2f} with 100 mm switching cost")
-    rtf, tick_us, share = attack_speed()
-    print(f"full attack, zone 1, 4 agents + 2 scripted defenders: {rtf:.1f}x real time "
-          f"(target 100x); one agent tick median {tick_us:.0f} us, agents {share * 100:.0f}% "
-          "of the wall time")
+    a = attack_speed()
+    print(f"full attack, zone 1, 4 agents + 2 scripted defenders ({a['sim_s']:.0f} simulated s): "
+          f"{a['rtf_cpu']:.1f}x real time per CPU second of this process, {a['rtf_wall']:.1f}x by "
+          f"wall time (target 100x on one core); one control tick (simulator + 4 agents) "
+          f"{a['control_tick_us']:.0f} us of CPU (budget 500 us); agents "
+          f"{a['agents_share'] * 100:.0f}% of the wall time")
+    print(f"  one agent tick, median {a['tick_us']:.0f} us: decision cycle (conditions, vote, "
+          f"tally, assignment, events, annotation) {a['decision_us']:.0f} us (target 100 us, 4 "
+          f"robots), receiving and authenticating 3 frames {a['receive_us']:.0f} us, encoding its "
+          f"own {a['frame_us']:.0f} us, tactic and skill {a['execute_us']:.0f} us")
     rt = zenoh_round_trip()
     if rt is None:
         print("zenoh round trip: eclipse-zenoh not installed")

@@ -6,8 +6,7 @@ position to each role's target, quantised to integer millimetres or milliseconds
 so that every robot computes exactly the same matrix from the same inputs and
 averaging is exact. Methods:
 
-- ``hungarian``: minimum total cost (:func:`lsap`, SciPy's ``linear_sum_assignment``
-  ported line by line);
+- ``hungarian``: minimum total cost (``scipy.optimize.linear_sum_assignment``);
 - ``greedy``: the CMDragons 2002 release's assignment: roles in priority order,
   each takes the cheapest robot still free (ties: lowest id);
 - ``fixed``: cmd02 ``FIXEDROLES``: the play lists role permutations; the ``k``-th
@@ -32,9 +31,9 @@ import itertools
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from stp.errors import ConfigError
 from stp.robot import DEFAULT_MOTION_LIMITS, MotionLimits
@@ -153,91 +152,9 @@ def cost_matrix(robots: Sequence[int], positions: Mapping[int, Vec], roles: Sequ
     return tuple(rows)
 
 
-def _solve_hungarian(cost: Any) -> list[tuple[int, int]]:
-    rows = cost.tolist() if isinstance(cost, np.ndarray) else cost
-    return lsap(rows)
-
-
-_INF = math.inf
-
-
-def lsap(cost: Sequence[Sequence[float]]) -> list[tuple[int, int]]:
-    """Minimum-cost assignment of a rectangular matrix, as ``(row, column)`` pairs
-    by row: a line-by-line port of SciPy's ``linear_sum_assignment``
-    (``rectangular_lsap.cpp``: Crouse's shortest augmenting path, 2016), in
-    doubles, with its tie rules (columns scanned from the last, a free column
-    preferred on a tie; a tall matrix solved transposed). Equal ties give equal
-    choices, so that trajectories do not depend on which solver ran; a test
-    compares the two on tie-heavy matrices. On the team's 4x4 to 11x11 matrices it
-    is as fast as the SciPy call with its array conversions, and it spares every
-    worker process the ~0.5-2 s import of ``scipy.optimize``."""
-    nr = len(cost)
-    nc = len(cost[0]) if nr else 0
-    if nr == 0 or nc == 0:
-        return []
-    transpose = nc < nr
-    if transpose:
-        c = [[float(cost[i][j]) for i in range(nr)] for j in range(nc)]
-        nr, nc = nc, nr
-    else:
-        c = [[float(x) for x in row] for row in cost]
-    u = [0.0] * nr
-    v = [0.0] * nc
-    path = [-1] * nc
-    col4row = [-1] * nr
-    row4col = [-1] * nc
-    for cur in range(nr):
-        min_val = 0.0
-        remaining = list(range(nc - 1, -1, -1))
-        num_remaining = nc
-        sr = [False] * nr
-        sc = [False] * nc
-        spc = [_INF] * nc
-        i = cur
-        sink = -1
-        while sink == -1:
-            index = -1
-            lowest = _INF
-            sr[i] = True
-            ci, ui = c[i], u[i]
-            for it in range(num_remaining):
-                j = remaining[it]
-                r = min_val + ci[j] - ui - v[j]
-                if r < spc[j]:
-                    path[j] = i
-                    spc[j] = r
-                if spc[j] < lowest or (spc[j] == lowest and row4col[j] == -1):
-                    lowest = spc[j]
-                    index = it
-            min_val = lowest
-            if min_val == _INF:
-                raise ConfigError("cost matrix is infeasible")
-            j = remaining[index]
-            if row4col[j] == -1:
-                sink = j
-            else:
-                i = row4col[j]
-            sc[j] = True
-            num_remaining -= 1
-            remaining[index] = remaining[num_remaining]
-        u[cur] += min_val
-        for k in range(nr):
-            if sr[k] and k != cur:
-                u[k] += min_val - spc[col4row[k]]
-        for k in range(nc):
-            if sc[k]:
-                v[k] -= min_val - spc[k]
-        j = sink
-        while True:
-            i = path[j]
-            row4col[j] = i
-            col4row[i], j = j, col4row[i]
-            if i == cur:
-                break
-    if transpose:
-        order = sorted(range(nr), key=col4row.__getitem__)
-        return [(col4row[k], k) for k in order]
-    return [(i, col4row[i]) for i in range(nr)]
+def _solve_hungarian(cost: np.ndarray) -> list[tuple[int, int]]:
+    r, c = linear_sum_assignment(cost)
+    return list(zip(r.tolist(), c.tolist(), strict=True))
 
 
 def _solve_greedy(cost: np.ndarray) -> list[tuple[int, int]]:
@@ -318,7 +235,8 @@ def _solve_fixed(m: np.ndarray, robots: list[int], n: int, perms: Sequence[Seque
         if best is None or c < best_cost:
             best, best_cost = pairs, c
     if best is None:  # no listed permutation fits: the optimum, as without FIXEDROLES
-        return lsap(m.tolist())
+        r, c = linear_sum_assignment(m)
+        return list(zip(r.tolist(), c.tolist(), strict=True))
     return best
 
 

@@ -1,21 +1,25 @@
 """The runtime's fast paths equal the references they replace: the
 field-by-field beacon JSON equals ``json.dumps``, the keyed HMAC states equal
-``hmac.new``, and the ported assignment solver equals SciPy's
-``linear_sum_assignment`` pair for pair, ties included (so trajectories do not
-depend on which one ran)."""
+``hmac.new``."""
 
 from __future__ import annotations
 
 import hashlib
 import hmac
 
-import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.optimize import linear_sum_assignment
 
-from stp.runtime.assignment import lsap
-from stp.runtime.messages import MAGIC, Beacon, LatchedEvent, RoleProgress, _body, _body_json, _tag, encode
+from stp.runtime.messages import (
+    MAGIC,
+    Beacon,
+    LatchedEvent,
+    RoleProgress,
+    _body,
+    _body_json,
+    _tag,
+    encode,
+)
 
 PB = "0123456789abcdef"
 names = st.from_regex(r"[A-Za-z_][A-Za-z0-9_]{0,20}", fullmatch=True)
@@ -52,16 +56,3 @@ def test_a_field_of_the_wrong_type_goes_through_json() -> None:
 @given(st.binary(min_size=1, max_size=200), st.binary(max_size=300))
 def test_keyed_hmac_equals_hmac_new(key: bytes, body: bytes) -> None:
     assert _tag(key, body) == hmac.new(key, MAGIC + body, hashlib.sha256).digest()
-
-
-def test_lsap_equals_scipy_on_tie_heavy_matrices() -> None:
-    rng = np.random.default_rng(0)
-    for trial in range(4000):
-        nr, nc = int(rng.integers(1, 9)), int(rng.integers(1, 9))
-        hi = int(rng.choice([2, 3, 5, 1000, 10**9]))
-        m = rng.integers(0, hi, size=(nr, nc)) - 300 * rng.integers(0, 2, size=(nr, nc))
-        if trial % 7 == 0:
-            m[:] = m[0, 0]
-        r, c = linear_sum_assignment(m)
-        assert lsap(m.tolist()) == list(zip(r.tolist(), c.tolist(), strict=True)), m
-    assert lsap([]) == [] and lsap([[]]) == []
