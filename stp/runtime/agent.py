@@ -336,6 +336,11 @@ class Agent:
         play = self.plays[cur.name]
         if play.fixed_roles and cur.assignment is not None:
             return
+        lowest_id = self.config.agreement is AgreementMode.LOWEST_ID
+        won = self._lowest_proposal(cur.name, play, robots) if lowest_id else None
+        if won is not None and _pure_targets(play):
+            cur.assignment = won  # what agree() picks; the targets have no effects to keep
+            return
         roles = list(filled_roles(play, len(robots)))
         ctx = self._ctx(world, world.t_s)
         specs = []
@@ -356,19 +361,9 @@ class Agent:
         method = Method.FIXED if play.fixed_roles else self.config.method
         kw: dict[str, Any] = dict(method=method, previous=cur.assignment,
                                   switch_cost=self.config.switch_cost, fixed_roles=play.fixed_roles)
-        if self.config.agreement is AgreementMode.LOWEST_ID:
-            # agree() executes the proposal of the lowest id among this robot and the
-            # teammates that propose for this play: only that one is built, and this
-            # robot solves only when it is the lowest itself
-            lowest: Beacon | None = None
-            for sender, b in self.node.peers.items():
-                if (sender < self.robot_id and (lowest is None or sender < lowest.sender)
-                        and self._peer_play(b) == cur.name and sender in robots
-                        and len(b.assignment) == len(play.roles)):
-                    lowest = b
-            if lowest is not None:
-                pairs = tuple((i, rob) for i, rob in enumerate(lowest.assignment) if rob >= 0)
-                cur.assignment = Assignment(pairs, 0)
+        if lowest_id:
+            if won is not None:  # the targets were evaluated for their decisions' effects
+                cur.assignment = won
                 return
             own = assign(rs, specs, cost_matrix(rs, pos, specs, self.config.cost, lim), **kw)
             cur.assignment = agree(AgreementMode.LOWEST_ID, self.robot_id, own, {})
@@ -388,6 +383,22 @@ class Agent:
             self._mats.setdefault(c, {})[self.robot_id] = (cur.name, tuple(rs), cost)
             for old in [k for k in self._mats if k < c - 2]:
                 del self._mats[old]
+
+    def _lowest_proposal(self, name: str, play: r.Play, robots: tuple[int, ...],
+                         ) -> Assignment | None:
+        """The proposal ``lowest-id`` agreement executes when a teammate with a lower
+        id than this robot proposes for play ``name`` (``None``: this robot is the
+        lowest, and executes its own). ``agree()`` picks the lowest id among this
+        robot and the proposers; only that proposal is built."""
+        lowest: Beacon | None = None
+        for sender, b in self.node.peers.items():
+            if (sender < self.robot_id and (lowest is None or sender < lowest.sender)
+                    and self._peer_play(b) == name and sender in robots
+                    and len(b.assignment) == len(play.roles)):
+                lowest = b
+        if lowest is None:
+            return None
+        return Assignment(tuple((i, rob) for i, rob in enumerate(lowest.assignment) if rob >= 0), 0)
 
     def _peer_play(self, b: Beacon) -> str | None:
         """The play a teammate runs, by name (its beacon says ``None`` for the default)."""
@@ -468,6 +479,31 @@ def decision_params(program: Program) -> dict[str, tuple[str, ...]]:
 
 
 _COMPILED: dict[int, tuple[Any, Compiled]] = {}
+_PURE: dict[int, tuple[r.Play, bool]] = {}
+
+
+def _pure_targets(play: r.Play) -> bool:
+    """No role target of ``play`` calls a decision function (a decision may cache
+    its value in the robot, so evaluating it has an effect on later ticks)."""
+    hit = _PURE.get(id(play))
+    if hit is not None and hit[0] is play:
+        return hit[1]
+    pure = not any(_calls_decision(role.target) for role in play.roles)
+    if len(_PURE) >= 1024:
+        _PURE.clear()
+    _PURE[id(play)] = (play, pure)
+    return pure
+
+
+def _calls_decision(node: Any) -> bool:
+    if isinstance(node, r.Decision):
+        return True
+    if isinstance(node, tuple):
+        return any(_calls_decision(x) for x in node)
+    slots = getattr(type(node), "__slots__", None)
+    if slots is None or isinstance(node, str | int | float | bool):
+        return False
+    return any(_calls_decision(getattr(node, s, None)) for s in slots if s != "span")
 _HASHES: dict[tuple[int, int], tuple[Resolved, r.Playbook, str]] = {}
 
 

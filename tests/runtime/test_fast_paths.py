@@ -56,3 +56,14 @@ def test_a_field_of_the_wrong_type_goes_through_json() -> None:
 @given(st.binary(min_size=1, max_size=200), st.binary(max_size=300))
 def test_keyed_hmac_equals_hmac_new(key: bytes, body: bytes) -> None:
     assert _tag(key, body) == hmac.new(key, MAGIC + body, hashlib.sha256).digest()
+
+
+def test_decision_calls_are_found_in_targets_and_tactics() -> None:
+    from stp.lang.loader import compile_file
+    from stp.runtime.agent import _calls_decision, _pure_targets
+
+    res = compile_file("playbooks/cmd02/main.plb").resolved
+    assert any(_calls_decision(t) for t in res.tactics.values())
+    assert not all(_calls_decision(t) for t in res.tactics.values())
+    sec5 = compile_file("playbooks/paper/section5.stp").resolved
+    assert all(_pure_targets(p) for p in sec5.plays.values())
