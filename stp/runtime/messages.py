@@ -325,6 +325,8 @@ def _name(v: object, field: str) -> str:
 
 _good_names: set[object] = set()
 """Names that passed :data:`_NAME` (a team sends the same few every tick)."""
+_good_hashes: set[str] = set()
+"""Playbook hashes that passed :data:`_HEX16`."""
 
 
 def _ints(v: object, field: str, lo: int, hi: int, max_len: int) -> tuple[int, ...]:
@@ -337,22 +339,35 @@ def _ints(v: object, field: str, lo: int, hi: int, max_len: int) -> tuple[int, .
 
 
 def _validate(d: object) -> Beacon:
-    if not isinstance(d, dict):
+    if type(d) is not dict:
         raise _bad("(body)", "an object", d)
     if not _KEYS.issuperset(d):
         extra = set(d) - _KEYS
         raise MessageError(DropKind.MALFORMED, f"unknown field(s) {sorted(extra)}")
-    team = _int(d, "t", 0, 255)
-    sender = _int(d, "s", 0, 255)
-    epoch = _int(d, "e", 0, _INT_MAX)
-    seq = _int(d, "q", 0, _INT_MAX)
-    cycle = _int(d, "c", -_INT_MAX, _INT_MAX)
-    h = d.get("h")
-    if not isinstance(h, str) or not _HEX16.match(h):
-        raise _bad("h", "16 lower-case hex digits", h)
-    vote = _name(d["v"], "v") if "v" in d else None
-    play = _name(d["p"], "p") if "p" in d else None
-    assignment = _ints(d["a"], "a", -1, 255, MAX_ROBOTS) if "a" in d else ()
+    get = d.get
+    team, sender, epoch, seq, cycle = get("t"), get("s"), get("e"), get("q"), get("c")
+    # the five header integers in one test (each one again, for the message, if not)
+    if not (type(team) is int and type(sender) is int and type(epoch) is int
+            and type(seq) is int and type(cycle) is int and 0 <= team <= 255
+            and 0 <= sender <= 255 and 0 <= epoch <= _INT_MAX and 0 <= seq <= _INT_MAX
+            and -_INT_MAX <= cycle <= _INT_MAX):
+        team = _int(d, "t", 0, 255)
+        sender = _int(d, "s", 0, 255)
+        epoch = _int(d, "e", 0, _INT_MAX)
+        seq = _int(d, "q", 0, _INT_MAX)
+        cycle = _int(d, "c", -_INT_MAX, _INT_MAX)
+    h = get("h")
+    if not (type(h) is str and h in _good_hashes):
+        if not isinstance(h, str) or not _HEX16.match(h):
+            raise _bad("h", "16 lower-case hex digits", h)
+        if len(_good_hashes) < 64:
+            _good_hashes.add(h)
+    v = get("v")
+    vote = None if v is None and "v" not in d else _name(v, "v")
+    p = get("p")
+    play = None if p is None and "p" not in d else _name(p, "p")
+    a = get("a")
+    assignment = () if a is None and "a" not in d else _ints(a, "a", -1, 255, MAX_ROBOTS)
     cost_robots: tuple[int, ...] = ()
     costs: tuple[tuple[int, ...], ...] = ()
     if ("r" in d) != ("m" in d):
