@@ -109,9 +109,9 @@ class AgreementNode:
         fields (assignment, costs, events, progress)."""
         c = self.config
         self.seq += 1
-        return Beacon(c.team, self.robot_id, self.epoch, self.seq,  # type: ignore[arg-type]
+        return Beacon(c.team, self.robot_id, self.epoch, self.seq,
                       self.cycle if self.cycle is not None else 0, c.playbook, self.vote,
-                      self.current, **extra)
+                      self.current, **extra)  # type: ignore[arg-type]
 
     def frame(self, **extra: object) -> bytes:
         """This tick's beacon, encoded and authenticated."""
