@@ -237,7 +237,7 @@ def main() -> int:
         core = f["vote_tally_us"] + f["assignment_us"]
         print(f"decision cycle, {n} robots: vote+tally {f['vote_tally_us']:.1f} us, "
               f"assignment {f['assignment_us']:.1f} us, together {core:.1f} us "
-              f"(target {target:.0f} us incl. selection, not measured yet)")
+              f"(target {target:.0f} us with selection: see the attack's decision cycle below)")
         print(f"  message auth, {n} robots: accept {n - 1} beacons {f['accept_peers_us']:.1f} us, "
               f"encode one {f['encode_one_us']:.1f} us, frame {f['frame_bytes']:.0f} bytes")
     for noise in (0.02, 0.10):
