@@ -133,12 +133,99 @@ def playbook_hash(text: str | bytes) -> str:
 # --------------------------------------------------------------------- encoding
 
 
+class _Mac:
+    """HMAC-SHA256 (RFC 2104) under one key, with the keyed inner and outer SHA-256
+    states computed once: a tag is two ``copy()`` s, two updates and two digests.
+    It equals ``hmac.new(key, MAGIC + body, hashlib.sha256).digest()`` (tested)."""
+
+    __slots__ = ("inner", "outer")
+
+    def __init__(self, key: bytes) -> None:
+        k = hashlib.sha256(key).digest() if len(key) > 64 else key
+        k = k.ljust(64, b"\0")
+        self.inner = hashlib.sha256(k.translate(_IPAD))
+        self.inner.update(MAGIC)
+        self.outer = hashlib.sha256(k.translate(_OPAD))
+
+    def tag(self, body: bytes) -> bytes:
+        """The tag of ``MAGIC + body``."""
+        i = self.inner.copy()
+        i.update(body)
+        o = self.outer.copy()
+        o.update(i.digest())
+        return o.digest()
+
+
+_IPAD = bytes(x ^ 0x36 for x in range(256))
+_OPAD = bytes(x ^ 0x5C for x in range(256))
+_macs: dict[bytes, _Mac] = {}
+
+
+def _mac(key: bytes) -> _Mac:
+    m = _macs.get(key)
+    if m is None:
+        if len(_macs) >= 64:
+            _macs.clear()
+        m = _macs[key] = _Mac(bytes(key))
+    return m
+
+
 def _tag(key: bytes, body: bytes) -> bytes:
-    return hmac.new(key, MAGIC + body, hashlib.sha256).digest()
+    return _mac(key).tag(body)
+
+
+_jstr = json.encoder.encode_basestring_ascii  # what json.dumps uses (ensure_ascii)
+_jint = int.__repr__  # raises TypeError for anything that is not an int
+
+
+def _ints_json(xs: tuple[int, ...]) -> str:
+    return "[" + ",".join(map(_jint, xs)) + "]"
+
+
+def _body(msg: Beacon) -> str:
+    """The beacon's compact JSON, written field by field in sorted key order: the
+    same text as :func:`_body_json` (tested), several times faster."""
+    p = []
+    if msg.assignment:
+        p.append('"a":' + _ints_json(msg.assignment))
+    p.append('"c":' + _jint(msg.cycle))
+    p.append('"e":' + _jint(msg.epoch))
+    g = msg.progress
+    if g is not None:
+        p.append(f'"g":[{_jint(g.role)},{_jint(g.tactic)},{_jstr(g.state)}]')
+    p.append('"h":' + _jstr(msg.playbook))
+    if msg.consumed:
+        p.append('"k":[' + ",".join(map(_ints_json, msg.consumed)) + "]")
+    if msg.cost_robots:
+        p.append('"m":[' + ",".join(map(_ints_json, msg.costs)) + "]")
+    if msg.play is not None:
+        p.append('"p":' + _jstr(msg.play))
+    p.append('"q":' + _jint(msg.seq))
+    if msg.cost_robots:
+        p.append('"r":' + _ints_json(msg.cost_robots))
+    p.append('"s":' + _jint(msg.sender))
+    p.append('"t":' + _jint(msg.team))
+    if msg.vote is not None:
+        p.append('"v":' + _jstr(msg.vote))
+    if msg.events:
+        p.append('"x":[' + ",".join(
+            f'[{_jint(ev.event_id)},{_jstr(ev.name)},'
+            f'{"null" if ev.role is None else _jint(ev.role)},{_jint(ev.cycle)}]'
+            for ev in msg.events) + "]")
+    return "{" + ",".join(p) + "}"
 
 
 def encode(msg: Beacon, key: bytes) -> bytes:
     """The authenticated wire form of ``msg`` under ``key``."""
+    try:
+        body = _body(msg).encode()
+    except (TypeError, AttributeError):  # not the schema's types: json decides
+        body = _body_json(msg)
+    return MAGIC + _tag(key, body) + body
+
+
+def _body_json(msg: Beacon) -> bytes:
+    """The body by :func:`json.dumps` (the reference for :func:`_body`)."""
     d: dict[str, Any] = {"t": msg.team, "s": msg.sender, "e": msg.epoch, "q": msg.seq,
                          "c": msg.cycle, "h": msg.playbook}
     if msg.vote is not None:
@@ -156,8 +243,7 @@ def encode(msg: Beacon, key: bytes) -> bytes:
         d["k"] = [list(c) for c in msg.consumed]
     if msg.progress is not None:
         d["g"] = [msg.progress.role, msg.progress.tactic, msg.progress.state]
-    body = json.dumps(d, separators=(",", ":"), sort_keys=True).encode()
-    return MAGIC + _tag(key, body) + body
+    return json.dumps(d, separators=(",", ":"), sort_keys=True).encode()
 
 
 def decode(data: bytes, key: bytes) -> Beacon:
@@ -168,9 +254,10 @@ def decode(data: bytes, key: bytes) -> Beacon:
     Decoding is a pure function of the bytes and the key, so results are memoised
     (:data:`DECODE_CACHE` frames): in one process, the agents of a simulated team
     receive the same frame and check it once. Failures are not cached."""
-    if not isinstance(data, bytes | bytearray | memoryview):
-        raise MessageError(DropKind.MALFORMED, f"expected bytes, got {type(data).__name__}")
-    data = bytes(data)
+    if type(data) is not bytes:
+        if not isinstance(data, bytes | bytearray | memoryview):
+            raise MessageError(DropKind.MALFORMED, f"expected bytes, got {type(data).__name__}")
+        data = bytes(data)
     hit = _cache.get((data, key))
     if hit is not None:
         return hit
@@ -195,7 +282,7 @@ def _decode(data: bytes, key: bytes) -> Beacon:
     if not hmac.compare_digest(tag, _tag(key, body)):
         raise MessageError(DropKind.FORGED, "authentication tag does not match the team key")
     try:
-        d = json.loads(body, parse_constant=_no_constant)
+        d = _DECODER.decode(body.decode(json.detect_encoding(body), "surrogatepass"))
     except (ValueError, RecursionError) as exc:
         raise MessageError(DropKind.MALFORMED, f"body is not JSON ({exc})") from None
     return _validate(d)
@@ -203,6 +290,10 @@ def _decode(data: bytes, key: bytes) -> Beacon:
 
 def _no_constant(name: str) -> Any:
     raise ValueError(f"{name} is not allowed")
+
+
+_DECODER = json.JSONDecoder(parse_constant=_no_constant)
+"""What ``json.loads(body, parse_constant=_no_constant)`` builds at every call."""
 
 
 _KEYS = frozenset("tseqchvparmxkg")
@@ -223,9 +314,19 @@ def _int(d: dict[str, Any], k: str, lo: int, hi: int) -> int:
 
 
 def _name(v: object, field: str) -> str:
+    if type(v) is str and v in _good_names:
+        return v
     if not isinstance(v, str) or not _NAME.match(v):
         raise _bad(field, "an identifier", v)
+    if len(_good_names) < 1024:
+        _good_names.add(v)
     return v
+
+
+_good_names: set[object] = set()
+"""Names that passed :data:`_NAME` (a team sends the same few every tick)."""
+_good_hashes: set[str] = set()
+"""Playbook hashes that passed :data:`_HEX16`."""
 
 
 def _ints(v: object, field: str, lo: int, hi: int, max_len: int) -> tuple[int, ...]:
@@ -238,22 +339,35 @@ def _ints(v: object, field: str, lo: int, hi: int, max_len: int) -> tuple[int, .
 
 
 def _validate(d: object) -> Beacon:
-    if not isinstance(d, dict):
+    if type(d) is not dict:
         raise _bad("(body)", "an object", d)
-    extra = set(d) - _KEYS
-    if extra:
+    if not _KEYS.issuperset(d):
+        extra = set(d) - _KEYS
         raise MessageError(DropKind.MALFORMED, f"unknown field(s) {sorted(extra)}")
-    team = _int(d, "t", 0, 255)
-    sender = _int(d, "s", 0, 255)
-    epoch = _int(d, "e", 0, _INT_MAX)
-    seq = _int(d, "q", 0, _INT_MAX)
-    cycle = _int(d, "c", -_INT_MAX, _INT_MAX)
-    h = d.get("h")
-    if not isinstance(h, str) or not _HEX16.match(h):
-        raise _bad("h", "16 lower-case hex digits", h)
-    vote = _name(d["v"], "v") if "v" in d else None
-    play = _name(d["p"], "p") if "p" in d else None
-    assignment = _ints(d["a"], "a", -1, 255, MAX_ROBOTS) if "a" in d else ()
+    get = d.get
+    team, sender, epoch, seq, cycle = get("t"), get("s"), get("e"), get("q"), get("c")
+    # the five header integers in one test (each one again, for the message, if not)
+    if not (type(team) is int and type(sender) is int and type(epoch) is int
+            and type(seq) is int and type(cycle) is int and 0 <= team <= 255
+            and 0 <= sender <= 255 and 0 <= epoch <= _INT_MAX and 0 <= seq <= _INT_MAX
+            and -_INT_MAX <= cycle <= _INT_MAX):
+        team = _int(d, "t", 0, 255)
+        sender = _int(d, "s", 0, 255)
+        epoch = _int(d, "e", 0, _INT_MAX)
+        seq = _int(d, "q", 0, _INT_MAX)
+        cycle = _int(d, "c", -_INT_MAX, _INT_MAX)
+    h = get("h")
+    if not (type(h) is str and h in _good_hashes):
+        if not isinstance(h, str) or not _HEX16.match(h):
+            raise _bad("h", "16 lower-case hex digits", h)
+        if len(_good_hashes) < 64:
+            _good_hashes.add(h)
+    v = get("v")
+    vote = None if v is None and "v" not in d else _name(v, "v")
+    p = get("p")
+    play = None if p is None and "p" not in d else _name(p, "p")
+    a = get("a")
+    assignment = () if a is None and "a" not in d else _ints(a, "a", -1, 255, MAX_ROBOTS)
     cost_robots: tuple[int, ...] = ()
     costs: tuple[tuple[int, ...], ...] = ()
     if ("r" in d) != ("m" in d):
