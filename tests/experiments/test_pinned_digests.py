@@ -1,0 +1,38 @@
+"""Pinned trajectories: a few seeded attacks of the paper's experiment (seed 0,
+the default configuration) end exactly as recorded, trajectory digest included.
+Performance work must leave every run bit-identical; the pins were first taken
+before the speed-up of issues 9 and 10 and still held after it. A change that
+alters behaviour on purpose (physics, skills, sensing, agent semantics) updates the
+pins and says why in its commit.
+
+Updated at the merge of the speed-up with the play-change fixes of issue 10
+(commits b25056c, 48588f7: an ended play is left for the default play at once,
+hysteresis carries across a play change, a play kept by its invariant alone keeps
+its assignment). Those fixes changed z2-a40 on purpose (was: lost, 0 passes,
+2.29 s, ed71f07a8cede3dd); the other four are as first recorded. The speed-up left
+the fixed runtime's trajectories equal: all 240 attacks of seed 0's 60 x 2 x 2 run
+have the same attacks.csv, digests included, before and after the merge."""
+
+from __future__ import annotations
+
+import pytest
+
+from stp.experiments.config import AttackConfig
+from stp.experiments.runner import simulate
+
+PINS = [
+    # zone, attack, arm, outcome, passes, duration_s, plays, digest
+    (1, 23, "stp", "lost", 0, 2.86, "MSLDefault+AttackWithThree", "5eb7ae14e64ed1ec"),
+    (1, 55, "stp", "lost", 1, 4.1, "MSLDefault+AttackWithThree", "496f0c0c6220a941"),
+    (1, 55, "default", "lost", 1, 2.89, "MSLDefault", "992cdecd759bca20"),
+    (2, 40, "stp", "possession", 0, 5.24, "MSLDefault+AttackFromZone2", "e3aa27221c409160"),
+    (2, 1, "stp", "goal", 1, 5.26, "MSLDefault+AttackFromZone2", "4fc15594ced47330"),
+]
+
+
+@pytest.mark.parametrize("pin", PINS, ids=lambda p: f"z{p[0]}-a{p[1]}-{p[2]}")
+def test_seeded_attack_is_bit_identical(pin: tuple) -> None:
+    zone, attack, arm, outcome, passes, duration, plays, digest = pin
+    res, _env, _team = simulate(AttackConfig(), zone, attack, arm)
+    assert (res.outcome, res.passes, res.duration_s, res.plays, res.digest) == (
+        outcome, passes, duration, plays, digest)
