@@ -56,6 +56,10 @@ CHECKS: Mapping[str, CheckInfo] = {c.name: c for c in (
     CheckInfo("C204", "no-exit", _W, "a reachable state from which no terminal state is reachable"),
     CheckInfo("C301", "starved-role", _W,
               "a filled role waits for an event no filled role sends it"),
+    CheckInfo("C302", "play-deadlock", _E,
+              "roles wait for events nothing will send, and the play cannot end"),
+    CheckInfo("C303", "waits-for-end", _N,
+              "a role can be left waiting for an event until the play ends"),
     CheckInfo("C900", "solver-unknown", _W, "the solver could not decide within its time limit"),
     CheckInfo("C901", "unused-suppression", _N, "an inline suppression that matches no finding"),
 )}

@@ -20,6 +20,7 @@ from .context import Analysis
 from .findings import Finding
 from .fsm import check_tactics
 from .play_logic import check_playbook, check_plays
+from .product import check_cross_roles
 from .rare import play_shares
 from .solver import DEFAULT_TIMEOUT_MS
 
@@ -66,6 +67,8 @@ def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
                 done.add(key)
             findings += check_playbook(an, pb)
     findings += check_tactics(an, plays)
+    for play in plays:
+        findings += check_cross_roles(an, play)
     findings += an.unknown
     share_map: dict[str, float] = {}
     if shares and plays:

@@ -1,0 +1,669 @@
+"""Across the roles of a play: the product of the filled roles' tactic state machines
+(``docs/checker.md``, "Across the roles of a play").
+
+For each team size N the play allows, the first N roles are filled
+(``docs/semantics.md``, "Play robots and applicability"). Each filled role runs its
+tactic sequence; the roles interact only through latched events
+(``docs/semantics.md``, "Events"):
+
+- entering a state sets its ``emit`` s' flags, one per (event, addressed role): an
+  ``emit e`` without argument addresses every filled role, ``emit e(r)`` role ``r``
+  if filled, and a role-valued decision any filled role other than the sender, or
+  none (then the event is dropped);
+- ``on e`` and ``on e to me`` take a flag addressed to the waiting role and consume
+  it; a flag stays set until then (eventual delivery).
+
+Everything else is abstracted soundly: a ``when`` guard, an ``after`` timeout and a
+skill outcome can fire whenever the tactic analysis (:func:`stp.checker.fsm.
+dead_transitions`, under the play's invariant) does not prove the transition dead.
+First-match order between a state's transitions is ignored (any live one may fire).
+
+The product is searched explicitly (breadth first, so traces are shortest). Exact
+reductions: only live transitions and the flags some role can still consume are kept
+(a flag no role will ever read is dropped). When the product exceeds
+:data:`FULL_LIMIT` states, a partial-order reduction is used in addition: at a state
+where some role sits in a *quiet* state (no event waits, entering any successor sets
+no kept flag), only that role's moves are explored, unless one of them leads back
+to a state already seen (the cycle proviso). Such moves commute with every other
+role's and stay enabled, so every fault of the full product has a representative in
+the reduced one (the argument is in ``docs/checker.md``); traces are then shortest
+within the reduced product.
+
+A role *waits* in a non-terminal state whose live transitions to other states are
+all event transitions. It is *left waiting* at a reachable product state when no
+continuation (of any role) sets a flag it awaits there; the roles left waiting form
+the set W. The finding for it:
+
+- ``play-deadlock`` (error) when the play cannot end otherwise: no timeout, no DONE
+  condition satisfiable with the invariant, and an invariant valid under the domain
+  constraints (decided by z3);
+- otherwise ``starved-role`` (warning) when no run at that team size ever sends the
+  awaited event to the role, and ``waits-for-end`` (note) when some runs do (the role
+  waits until the play ends by its invariant, a DONE condition or its timeout).
+
+One fault is reported once: per (check, role, state) for the last two, per set W
+for ``play-deadlock``.
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from collections import deque
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import z3
+
+from stp.lang import ir
+from stp.lang.ir import resolved as r
+from stp.semantics import filled_roles
+
+from .context import Analysis
+from .findings import Finding, make
+from .fsm import Dead, dead_transitions, emitted_events, size_witness, team_sizes, trigger_text
+
+__all__ = ["Move", "RoleModel", "Model", "Product", "Fault", "FULL_LIMIT", "build_model",
+           "explore", "faults", "play_ends", "check_cross_roles"]
+
+FULL_LIMIT = 20_000
+"""Product states explored without partial-order reduction (then with it)."""
+
+Pos = tuple[int, str]
+"""A role's position: (index in its tactic sequence, state name). After its last
+tactic the role rests in that tactic's terminal state."""
+
+
+@dataclass(frozen=True, slots=True)
+class Move:
+    """One live transition of a role, from a position."""
+
+    target: int
+    """The position index entered (after terminal states pass to the next tactic)."""
+    need: int
+    """The flag bit the transition consumes (0: not an event transition)."""
+    emits: tuple[int, ...]
+    """The alternative sets of flag bits entering the target sets (one per choice of
+    the role-valued targets)."""
+    label: str
+    """The trigger, as written (``on pass to me``, ``after 2``)."""
+    sent: tuple[tuple[tuple[str, int], ...], ...] = ()
+    """Per alternative of :attr:`emits`, every (event, role) it addresses, kept or not."""
+
+    @property
+    def quiet(self) -> bool:
+        """Neither reads nor sets a kept flag."""
+        return self.need == 0 and all(m == 0 for m in self.emits)
+
+
+@dataclass(frozen=True, slots=True)
+class RoleModel:
+    """One filled role's local automaton over its reachable positions."""
+
+    index: int
+    name: str
+    positions: tuple[Pos, ...]
+    tactics: tuple[str, ...]
+    moves: tuple[tuple[Move, ...], ...]
+    start: int
+    start_emits: tuple[int, ...]
+    start_sent: tuple[tuple[tuple[str, int], ...], ...]
+    waiting: Mapping[int, int]
+    """Waiting positions -> the flag bits that let the role leave them."""
+    keep: tuple[int, ...]
+    """Per position: the role's own flag bits it may still consume from there."""
+
+    def where(self, p: int) -> str:
+        """``Tactic.state`` of position ``p``."""
+        k, s = self.positions[p]
+        return f"{self.tactics[k]}.{s}"
+
+
+@dataclass(frozen=True, slots=True)
+class Model:
+    """The filled roles of one play at one team size, and the kept flags."""
+
+    play: str
+    n: int
+    roles: tuple[RoleModel, ...]
+    flags: tuple[tuple[str, int], ...]
+    """Bit k -> (event, role index)."""
+
+    def flag_names(self, mask: int) -> list[str]:
+        """The flags of ``mask`` as ``event -> role``."""
+        names = {rm.index: rm.name for rm in self.roles}
+        return [f"{e} -> {names.get(i, i)}" for k, (e, i) in enumerate(self.flags)
+                if mask >> k & 1]
+
+
+# ---------------------------------------------------------------------------------------
+# the model
+
+
+def _target(em: r.Emit, st: r.State, call: r.TacticCall) -> Any:
+    """The emit's target expression, through ``let`` bindings and tactic arguments."""
+    to = em.to
+    for _ in range(4):
+        if not isinstance(to, r.Local):
+            break
+        if to.kind == r.LocalKind.BINDING:
+            nxt = next((b.value for b in st.bindings if b.name == to.name), None)
+        elif to.kind == r.LocalKind.PARAM:
+            nxt = next((a.value for a in call.args if a.param == to.name), None)
+        else:
+            nxt = None
+        if nxt is None:
+            break
+        to = nxt
+    return to
+
+
+def _options(to: Any, sender: int, filled: Sequence[int]) -> tuple[int | None, ...]:
+    """The roles an emit to ``to`` may address (``None``: dropped)."""
+    if isinstance(to, r.RoleValue):
+        return (to.index if to.index in filled else None,)
+    if isinstance(to, r.Decision):
+        return (*[i for i in filled if i != sender], None)
+    return (*filled, None)
+
+
+def _entry_sends(st: r.State, call: r.TacticCall, sender: int, filled: Sequence[int]
+                 ) -> list[tuple[tuple[str, int], ...]]:
+    """The alternative sets of (event, role) flags entering ``st`` sets. Emits whose
+    target is the same value (one ``let``) address the same role."""
+    groups: dict[int, list[str]] = {}
+    exprs: dict[int, Any] = {}
+    fixed: list[tuple[str, int]] = []
+    for em in st.emits:
+        if em.to is None:
+            fixed += [(em.event, i) for i in filled]
+            continue
+        to = _target(em, st, call)
+        groups.setdefault(id(to), []).append(em.event)
+        exprs[id(to)] = to
+    keys = list(groups)
+    out: list[tuple[tuple[str, int], ...]] = []
+    for choice in itertools.product(*(_options(exprs[k], sender, filled) for k in keys)):
+        flags = list(fixed)
+        for k, to in zip(keys, choice, strict=True):
+            if to is not None:
+                flags += [(e, to) for e in groups[k]]
+        out.append(tuple(sorted(set(flags))))
+    return list(dict.fromkeys(out))
+
+
+@dataclass(slots=True)
+class _RoleBuild:
+    role: r.Role
+    tactics: list[r.Tactic]
+    dead: list[dict[tuple[str, int], Dead]]
+    pos: dict[Pos, int] = field(default_factory=dict)
+    order: list[Pos] = field(default_factory=list)
+    # position -> [(trigger, target pos, sends alternatives)]
+    raw: dict[int, list[tuple[ir.Trigger, int, list[tuple[tuple[str, int], ...]]]]] = field(
+        default_factory=dict)
+
+
+def _enter(b: _RoleBuild, k: int, name: str, filled: Sequence[int]
+           ) -> tuple[Pos, list[tuple[tuple[str, int], ...]]]:
+    """Entering state ``name`` of tactic ``k``: the position reached (terminal states
+    pass on to the next tactic's initial state) and the flags set on the way."""
+    sends: list[tuple[tuple[str, int], ...]] = [()]
+    while True:
+        t = b.tactics[k]
+        st = t.state(name)
+        here = _entry_sends(st, b.role.tactics[k], b.role.index, filled)
+        sends = list(dict.fromkeys(tuple(sorted(set(a) | set(c))) for a in sends for c in here))
+        if st.terminal is None or k + 1 >= len(b.tactics):
+            return (k, name), sends
+        k, name = k + 1, b.tactics[k + 1].initial
+
+
+def _index(b: _RoleBuild, p: Pos, todo: deque[int]) -> int:
+    if p not in b.pos:
+        b.pos[p] = len(b.order)
+        b.order.append(p)
+        todo.append(b.pos[p])
+    return b.pos[p]
+
+
+def build_model(an: Analysis, play: r.Play, n: int,
+                dead_cache: dict[str, dict[tuple[str, int], Dead]] | None = None) -> Model:
+    """The product's components for ``play`` with ``n`` play robots."""
+    emitted = emitted_events(an.res)
+    cache = {} if dead_cache is None else dead_cache
+    roles = list(filled_roles(play, n))
+    filled = [ro.index for ro in roles]
+    builds: list[_RoleBuild] = []
+    starts: list[tuple[int, list[tuple[tuple[str, int], ...]]]] = []
+    for ro in roles:
+        tactics = [an.res.tactics[c.tactic] for c in ro.tactics]
+        dead = []
+        for t in tactics:
+            if t.name not in cache:
+                cache[t.name] = dead_transitions(an, t, play.invariant, emitted)
+            dead.append(cache[t.name])
+        b = _RoleBuild(ro, tactics, dead)
+        todo: deque[int] = deque()
+        if not tactics:
+            builds.append(b)
+            starts.append((-1, [()]))
+            continue
+        p0, s0 = _enter(b, 0, tactics[0].initial, filled)
+        starts.append((_index(b, p0, todo), s0))
+        while todo:
+            pi = todo.popleft()
+            k, name = b.order[pi]
+            st = tactics[k].state(name)
+            out = []
+            if st.terminal is None:
+                for i, tr in enumerate(st.transitions):
+                    if (name, i) in dead[k]:
+                        continue
+                    p, sends = _enter(b, k, tr.target, filled)
+                    out.append((tr.trigger, _index(b, p, todo), sends))
+            b.raw[pi] = out
+        builds.append(b)
+    # the flags some role may consume: (event, role) for its live event transitions
+    flag_list = sorted({(tr.event, b.role.index) for b in builds for moves in b.raw.values()
+                        for tr, _p, _s in moves if isinstance(tr, ir.OnEvent)},
+                       key=lambda f: (f[1], f[0]))
+    bit = {f: 1 << k for k, f in enumerate(flag_list)}
+
+    def mask(sends: tuple[tuple[str, int], ...]) -> int:
+        return functools.reduce(lambda a, f: a | bit.get(f, 0), sends, 0)
+
+    models = []
+    for b, (start, s0) in zip(builds, starts, strict=True):
+        me = b.role.index
+        moves: list[tuple[Move, ...]] = []
+        waiting: dict[int, int] = {}
+        for pi in range(len(b.order)):
+            mv = []
+            for trig, target, sends in b.raw[pi]:
+                need = bit[(trig.event, me)] if isinstance(trig, ir.OnEvent) else 0
+                masks = tuple(mask(s) for s in sends)
+                mv.append(Move(target, need, masks, trigger_text(trig), tuple(sends)))
+            moves.append(tuple(mv))
+            k, name = b.order[pi]
+            st = b.tactics[k].state(name)
+            leave = [m for m in mv if m.target != pi]
+            if st.terminal is None and leave and all(m.need for m in leave):
+                waiting[pi] = functools.reduce(lambda a, m: a | m.need, leave, 0)
+        keep = _keep(moves)
+        if start < 0:  # a role without tactics is done at once
+            positions: tuple[Pos, ...] = ((0, ""),)
+            moves, keep, start = [()], (0,), 0
+            tnames: tuple[str, ...] = ("",)
+        else:
+            positions = tuple(b.order)
+            tnames = tuple(t.name for t in b.tactics)
+        models.append(RoleModel(me, b.role.name, positions, tnames, tuple(moves), start,
+                                tuple(mask(s) for s in s0), tuple(s0), waiting, keep))
+    return Model(play.name, n, tuple(models), tuple(flag_list))
+
+
+def _keep(moves: list[tuple[Move, ...]]) -> tuple[int, ...]:
+    """Per position, the flag bits consumable from it or any position after it."""
+    n = len(moves)
+    keep = [functools.reduce(lambda a, m: a | m.need, moves[p], 0) for p in range(n)]
+    changed = True
+    while changed:
+        changed = False
+        for p in range(n):
+            acc = keep[p]
+            for m in moves[p]:
+                acc |= keep[m.target]
+            if acc != keep[p]:
+                keep[p] = acc
+                changed = True
+    return tuple(keep)
+
+
+# ---------------------------------------------------------------------------------------
+# the search
+
+State = tuple[tuple[int, ...], int]
+
+
+@dataclass(slots=True)
+class Product:
+    """The explored product: states in breadth-first order, with their edges."""
+
+    model: Model
+    states: list[State]
+    parent: list[tuple[int, int, Move | None, int]]
+    """Per state: (parent state or -1, role moved, move, which of the move's
+    alternative sends)."""
+    succ: list[list[int]]
+    sent: int
+    """Every kept flag bit some explored step sets (an initial state included)."""
+    sent_pairs: frozenset[tuple[str, int]]
+    """Every (event, role) some explored step addresses."""
+    reduced: bool
+    starts: dict[int, tuple[int, ...]]
+    """Initial states -> the choice of each role's initial sends."""
+
+
+def _norm(model: Model, pos: tuple[int, ...], flags: int) -> int:
+    keep = 0
+    for rm, p in zip(model.roles, pos, strict=True):
+        keep |= rm.keep[p]
+    return flags & keep
+
+
+def explore(model: Model, reduce: bool | None = None, limit: int = FULL_LIMIT) -> Product:
+    """Breadth-first search of the product. ``reduce``: ``None`` tries the full product
+    up to ``limit`` states first, then the reduced one; ``True``/``False`` force it."""
+    if reduce is None:
+        full = _search(model, False, limit)
+        return full if full is not None else _must(_search(model, True, None))
+    return _must(_search(model, reduce, None))
+
+
+def _must(p: Product | None) -> Product:
+    assert p is not None
+    return p
+
+
+def _search(model: Model, reduce: bool, limit: int | None) -> Product | None:
+    roles = model.roles
+    index: dict[State, int] = {}
+    states: list[State] = []
+    parent: list[tuple[int, int, Move | None, int]] = []
+    succ: list[list[int]] = []
+    sent = 0
+    pairs: set[tuple[str, int]] = set()
+    starts: dict[int, tuple[int, ...]] = {}
+    start_pos = tuple(rm.start for rm in roles)
+    for combo in itertools.product(*(range(len(rm.start_emits)) for rm in roles)):
+        fl = 0
+        for rm, c in zip(roles, combo, strict=True):
+            fl |= rm.start_emits[c]
+        sent |= fl
+        st = (start_pos, _norm(model, start_pos, fl))
+        if st not in index:
+            index[st] = len(states)
+            starts[index[st]] = combo
+            states.append(st)
+            parent.append((-1, -1, None, fl))
+            succ.append([])
+    for rm in roles:
+        for s in rm.start_sent:
+            pairs.update(s)
+    quiet = [tuple(bool(ms) and all(m.quiet for m in ms) for ms in rm.moves) for rm in roles]
+    i = 0
+    while i < len(states):
+        if limit is not None and len(states) > limit:
+            return None
+        pos, fl = states[i]
+        cand: list[tuple[int, Move, int, State]] | None = None
+        if reduce:
+            for ri, rm in enumerate(roles):
+                if not quiet[ri][pos[ri]]:
+                    continue
+                nxt = []
+                for m in rm.moves[pos[ri]]:
+                    p2 = (*pos[:ri], m.target, *pos[ri + 1:])
+                    nxt.append((ri, m, 0, (p2, _norm(model, p2, fl))))
+                if all(x[3] not in index for x in nxt):
+                    cand = nxt
+                    for _ri, m, _e, _s in nxt:
+                        for sends in m.sent:
+                            pairs.update(sends)
+                    break
+        if cand is None:
+            cand = []
+            for ri, rm in enumerate(roles):
+                for m in rm.moves[pos[ri]]:
+                    if m.need and not fl & m.need:
+                        continue
+                    base = fl & ~m.need
+                    p2 = (*pos[:ri], m.target, *pos[ri + 1:])
+                    for k, em in enumerate(m.emits):
+                        cand.append((ri, m, k, (p2, _norm(model, p2, base | em))))
+                        pairs.update(m.sent[k])
+        out = succ[i]
+        for ri, m, k, s in cand:
+            sent |= m.emits[k]
+            j = index.get(s)
+            if j is None:
+                j = index[s] = len(states)
+                states.append(s)
+                parent.append((i, ri, m, k))
+                succ.append([])
+            out.append(j)
+        i += 1
+    return Product(model, states, parent, succ, sent, frozenset(pairs), reduce, starts)
+
+
+# ---------------------------------------------------------------------------------------
+# faults
+
+
+@dataclass(frozen=True, slots=True)
+class Fault:
+    """A role left waiting: the first (shortest) product state where it is."""
+
+    role: int
+    """The role's position in :attr:`Model.roles`."""
+    position: int
+    state: int
+    """The product state (index into :attr:`Product.states`)."""
+    stuck: tuple[tuple[int, int], ...]
+    """Every role left waiting at that state: (role, position) = the set W."""
+    never_sent: bool
+    """No explored step ever sends the role an event it awaits there."""
+
+
+def _stuck(prod: Product) -> list[dict[int, bool]]:
+    """Per role: product state -> left waiting there (only states where it waits)."""
+    model, states = prod.model, prod.states
+    pred: list[list[int]] = [[] for _ in states]
+    for a, outs in enumerate(prod.succ):
+        for b in outs:
+            pred[b].append(a)
+    out = []
+    for ri, rm in enumerate(model.roles):
+        good: set[int] = set()
+        todo = deque()
+        waits: dict[int, bool] = {}
+        for s, (pos, fl) in enumerate(states):
+            w = rm.waiting.get(pos[ri])
+            if w is not None:
+                waits[s] = True
+                if fl & w:
+                    good.add(s)
+                    todo.append(s)
+        while todo:
+            s = todo.popleft()
+            here = states[s][0][ri]
+            for p in pred[s]:
+                if p not in good and states[p][0][ri] == here:
+                    good.add(p)
+                    todo.append(p)
+        out.append({s: s not in good for s in waits})
+    return out
+
+
+def faults(prod: Product) -> list[Fault]:
+    """Per (role, waiting position): the first product state where it is left waiting."""
+    stuck = _stuck(prod)
+    model = prod.model
+    first: dict[tuple[int, int], int] = {}
+    for ri, m in enumerate(stuck):
+        for s in sorted(m):
+            if m[s]:
+                key = (ri, prod.states[s][0][ri])
+                first.setdefault(key, s)
+    out = []
+    for (ri, p), s in sorted(first.items()):
+        w = tuple((rj, prod.states[s][0][rj]) for rj in range(len(model.roles))
+                  if stuck[rj].get(s))
+        out.append(Fault(ri, p, s, w, not model.roles[ri].waiting[p] & prod.sent))
+    return out
+
+
+def trace(prod: Product, s: int) -> tuple[dict[str, Any], ...]:
+    """The steps from an initial state to product state ``s``: first every filled
+    role's initial state, then one step per transition (role, state, event)."""
+    model = prod.model
+    chain = []
+    while s >= 0:
+        chain.append(s)
+        s = prod.parent[s][0]
+    chain.reverse()
+    steps: list[dict[str, Any]] = []
+    s0 = chain[0]
+    pos0 = prod.states[s0][0]
+    combo = prod.starts[s0]
+    for rm, p, c in zip(model.roles, pos0, combo, strict=True):
+        k, name = rm.positions[p]
+        steps.append({"role": rm.name, "tactic": rm.tactics[k], "state": name, "event": None,
+                      "sent": _names(model, rm.start_sent[c])})
+    for s in chain[1:]:
+        _par, ri, mv, alt = prod.parent[s]
+        rm = model.roles[ri]
+        k, name = rm.positions[prod.states[s][0][ri]]
+        assert mv is not None
+        steps.append({"role": rm.name, "tactic": rm.tactics[k], "state": name,
+                      "event": mv.label, "sent": _names(model, mv.sent[alt])})
+    return tuple(steps)
+
+
+def _names(model: Model, sends: Sequence[tuple[str, int]]) -> list[str]:
+    names = {rm.index: rm.name for rm in model.roles}
+    return [f"{e} -> {names.get(i, i)}" for e, i in sends]
+
+
+# ---------------------------------------------------------------------------------------
+# how the play can end
+
+
+def play_ends(an: Analysis, play: r.Play) -> tuple[str, ...] | None:
+    """How the play can end while roles wait (``()``: it cannot; ``None``: z3 could
+    not decide): its timeout, a DONE condition that can hold with the invariant, or an
+    invariant that can fail under the domain constraints."""
+    ways: list[str] = []
+    if play.timeout_s is not None:
+        ways.append(f"its timeout ({float(play.timeout_s):g} s)")
+    inv = an.enc.expr(play.invariant)
+    for outcome, cond in play.done:
+        ok = an.guarded(f"whether a DONE condition of {play.name} can hold", play.span,
+                        (play.name,), functools.partial(an.solver.sat, an.enc.expr(cond), inv))
+        if ok is None:
+            return None
+        if ok:
+            ways.append(f"a DONE condition ({outcome.value})")
+    fails = an.guarded(f"whether the invariant of {play.name} can fail", play.span,
+                       (play.name,), functools.partial(an.solver.sat, z3.Not(inv)))
+    if fails is None:
+        return None
+    if fails:
+        ways.append("its invariant failing")
+    return tuple(ways)
+
+
+# ---------------------------------------------------------------------------------------
+# findings
+
+
+def _waits_for(rm: RoleModel, p: int) -> list[str]:
+    return sorted({m.label for m in rm.moves[p] if m.target != p})
+
+
+def _steps(tr: Sequence[Mapping[str, Any]]) -> tuple[str, ...]:
+    out = []
+    k = 0
+    for st in tr:
+        if st["event"]:
+            k += 1
+            line = f"step {k}: {st['role']} to {st['tactic']}.{st['state']} ({st['event']})"
+        else:
+            line = f"start: {st['role']} in {st['tactic']}.{st['state']}"
+        if st.get("sent"):
+            line += f", sends {', '.join(st['sent'])}"
+        out.append(line)
+    return tuple(out)
+
+
+def _sizes(ns: Sequence[int]) -> str:
+    return ", ".join(map(str, ns)) if len(ns) < 3 else f"{ns[0]}..{ns[-1]}"
+
+
+def check_cross_roles(an: Analysis, play: r.Play, reduce: bool | None = None) -> list[Finding]:
+    """``play-deadlock``, ``starved-role`` and ``waits-for-end`` for one play."""
+    sizes = team_sizes(an.res, play)
+    if not sizes:
+        return []
+    cache: dict[str, dict[tuple[str, int], Dead]] = {}
+    found: dict[tuple[str, str], dict[str, Any]] = {}
+    ends: tuple[str, ...] | None | bool = False
+    for n in sizes:
+        model = build_model(an, play, n, cache)
+        if not any(rm.waiting for rm in model.roles):
+            continue
+        prod = explore(model, reduce)
+        fs = faults(prod)
+        if not fs:
+            continue
+        if ends is False:
+            ends = play_ends(an, play)
+            if ends is None:
+                return []  # reported as solver-unknown
+        for f in fs:
+            rm = model.roles[f.role]
+            where = rm.where(f.position)
+            if not ends:
+                w = tuple(sorted(f"{model.roles[a].name}@{model.roles[a].where(p)}"
+                                 for a, p in f.stuck))
+                key = ("play-deadlock", "|".join(w))
+            elif f.never_sent:
+                key = ("starved-role", f"{rm.name}.{where}")
+            else:
+                key = ("waits-for-end", f"{rm.name}.{where}")
+            entry = found.setdefault(key, {"sizes": [], "fault": f, "prod": prod,
+                                           "n": n})
+            if n not in entry["sizes"]:
+                entry["sizes"].append(n)
+    out = []
+    for (check, key), e in sorted(found.items()):
+        out.append(_finding(an, play, check, key, e, ends or ()))
+    return out
+
+
+def _finding(an: Analysis, play: r.Play, check: str, key: str, e: Mapping[str, Any],
+             ends: tuple[str, ...]) -> Finding:
+    f: Fault = e["fault"]
+    prod: Product = e["prod"]
+    model = prod.model
+    rm = model.roles[f.role]
+    role = play.roles[rm.index]
+    tr = trace(prod, f.state)
+    ns = e["sizes"]
+    waits = ", ".join(f"`{w}`" for w in _waits_for(rm, f.position))
+    where = rm.where(f.position)
+    stuck = [{"role": model.roles[a].name, "state": model.roles[a].where(p),
+              "waits_for": _waits_for(model.roles[a], p)} for a, p in f.stuck]
+    data = {"team_sizes": ns, "role": rm.name, "state": where, "waiting": stuck,
+            "trace_team_size": e["n"], "ends_by": list(ends), "reduced": prod.reduced,
+            "product_states": len(prod.states)}
+    if check == "play-deadlock":
+        who = ", ".join(f"`{s['role']}` in `{s['state']}`" for s in stuck)
+        msg = (f"`{play.name}` can deadlock with {_sizes(ns)} play robots: {who} "
+               f"{'waits' if len(stuck) == 1 else 'wait'} for events no continuation of "
+               "the other roles sends, and the play cannot end (no timeout, no DONE "
+               "condition can hold, the invariant cannot fail)")
+    elif check == "starved-role":
+        msg = (f"in `{play.name}` with {_sizes(ns)} play robots, role `{rm.name}` can "
+               f"reach `{where}`, which waits only for {waits}, and no filled role sends "
+               "it that event")
+    else:
+        msg = (f"in `{play.name}` with {_sizes(ns)} play robots, role `{rm.name}` can be "
+               f"left in `{where}` waiting for {waits}, which no continuation of the "
+               f"other roles sends; it waits until the play ends by {' or '.join(ends)}")
+    return make(check, role.span or play.span, msg, plays=(play.name,), trace=tr,
+                witness=size_witness(an, play, e["n"]),
+                notes=(f"trace with {e['n']} play robots:", *_steps(tr)), data=data,
+                key=key)
