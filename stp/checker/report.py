@@ -172,7 +172,8 @@ _GH_LEVEL = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.NOTE
 
 def render_github(findings: Sequence[Finding]) -> str:
     """``::error file=...,line=...,col=...::message`` lines, at most
-    :data:`GITHUB_LIMIT` per level, then a summary of the rest."""
+    :data:`GITHUB_LIMIT` per level, then a summary of the rest. A cross-role
+    finding's trace follows its message, one step a line."""
     lines = []
     shown: Counter[str] = Counter()
     left: Counter[str] = Counter()
@@ -189,7 +190,8 @@ def render_github(findings: Sequence[Finding]) -> str:
                       f"col={d.span.column}", f"endLine={d.span.end_line}",
                       f"endColumn={d.span.end_column}"]
         props.append(f"title={_gh_escape(f'{d.code} {d.check}', True)}")
-        lines.append(f"::{level} {','.join(props)}::{_gh_escape(d.message)}")
+        text = d.message + ("".join(f"\n{n}" for n in d.notes) if f.trace else "")
+        lines.append(f"::{level} {','.join(props)}::{_gh_escape(text)}")
     if left:
         rest = ", ".join(f"{n} more {lv}{'s' if n != 1 else ''}" for lv, n in sorted(left.items()))
         lines.append(f"::notice title=stp lint::{rest} not shown (GitHub's annotation limit); "

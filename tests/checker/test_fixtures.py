@@ -22,6 +22,8 @@ EXPECTED = {
     "boundary_only.stp": {"C111"},
     "tactics_dead.stp": {"C201", "C202", "C203", "C204"},
     "starved_role.stp": {"C301"},
+    "play_deadlock.stp": {"C302"},
+    "waits_for_end.stp": {"C303"},
     "ball_not_seen.stp": {"C106"},
 }
 
