@@ -162,18 +162,18 @@ def _build(p: _RngPick | _DrawPick, roles: int, states: int, events: int,
                 continue
             skill = p.one(list(SKILLS))
             emits: list[tuple[str, str | None]] = []
-            if p.int(0, 2) == 0:
+            if p.int(0, 1) == 0:
                 emits.append((p.one(evs), {0: None, 1: "mate", 2: "decide"}[p.int(0, 2)]))
             trs = []
             for _ in range(p.int(0, 3)):
-                kind = p.int(0, 5)
+                kind = p.int(0, 7)
                 if kind == 0:
                     trig = "on succeeded"
                 elif kind == 1:
                     trig = "on failed"
-                elif kind == 2:
+                elif kind in (2, 6):
                     trig = f"on {p.one(evs)}"
-                elif kind == 3:
+                elif kind in (3, 7):
                     trig = f"on {p.one(evs)} to me"
                 elif kind == 4:
                     trig = f"after {p.int(1, 3)}"
