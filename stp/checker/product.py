@@ -21,13 +21,15 @@ First-match order between a state's transitions is ignored (any live one may fir
 The product is searched explicitly (breadth first, so traces are shortest). Exact
 reductions: only live transitions and the flags some role can still consume are kept
 (a flag no role will ever read is dropped). When the product exceeds
-:data:`FULL_LIMIT` states, a partial-order reduction is used in addition: at a state
-where some role sits in a *quiet* state (no event waits, entering any successor sets
-no kept flag), only that role's moves are explored, unless one of them leads back
-to a state already seen (the cycle proviso). Such moves commute with every other
-role's and stay enabled, so every fault of the full product has a representative in
-the reduced one (the argument is in ``docs/checker.md``); traces are then shortest
-within the reduced product.
+:data:`FULL_LIMIT` states it is searched reduced instead (:func:`quotient`): each
+role's positions that reach each other by *quiet* moves (reading and setting no kept
+flag) become one class, and at a product state only one role's moves are explored
+when they commute with everything the other roles can still do (they consume no flag
+another role may set and set none another role may still consume), unless one of
+them leads back to a state already seen (the cycle proviso). Every fault of the full
+product has a representative in the reduced one (the argument is in
+``docs/checker.md``); traces are then shortest within the reduced product, with the
+silent moves inside a class written out.
 
 A role *waits* in a non-terminal state whose live transitions to other states are
 all event transitions. It is *left waiting* at a reachable product state when no
@@ -54,6 +56,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+import networkx as nx
 import z3
 
 from stp.lang import ir
@@ -65,9 +68,9 @@ from .findings import Finding, make
 from .fsm import Dead, dead_transitions, emitted_events, size_witness, team_sizes, trigger_text
 
 __all__ = ["Move", "RoleModel", "Model", "Product", "Fault", "FULL_LIMIT", "build_model",
-           "explore", "faults", "play_ends", "check_cross_roles"]
+           "explore", "explore_within", "quotient", "trace", "faults", "play_ends", "check_cross_roles"]
 
-FULL_LIMIT = 20_000
+FULL_LIMIT = 2_000
 """Product states explored without partial-order reduction (then with it)."""
 
 Pos = tuple[int, str]
@@ -90,6 +93,10 @@ class Move:
     """The trigger, as written (``on pass to me``, ``after 2``)."""
     sent: tuple[tuple[tuple[str, int], ...], ...] = ()
     """Per alternative of :attr:`emits`, every (event, role) it addresses, kept or not."""
+    src: int = -1
+    dst: int = -1
+    """In a quotient (:func:`quotient`): the transition's own positions in the
+    unreduced role."""
 
     @property
     def quiet(self) -> bool:
@@ -113,6 +120,8 @@ class RoleModel:
     """Waiting positions -> the flag bits that let the role leave them."""
     keep: tuple[int, ...]
     """Per position: the role's own flag bits it may still consume from there."""
+    members: tuple[tuple[int, ...], ...] = ()
+    """In a quotient: per class, the unreduced positions it stands for."""
 
     def where(self, p: int) -> str:
         """``Tactic.state`` of position ``p``."""
@@ -129,6 +138,8 @@ class Model:
     roles: tuple[RoleModel, ...]
     flags: tuple[tuple[str, int], ...]
     """Bit k -> (event, role index)."""
+    base: Model | None = None
+    """For a quotient: the unreduced model."""
 
     def flag_names(self, mask: int) -> list[str]:
         """The flags of ``mask`` as ``event -> role``."""
@@ -353,18 +364,105 @@ def _norm(model: Model, pos: tuple[int, ...], flags: int) -> int:
     return flags & keep
 
 
+def quotient(model: Model) -> Model:
+    """Each role's positions up to silent cycles: positions that reach each other by
+    quiet moves (no kept flag read or set) form one class (they can do the same
+    things next, silently), and quiet moves inside a class are dropped. A waiting
+    position is always a class of its own (it leaves only on events)."""
+    roles = []
+    for rm in model.roles:
+        g = nx.DiGraph()
+        g.add_nodes_from(range(len(rm.positions)))
+        g.add_edges_from((p, m.target) for p, ms in enumerate(rm.moves) for m in ms
+                         if m.quiet and m.target != p)
+        comps = sorted((sorted(c) for c in nx.strongly_connected_components(g)),
+                       key=lambda c: c[0])
+        cls = {p: k for k, c in enumerate(comps) for p in c}
+        moves: list[tuple[Move, ...]] = []
+        for c in comps:
+            out: dict[tuple[Any, ...], Move] = {}
+            for p in c:
+                for m in rm.moves[p]:
+                    t = cls[m.target]
+                    if m.quiet and t == cls[p]:
+                        continue
+                    key = (t, m.need, m.emits, m.label)
+                    out.setdefault(key, Move(t, m.need, m.emits, m.label, m.sent, p, m.target))
+            moves.append(tuple(out.values()))
+        waiting = {cls[p]: w for p, w in rm.waiting.items()}
+        roles.append(RoleModel(rm.index, rm.name, tuple(rm.positions[c[0]] for c in comps),
+                               rm.tactics, tuple(moves), cls[rm.start], rm.start_emits,
+                               rm.start_sent, waiting, tuple(rm.keep[c[0]] for c in comps),
+                               tuple(tuple(c) for c in comps)))
+    return Model(model.play, model.n, tuple(roles), model.flags, model)
+
+
 def explore(model: Model, reduce: bool | None = None, limit: int = FULL_LIMIT) -> Product:
     """Breadth-first search of the product. ``reduce``: ``None`` tries the full product
-    up to ``limit`` states first, then the reduced one; ``True``/``False`` force it."""
+    up to ``limit`` states first, then the reduced one (:func:`quotient` and the
+    partial-order reduction); ``True``/``False`` force it."""
     if reduce is None:
         full = _search(model, False, limit)
-        return full if full is not None else _must(_search(model, True, None))
-    return _must(_search(model, reduce, None))
+        return full if full is not None else _must(_search(quotient(model), True, None))
+    return _must(_search(quotient(model) if reduce else model, reduce, None))
+
+
+def explore_within(model: Model, budget: int) -> Product | None:
+    """The reduced product, or ``None`` when it has more than ``budget`` states."""
+    return _search(quotient(model), True, budget)
 
 
 def _must(p: Product | None) -> Product:
     assert p is not None
     return p
+
+
+def _may_emit(moves: tuple[tuple[Move, ...], ...]) -> tuple[int, ...]:
+    """Per position, the kept flag bits the role may set from there on."""
+    n = len(moves)
+    out = [functools.reduce(lambda a, m: a | functools.reduce(int.__or__, m.emits, 0),
+                            moves[p], 0) for p in range(n)]
+    changed = True
+    while changed:
+        changed = False
+        for p in range(n):
+            acc = out[p]
+            for m in moves[p]:
+                acc |= out[m.target]
+            if acc != out[p]:
+                out[p] = acc
+                changed = True
+    return tuple(out)
+
+
+def _ample(model: Model, emit_future: list[tuple[int, ...]], pos: tuple[int, ...], fl: int,
+           index: dict[State, int]) -> list[tuple[int, Move, int, State]] | None:
+    """The moves of one role that commute with everything the other roles can still
+    do (it consumes no flag another role may set, and sets no flag another role may
+    still consume), if they all lead to new states (the cycle proviso)."""
+    roles = model.roles
+    for ri, rm in enumerate(roles):
+        moves = rm.moves[pos[ri]]
+        if not moves:
+            continue
+        keep = emit = 0
+        for rj, other in enumerate(roles):
+            if rj != ri:
+                keep |= other.keep[pos[rj]]
+                emit |= emit_future[rj][pos[rj]]
+        if any(m.need & emit or any(e & keep for e in m.emits) for m in moves):
+            continue
+        out = []
+        for m in moves:
+            if m.need and not fl & m.need:
+                continue
+            base = fl & ~m.need
+            p2 = (*pos[:ri], m.target, *pos[ri + 1:])
+            for k, em in enumerate(m.emits):
+                out.append((ri, m, k, (p2, _norm(model, p2, base | em))))
+        if out and all(x[3] not in index for x in out):
+            return out
+    return None
 
 
 def _search(model: Model, reduce: bool, limit: int | None) -> Product | None:
@@ -392,7 +490,7 @@ def _search(model: Model, reduce: bool, limit: int | None) -> Product | None:
     for rm in roles:
         for s in rm.start_sent:
             pairs.update(s)
-    quiet = [tuple(bool(ms) and all(m.quiet for m in ms) for ms in rm.moves) for rm in roles]
+    emit_future = [_may_emit(rm.moves) for rm in roles]
     i = 0
     while i < len(states):
         if limit is not None and len(states) > limit:
@@ -400,19 +498,10 @@ def _search(model: Model, reduce: bool, limit: int | None) -> Product | None:
         pos, fl = states[i]
         cand: list[tuple[int, Move, int, State]] | None = None
         if reduce:
-            for ri, rm in enumerate(roles):
-                if not quiet[ri][pos[ri]]:
-                    continue
-                nxt = []
-                for m in rm.moves[pos[ri]]:
-                    p2 = (*pos[:ri], m.target, *pos[ri + 1:])
-                    nxt.append((ri, m, 0, (p2, _norm(model, p2, fl))))
-                if all(x[3] not in index for x in nxt):
-                    cand = nxt
-                    for _ri, m, _e, _s in nxt:
-                        for sends in m.sent:
-                            pairs.update(sends)
-                    break
+            cand = _ample(model, emit_future, pos, fl, index)
+            if cand is not None:
+                for _ri, m, k, _s in cand:
+                    pairs.update(m.sent[k])
         if cand is None:
             cand = []
             for ri, rm in enumerate(roles):
@@ -507,8 +596,10 @@ def faults(prod: Product) -> list[Fault]:
 
 def trace(prod: Product, s: int) -> tuple[dict[str, Any], ...]:
     """The steps from an initial state to product state ``s``: first every filled
-    role's initial state, then one step per transition (role, state, event)."""
+    role's initial state, then one step per transition (role, state, event). In a
+    reduced product, the silent moves inside a class are written out."""
     model = prod.model
+    base = model.base or model
     chain = []
     while s >= 0:
         chain.append(s)
@@ -516,20 +607,51 @@ def trace(prod: Product, s: int) -> tuple[dict[str, Any], ...]:
     chain.reverse()
     steps: list[dict[str, Any]] = []
     s0 = chain[0]
-    pos0 = prod.states[s0][0]
     combo = prod.starts[s0]
-    for rm, p, c in zip(model.roles, pos0, combo, strict=True):
+    at = [rm.start for rm in base.roles]
+    for rm, p, c in zip(base.roles, at, combo, strict=True):
         k, name = rm.positions[p]
         steps.append({"role": rm.name, "tactic": rm.tactics[k], "state": name, "event": None,
-                      "sent": _names(model, rm.start_sent[c])})
+                      "sent": _names(base, rm.start_sent[c])})
     for s in chain[1:]:
         _par, ri, mv, alt = prod.parent[s]
-        rm = model.roles[ri]
-        k, name = rm.positions[prod.states[s][0][ri]]
         assert mv is not None
-        steps.append({"role": rm.name, "tactic": rm.tactics[k], "state": name,
-                      "event": mv.label, "sent": _names(model, mv.sent[alt])})
+        rm = base.roles[ri]
+        moves = []
+        if model.base is not None:
+            moves = _silent_path(rm, model.roles[ri], at[ri], mv.src)
+            moves.append((mv, alt))
+        else:
+            moves = [(mv, alt)]
+        for m, a in moves:
+            at[ri] = m.dst if m.dst >= 0 else m.target
+            k, name = rm.positions[at[ri]]
+            steps.append({"role": rm.name, "tactic": rm.tactics[k], "state": name,
+                          "event": m.label, "sent": _names(base, m.sent[a])})
     return tuple(steps)
+
+
+def _silent_path(rm: RoleModel, q: RoleModel, a: int, b: int) -> list[tuple[Move, int]]:
+    """Quiet moves of ``rm`` from position ``a`` to ``b`` inside one class of ``q``."""
+    if a == b:
+        return []
+    cls = next(c for c in q.members if a in c)
+    prev: dict[int, tuple[int, Move]] = {}
+    todo = deque([a])
+    seen = {a}
+    while todo:
+        p = todo.popleft()
+        for m in rm.moves[p]:
+            if m.quiet and m.target in cls and m.target not in seen:
+                seen.add(m.target)
+                prev[m.target] = (p, m)
+                todo.append(m.target)
+    out: list[tuple[Move, int]] = []
+    while b != a:
+        p, m = prev[b]
+        out.append((m, 0))
+        b = p
+    return out[::-1]
 
 
 def _names(model: Model, sends: Sequence[tuple[str, int]]) -> list[str]:

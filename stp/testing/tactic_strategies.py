@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 from hypothesis import strategies as st
 
-__all__ = ["GUARDS", "SKILLS", "StateSpec", "TacticSpec", "PlaySpec", "render", "play_specs",
+__all__ = ["GUARDS", "SKILLS", "StateSpec", "TacticSpec", "PlaySpec", "render", "play_specs", "bench_spec",
            "play_source", "random_spec"]
 
 SKILLS: dict[str, frozenset[str]] = {
@@ -202,3 +202,35 @@ def play_specs(draw: st.DrawFn, max_roles: int = 3, max_states: int = 4,
     states = draw(st.integers(1, max_states))
     events = draw(st.integers(1, max_events))
     return _build(_DrawPick(draw), roles, states, events, None)
+
+
+def bench_spec(rng: random.Random, roles: int = 5, states: int = 10, events: int = 3,
+               density: float = 0.35) -> PlaySpec:
+    """A play whose tactics look like the paper's and reach every state: one tactic
+    per role, a forward chain ``s0 -> s1 -> ...`` on skill success with a way back on
+    failure or timeout; a share ``density`` of the states emits an event (to every
+    role, to the next role, or to a decision's role) and as many wait for one, some
+    with a timeout as an escape. The last state is a success state. (The paper's
+    tactics have about one emit or wait in ten states: ``density`` 0.1.)"""
+    evs = [f"e{k}" for k in range(events)]
+    tacs = []
+    for ti in range(roles):
+        sts = []
+        for k in range(states - 1):
+            nxt = f"s{k + 1}"
+            back = f"s{rng.randint(0, k)}"
+            emits: tuple[tuple[str, str | None], ...] = ()
+            if rng.random() < density:
+                emits = ((rng.choice(evs), rng.choice([None, "mate", "decide"])),)
+            if k > 0 and rng.random() < density:
+                trs = [(f"on {rng.choice(evs)}{rng.choice(['', ' to me'])}", nxt)]
+                if rng.random() < 0.5:
+                    trs.append((f"after {rng.randint(1, 5)}", back))
+                sts.append(StateSpec(f"s{k}", None, "block()", emits, tuple(trs)))
+            else:
+                trs = [("on succeeded", nxt), ("on failed", back)]
+                sts.append(StateSpec(f"s{k}", None, "receive_pass()", emits, tuple(trs)))
+        sts.append(StateSpec(f"s{states - 1}", "success", None, (), ()))
+        tacs.append(TacticSpec(f"T{ti}", tuple(sts)))
+    seqs = tuple(((f"T{i}", (i + 1) % roles),) for i in range(roles))
+    return PlaySpec(tuple(tacs), seqs, (1, roles), "ourBall", None)
