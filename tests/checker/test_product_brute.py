@@ -251,7 +251,8 @@ def _replay(prod: _Product, trace: Iterable[dict[str, object]]) -> bool:
             for t in prod.graph.successors(s):
                 i, trig = prod.graph.edges[s, t]["step"]
                 p = t[0][role]
-                if i == role and trig == mv["event"] and \
+                same = trig == mv["event"] or (mv["event"] == "when ..." and trig.startswith("when "))
+                if i == role and same and \
                         f"{prod.spec.roles[role][p[0]][0]}.{p[1]}" == f"{mv['tactic']}.{mv['state']}":
                     nxt.append(t)
         cur = nxt
