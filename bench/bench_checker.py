@@ -11,6 +11,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
@@ -54,8 +55,6 @@ def _tactic_text() -> str:
 def main() -> int:
     """Print the figures."""
     from stp.checker import check_resolved
-    from stp.checker.context import Analysis
-    from stp.checker.fsm import check_tactics
     from stp.lang.loader import compile_file
 
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1, 5 min; 2 cores shared)")
@@ -82,13 +81,66 @@ def main() -> int:
         p.write_text(_tactic_text())
         cr = compile_file(p)
         assert cr.ok, cr.render_diagnostics()
-        res_ = cr.resolved
-        t0 = time.perf_counter()
-        an = Analysis(res_)
-        fs = check_tactics(an, [res_.plays["FiveRoles"]])
-        dt = time.perf_counter() - t0
-        print(f"tactic + cross-role analyses, 5 roles x 10 states, 3 events, team sizes 1..5: "
-              f"{dt:.3f} s ({len(fs)} findings)  [target < 1 s]")
+        dt, nf, sizes = _tactics_and_roles(cr.resolved, "FiveRoles")
+        print(f"tactic + cross-role analyses, 5 chained roles x 10 states, 3 broadcast events, "
+              f"team sizes 1..5: {dt:.3f} s ({nf} findings; product states {sizes})  "
+              "[target < 1 s]")
+    _generated_roles()
+    return 0
+
+
+def _tactics_and_roles(res: Any, play_name: str) -> tuple[float, int, list[str]]:
+    """Time the tactic and cross-role analyses of one play, for every team size."""
+    from stp.checker.context import Analysis
+    from stp.checker.fsm import check_tactics, team_sizes
+    from stp.checker.product import build_model, check_cross_roles, explore
+
+    play = res.plays[play_name]
+    t0 = time.perf_counter()
+    an = Analysis(res)
+    fs = check_tactics(an, [play]) + check_cross_roles(an, play)
+    dt = time.perf_counter() - t0
+    sizes = []
+    for n in team_sizes(res, play):
+        prod = explore(build_model(an, play, n))
+        sizes.append(f"{len(prod.states)}{'r' if prod.reduced else ''}")
+    return dt, len(fs), sizes
+
+
+def _generated_roles() -> None:
+    """Generated 5-role plays (``stp.testing.tactic_strategies.bench_spec``): 10-state
+    tactics, 3 kinds of event, at the paper's density (about one emit or wait in ten
+    states) and a dense one (one in three); product sizes per team size, ``r`` where
+    the reduced product was searched."""
+    import random
+
+    from stp.checker.context import Analysis
+    from stp.checker.product import build_model, explore_within
+    from stp.lang.loader import compile_text
+    from stp.testing.tactic_strategies import bench_spec, render
+
+    for density, seeds in ((0.1, range(4)), (0.35, range(2))):
+        worst = 0.0
+        notes = []
+        for seed in seeds:
+            cr = compile_text(render(bench_spec(random.Random(seed), density=density)),
+                              f"bench{seed}.stp")
+            assert cr.ok, cr.render_diagnostics()
+            play = cr.resolved.plays["Gen"]
+            an = Analysis(cr.resolved)
+            big = [n for n in range(1, 6)
+                   if explore_within(build_model(an, play, n), 100_000) is None]
+            if big:
+                notes.append(f"seed {seed}: reduced product over 100,000 states at team size "
+                             f"{big[0]}, not timed")
+                continue
+            dt, _nf, sizes = _tactics_and_roles(cr.resolved, "Gen")
+            worst = max(worst, dt)
+            notes.append(f"seed {seed}: {dt:.3f} s, product states {sizes}")
+        print(f"tactic + cross-role analyses, generated 5 roles x 10 states, 3 events, "
+              f"density {density:g}, team sizes 1..5: worst {worst:.3f} s  [target < 1 s]")
+        for n in notes:
+            print(f"    {n}")
     return 0
 
 

@@ -190,6 +190,9 @@ class Agent:
         self._held = [(p, compile_expr(p.body)) for p in held_predicates(exprs) if p.body is not None]
         self.holds = HoldTimers()
         self.events = TeamEvents(self.robot_id, epoch)
+        self._progress: dict[int, tuple[int, RoleState]] = {}
+        """The running play's roles as teammates last reported them: role -> (cycle,
+        state)."""
         self.runner: RoleRunner | None = None
         self._outside_play: r.Play | None = None
         for o in res.team.outside:
@@ -272,6 +275,7 @@ class Agent:
         for b in beacons:
             if cur is not None and self._peer_play(b) == cur.name:
                 self.events.merge(b)
+                self._note_progress(b)
         tactic, state = self._execute(world, now, robots)
         extra: dict[str, Any] = {}
         cur = self.current
@@ -320,6 +324,7 @@ class Agent:
                 self._end("aborted", now)  # the team left it (or it ended: recorded then)
             self.current = None
             self.events.clear()
+            self._progress.clear()
         if run is not None and run in self.plays and self.current is None:
             self.current = _PlayState(run, now, default=adopted is None)
 
@@ -412,16 +417,25 @@ class Agent:
         call = play.roles[role].tactics[rn.tactic].tactic if play.roles[role].tactics else None
         return call, rn.state or None
 
+    def _note_progress(self, b: Beacon) -> None:
+        """Remember where a teammate's role of the running play stands (the newest
+        report per role), so that the role's state outlives its holder's next beacon,
+        which may already report another role (``docs/semantics.md``, "Events":
+        tactic state belongs to the role)."""
+        pr = b.progress
+        if pr is None:
+            return
+        seen = self._progress.get(pr.role)
+        if seen is None or b.cycle >= seen[0]:
+            self._progress[pr.role] = (b.cycle, RoleState(pr.tactic, pr.state, 0.0))
+
     def _takeover(self, play: r.Play, role: int) -> RoleState | None:
         """The role's current state as its previous holder last reported it."""
-        best: Beacon | None = None
-        for b in self.node.peers.values():
-            if (b.play == play.name and b.progress is not None and b.progress.role == role
-                    and (best is None or b.cycle > best.cycle)):
-                best = b
-        if best is None or best.progress is None:
+        cur = self.current
+        if cur is None or cur.name != play.name:
             return None
-        return RoleState(best.progress.tactic, best.progress.state, 0.0)
+        seen = self._progress.get(role)
+        return seen[1] if seen is not None else None
 
     def _roles_done(self, play: r.Play, roles: Mapping[int, int]) -> bool:
         """Every filled role finished its tactic sequence (own runner, or the

@@ -100,7 +100,9 @@ class RoleRunner:
             self.tactic = at.tactic
             self._bind_tactic(ctx)
             if any(s.name == at.state for s in self._tactic().states):
-                self._enter(at.state, ctx, entered_s=at.entered_s)
+                # a takeover continues the state: no second entry, so its emits are
+                # not sent again (docs/semantics.md, "Events")
+                self._enter(at.state, ctx, entered_s=at.entered_s, emit=False)
                 self.done = at.done
                 return
         self.tactic = 0
@@ -123,7 +125,8 @@ class RoleRunner:
         v = self._f(e)(self._ctx(ctx))
         return v
 
-    def _enter(self, name: str, ctx: Context, *, entered_s: float | None = None) -> None:
+    def _enter(self, name: str, ctx: Context, *, entered_s: float | None = None,
+               emit: bool = True) -> None:
         st = self._tactic().state(name)
         self.state = name
         self.entered_s = ctx.now if entered_s is None else entered_s
@@ -137,7 +140,7 @@ class RoleRunner:
                 v = role_decision(v if isinstance(v, int) else None, dict(ctx.roles), self.role)
             self.locals[b.name] = v
         filled = tuple(ctx.roles)
-        for em in st.emits:
+        for em in st.emits if emit else ():
             if em.to is None:
                 self.latch.emit(em.event, filled=filled, broadcast=True)
             else:
