@@ -514,12 +514,12 @@ def _search(model: Model, reduce: bool, limit: int | None) -> Product | None:
                         cand.append((ri, m, k, (p2, _norm(model, p2, base | em))))
                         pairs.update(m.sent[k])
         out = succ[i]
-        for ri, m, k, s in cand:
+        for ri, m, k, nxt in cand:
             sent |= m.emits[k]
-            j = index.get(s)
+            j = index.get(nxt)
             if j is None:
-                j = index[s] = len(states)
-                states.append(s)
+                j = index[nxt] = len(states)
+                states.append(nxt)
                 parent.append((i, ri, m, k))
                 succ.append([])
             out.append(j)
@@ -556,7 +556,7 @@ def _stuck(prod: Product) -> list[dict[int, bool]]:
     out = []
     for ri, rm in enumerate(model.roles):
         good: set[int] = set()
-        todo = deque()
+        todo: deque[int] = deque()
         waits: dict[int, bool] = {}
         for s, (pos, fl) in enumerate(states):
             w = rm.waiting.get(pos[ri])
@@ -721,7 +721,7 @@ def check_cross_roles(an: Analysis, play: r.Play, reduce: bool | None = None) ->
         return []
     cache: dict[str, dict[tuple[str, int], Dead]] = {}
     found: dict[tuple[str, str], dict[str, Any]] = {}
-    ends: tuple[str, ...] | None | bool = False
+    ends: tuple[str, ...] | None = None
     for n in sizes:
         model = build_model(an, play, n, cache)
         if not any(rm.waiting for rm in model.roles):
@@ -730,15 +730,16 @@ def check_cross_roles(an: Analysis, play: r.Play, reduce: bool | None = None) ->
         fs = faults(prod)
         if not fs:
             continue
-        if ends is False:
+        if ends is None:
             ends = play_ends(an, play)
             if ends is None:
                 return []  # reported as solver-unknown
+        pm = prod.model
         for f in fs:
-            rm = model.roles[f.role]
+            rm = pm.roles[f.role]
             where = rm.where(f.position)
             if not ends:
-                w = tuple(sorted(f"{model.roles[a].name}@{model.roles[a].where(p)}"
+                w = tuple(sorted(f"{pm.roles[a].name}@{pm.roles[a].where(p)}"
                                  for a, p in f.stuck))
                 key = ("play-deadlock", "|".join(w))
             elif f.never_sent:
@@ -750,8 +751,8 @@ def check_cross_roles(an: Analysis, play: r.Play, reduce: bool | None = None) ->
             if n not in entry["sizes"]:
                 entry["sizes"].append(n)
     out = []
-    for (check, key), e in sorted(found.items()):
-        out.append(_finding(an, play, check, key, e, ends or ()))
+    for (check, name), e in sorted(found.items()):
+        out.append(_finding(an, play, check, name, e, ends or ()))
     return out
 
 

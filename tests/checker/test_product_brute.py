@@ -209,9 +209,8 @@ def _stuck(prod: _Product) -> dict[tuple[int, tuple[int, str]], tuple[int, PStat
             can = nx.descendants(rev, "SRC")
             rev.remove_node("SRC")
             for s, d in prod.depth.items():
-                if s[0][j] == w and s not in can:
-                    if (j, w) not in out or d < out[(j, w)][0]:
-                        out[(j, w)] = (d, s)
+                if s[0][j] == w and s not in can and ((j, w) not in out or d < out[(j, w)][0]):
+                    out[(j, w)] = (d, s)
     return out
 
 
