@@ -145,6 +145,9 @@ class RoleRunner:
                 self.latch.emit(em.event, filled=filled, broadcast=True)
             else:
                 to = self._value(em.to, ctx)
+                if isinstance(em.to, r.Decision):  # a robot id from the interface -> a role
+                    to = role_decision(to if isinstance(to, int) else None, dict(ctx.roles),
+                                       self.role)
                 self.latch.emit(em.event, to if isinstance(to, int) else None, filled=filled)
         restart_skill(self.robot)
         if st.terminal is not None:

@@ -39,3 +39,24 @@ def test_a_takeover_in_give_pass_does_not_pass_again() -> None:
     rn.start(_ctx(), RoleState(0, "give_pass", 0.0))
     assert rn.state == "give_pass" and not latch.flags
     assert rn.locals["receiver"] == 2  # its `let` is evaluated for the new holder
+
+
+def test_an_emit_to_a_decision_addresses_the_role_the_robot_holds() -> None:
+    # docs/semantics.md: a role-valued decision returns a filled role other than the
+    # caller; the interface answers with a robot id (here robot 7, holding role 2)
+    from stp.lang.loader import compile_text
+
+    cr = compile_text('import "tu"\ntactic T {\n  initial s\n  state s {\n'
+                      '    emit pass(choose_pass_receiver())\n    do stop()\n  }\n}\n'
+                      'play P {\n  pre ourBall\n  robots 1..3\n  role 0 a { tactics T }\n'
+                      '  role 1 b { tactics T }\n  role 2 c { tactics T }\n}\n', "t.stp")
+    assert cr.ok, cr.render_diagnostics()
+    latch = EventLatch()
+
+    def decide(name: str, args: tuple[Any, ...]) -> Any:
+        return 7
+
+    ctx = Context(_world(0.0), me=5, roles={0: 5, 1: 6, 2: 7}, now_s=0.0, decide=decide)
+    rn = RoleRunner(cr.resolved, cr.resolved.plays["P"], 0, WorldRobot(5, _world(0.0)), latch)
+    rn.start(ctx)
+    assert latch.pending(2) == ("pass",) and not latch.pending(7)
