@@ -60,6 +60,10 @@ CHECKS: Mapping[str, CheckInfo] = {c.name: c for c in (
               "roles wait for events nothing will send, and the play cannot end"),
     CheckInfo("C303", "waits-for-end", _N,
               "a role can be left waiting for an event until the play ends"),
+    CheckInfo("C401", "consensus-fragility", _N,
+              "two robots' views, differing by sensing noise and clock skew, select different plays"),
+    CheckInfo("C402", "chattering", _W,
+              "a play's invariant fails within sensing error of where its precondition holds"),
     CheckInfo("C900", "solver-unknown", _W, "the solver could not decide within its time limit"),
     CheckInfo("C901", "unused-suppression", _N, "an inline suppression that matches no finding"),
 )}
@@ -75,6 +79,8 @@ class Finding:
     trace: tuple[Mapping[str, Any], ...] = ()
     data: Mapping[str, Any] = field(default_factory=dict)
     key: str = ""
+    pair: tuple[Witness, Witness] | None = None
+    """Two robots' world states at one moment (the consensus checks)."""
 
     @property
     def check(self) -> str:
@@ -97,9 +103,9 @@ def make(check: str, span: Span | None, message: str, *, plays: tuple[str, ...] 
          witness: Witness | None = None, notes: tuple[str, ...] = (),
          related: tuple[Related, ...] = (), severity: Severity | None = None,
          trace: tuple[Mapping[str, Any], ...] = (), data: Mapping[str, Any] | None = None,
-         key: str = "") -> Finding:
+         key: str = "", pair: tuple[Witness, Witness] | None = None) -> Finding:
     """A finding of ``check`` (its code and default severity from :data:`CHECKS`)."""
     info = CHECKS[check]
     diag = Diagnostic(info.code, info.severity if severity is None else severity, span, message,
                       check=check, notes=notes, related=related)
-    return Finding(diag, plays, witness, trace, dict(data or {}), key)
+    return Finding(diag, plays, witness, trace, dict(data or {}), key, pair)

@@ -25,6 +25,8 @@ EXPECTED = {
     "play_deadlock.stp": {"C302"},
     "waits_for_end.stp": {"C303"},
     "ball_not_seen.stp": {"C106"},
+    "consensus_fragility.stp": {"C401"},
+    "chattering.stp": {"C401", "C402"},
 }
 
 
