@@ -138,7 +138,9 @@ class RoleRunner:
             self.tactic = at.tactic
             self._bind_tactic(ctx)
             if any(s.name == at.state for s in self._tactic().states):
-                self._enter(at.state, ctx, entered_s=at.entered_s)
+                # a takeover continues the state: no second entry, so its emits are
+                # not sent again (docs/semantics.md, "Events")
+                self._enter(at.state, ctx, entered_s=at.entered_s, emit=False)
                 self.done = at.done
                 return
         self.tactic = 0
@@ -161,7 +163,8 @@ class RoleRunner:
         v = self._f(e)(self._ctx(ctx))
         return v
 
-    def _enter(self, name: str, ctx: Context, *, entered_s: float | None = None) -> None:
+    def _enter(self, name: str, ctx: Context, *, entered_s: float | None = None,
+               emit: bool = True) -> None:
         st = self._tactic().state(name)
         self.state = name
         self.entered_s = ctx.now if entered_s is None else entered_s
@@ -175,11 +178,14 @@ class RoleRunner:
                 v = role_decision(v if isinstance(v, int) else None, dict(ctx.roles), self.role)
             self.locals[b.name] = v
         filled = tuple(ctx.roles)
-        for em in st.emits:
+        for em in st.emits if emit else ():
             if em.to is None:
                 self.latch.emit(em.event, filled=filled, broadcast=True)
             else:
                 to = self._value(em.to, ctx)
+                if isinstance(em.to, r.Decision):  # a robot id from the interface -> a role
+                    to = role_decision(to if isinstance(to, int) else None, dict(ctx.roles),
+                                       self.role)
                 self.latch.emit(em.event, to if isinstance(to, int) else None, filled=filled)
         restart_skill(self.robot)
         if st.terminal is not None:
