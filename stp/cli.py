@@ -49,6 +49,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         p = sub.add_parser(name, help=help_text, description=help_text)
         if name == chosen:
             mod = importlib.import_module(modname)
+            _GLUE.get(name, _no_glue)(mod)
             mod.add_arguments(p)
             modules[name] = mod
             chosen_parser = p
@@ -66,6 +67,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+
+
+def _no_glue(mod: object) -> None:
+    """Most subcommands need nothing from above their package."""
+
+
+def _glue_sim(mod: object) -> None:
+    """``stp sim PLAYBOOK`` runs the playbook's agents, but the simulator never imports
+    the runtime (DESIGN): the command glues them by handing the simulator's command
+    the runtime's factory, imported only when a playbook is run."""
+
+    def playbook_policy(path: str, playbook: str | None = None, **options: object) -> object:
+        from stp.runtime.run import playbook_policy as factory
+
+        return factory(path, playbook, **options)  # type: ignore[arg-type]
+
+    mod.register_playbook_runner(playbook_policy)  # type: ignore[attr-defined]
+
+
+_GLUE = {"sim": _glue_sim}
+"""Subcommand -> what ``stp`` wires into its module before it runs."""
 
 
 class _VersionAction(argparse.Action):

@@ -26,7 +26,7 @@ transport. Executing the role's tactics is :mod:`stp.runtime.tactics`' job.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -230,6 +230,17 @@ class Agent:
             cur.ended = outcome
             cur.ended_cycle = self.node.cycle
             self.history.append(PlayRecord(cur.name, cur.start_s, now, outcome))
+
+    def prime_holds(self, now_s: float, run_out: Callable[[str], bool] | None = None) -> None:
+        """Start as if the world model had looked as it does now for long enough: the
+        timer of every held predicate whose body holds now (and, with ``run_out``,
+        whose name it accepts) has already run out. For set-ups that begin in a
+        settled state (``stp sim --setup``, ``hold_timers``); call before the first tick."""
+        world = self.robot.world()
+        base = Context(world, holds=self.holds, now_s=now_s, me=self.robot_id)
+        for p, body in self._held:
+            if (run_out is None or run_out(p.name)) and self._safe(body, base):
+                self.holds.update(now_s - float(p.hold_s or 0) - 1.0, {p: True})
 
     # ------------------------------------------------------------------ the tick
     def tick(self, now_s: float | None = None) -> Annotation:

@@ -6,7 +6,9 @@ and one :class:`~stp.runtime.agent.Agent` per robot of the team, all on one
 :class:`~stp.runtime.network.SimulatedNetwork` seeded from the run's network
 stream (:func:`~stp.runtime.network.network_rng` of the run's seed); at each
 control tick every agent observes its own world model, ticks on simulation time
-(the ``sim`` clock) and returns its robot's command. The simulator imports none of
+(the ``sim`` clock) and returns its robot's command. A scenario whose start state
+says the hold timers have run out (``env.scenario.start.hold_timers``, set-up
+files) primes the agents' timers at the first tick (:meth:`Agent.prime_holds`). The simulator imports none of
 this: the runtime drives it through its public policy interface.
 """
 
@@ -40,6 +42,8 @@ class AgentTeam:
         self.network: SimulatedNetwork | None = None
         self.log: list[dict[int, Annotation]] = []
         """Per control tick, each robot's annotation."""
+        self._holds: Any = None
+        """A set-up's ``hold_timers`` (``env.scenario.start``), applied at the first tick."""
 
     def reset(self, env: Any, team: Any, rng: Any) -> None:
         """Make the robots, the network and the agents for a new run."""
@@ -54,6 +58,8 @@ class AgentTeam:
         self.agents = {i: Agent(self.res, self.playbook, self.robots[i], self.network.endpoint(i),
                                 self.config, roster=ids, decision_params=dp) for i in ids}
         self.log = []
+        start = getattr(env.scenario, "start", None)
+        self._holds = getattr(start, "hold_timers", None)
 
     def act(self, env: Any, team: Any) -> dict[int, Command]:
         """One control tick of every agent."""
@@ -62,9 +68,13 @@ class AgentTeam:
         self.network.set_time(t)
         out: dict[int, Command] = {}
         anns: dict[int, Annotation] = {}
+        prime, self._holds = self._holds, None
         for i, agent in self.agents.items():
             robot = self.robots[i]
             robot.observe(env.observe(i, team))
+            if prime is not None and prime != "start":
+                agent.prime_holds(t, None if prime == "run_out" else (
+                    lambda name, m=prime: m.get(name) == "run_out"))
             anns[i] = agent.tick(t)
             out[i] = robot.command
         self.log.append(anns)

@@ -1,5 +1,6 @@
-"""``stp sim [PLAYBOOK] --scenario attack|5v5|11v11|file [--zone 1|2] [--setup FILE]
-[--seed N] [--duration SECONDS] [--max-time SECONDS] [--force] [--record FILE]
+"""``stp sim [PLAYBOOK [--playbook NAME] [--allow-unverified]]
+--scenario attack|5v5|11v11|file [--zone 1|2] [--setup FILE [--confirm]] [--seed N]
+[--duration SECONDS] [--max-time SECONDS] [--force] [--record FILE]
 [--png FILE.png [--png-time SECONDS]] [--html FILE] [--quiet]``.
 
 Runs a scenario headless and prints a short summary (outcome, events, steps,
@@ -15,28 +16,42 @@ Every output path (``--record``, ``--png``, ``--html``) is checked before the ru
 starts: a path that cannot be written is an error at once, worded
 ``PATH: cannot write the WHAT: REASON`` like a failure while writing.
 
-PLAYBOOK: running plays needs the STP runtime, which does not exist yet (a later
-issue). A playbook given here is compiled with :mod:`stp.lang` to validate it
-(errors: exit 1, diagnostics on stderr; with ``--quiet`` only the errors); the
-run then uses the built-in scripted behaviour, and says so on stderr and in the
-recording's metadata (``playbook``, ``playbook_ran: false``).
+PLAYBOOK: our team runs the playbook, one agent of the runtime per robot over a
+simulated network. The simulator imports nothing of the runtime (DESIGN): ``stp``
+(:mod:`stp.cli`) hands this module the runtime's factory with
+:func:`register_playbook_runner`. The playbook is compiled (errors: exit 1,
+diagnostics on stderr; with ``--quiet`` only the errors) and linted as ``stp lint``
+would; a playbook with lint errors is refused unless ``--allow-unverified``. Which
+playbook of the file runs: ``--playbook NAME``, else the only one the file itself
+defines (``section5.stp``: ``section5``; its import defines ``msl_default``). A
+set-up file may name a playbook (``"playbook"``); a PLAYBOOK on the command line
+wins over it. Recordings carry each robot's play, vote, role, tactic and state.
 
-Exit codes: 0 success; 1 bad input (a playbook with errors, a bad set-up file, an
-unwritable output); 2 usage errors (bad options).
+``--confirm`` (with a set-up file that has ``expect``; ``--setup`` alone implies
+``--scenario file``) runs until the situation has settled and says whether the
+set-up's finding shows (:mod:`stp.sim.confirm`).
+
+Exit codes: 0 success (with ``--confirm``: confirmed); 1 bad input (a playbook
+with errors, a bad set-up file, an unwritable output; with ``--confirm``: not
+confirmed); 2 usage errors (bad options; with ``--confirm`` every error that is
+not a verdict).
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import time
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 from stp.errors import STPError
 
-__all__ = ["MAX_DURATION_S", "MAX_HTML_FRAMES", "add_arguments", "run"]
+__all__ = ["MAX_DURATION_S", "MAX_HTML_FRAMES", "add_arguments", "run", "register_playbook_runner",
+           "PlaybookRunner"]
 
 _PROG = "stp sim"
 
@@ -52,6 +67,22 @@ on the development VM) needs some 3 minutes of CPU for it. A mistyped duration
 MAX_HTML_FRAMES = 60_000
 """The most frames an HTML replay holds (20 minutes at 50 frames/s): the page
 embeds every frame and a browser keeps them all in memory."""
+
+
+PlaybookRunner = Callable[..., Any]
+"""``runner(path, playbook_name_or_None, allow_unverified=bool)`` returns an object
+with ``policy`` (a :class:`~stp.sim.policy.TeamPolicy` for our team), ``playbook``
+(the name that runs), ``plays``, ``team_size`` and ``errors`` (lint errors as text,
+when allowed), or raises :class:`~stp.errors.STPError`."""
+
+_RUNNERS: list[PlaybookRunner] = []
+
+
+def register_playbook_runner(runner: PlaybookRunner) -> None:
+    """Make ``stp sim PLAYBOOK`` run playbooks with ``runner`` (``stp.cli`` registers
+    the runtime's :func:`stp.runtime.run.playbook_policy`; the last one registered
+    is used)."""
+    _RUNNERS.append(runner)
 
 
 def _positive_float(text: str) -> float:
@@ -87,15 +118,24 @@ def _positive_int(text: str) -> int:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare the options of ``stp sim``."""
     parser.add_argument("playbook", nargs="?", metavar="PLAYBOOK", default=None,
-                        help="a playbook to validate (running plays needs the runtime, a later "
-                             "issue; the run uses the built-in scripted behaviour)")
-    parser.add_argument("--scenario", default="attack", choices=("attack", "5v5", "11v11", "file"),
+                        help="a playbook file our team runs (one agent per robot); refused if "
+                             "`stp lint` finds errors in it, unless --allow-unverified")
+    parser.add_argument("--playbook", dest="playbook_name", metavar="NAME", default=None,
+                        help="which playbook of the file runs (default: the only one the file "
+                             "itself defines; for playbooks/paper/section5.stp that is "
+                             "`section5`, not the imported `msl_default`)")
+    parser.add_argument("--allow-unverified", action="store_true",
+                        help="run a playbook even if `stp lint` reports errors in it")
+    parser.add_argument("--scenario", default=None, choices=("attack", "5v5", "11v11", "file"),
                         help="attack (default): the paper's attack from a ball zone; 5v5 / 11v11: "
-                             "a match; file: the set-up in --setup")
+                             "a match; file: the set-up in --setup (the default with --setup)")
     parser.add_argument("--zone", type=int, default=None, choices=(1, 2),
                         help="ball zone of the attack (default 1)")
     parser.add_argument("--setup", metavar="FILE", default=None,
                         help="JSON set-up file (with --scenario file)")
+    parser.add_argument("--confirm", action="store_true",
+                        help="with --setup: run until the situation has settled and say whether "
+                             "the set-up's finding shows (exit 0 confirmed, 1 not, 2 errors)")
     parser.add_argument("--seed", type=_seed, default=0, help="the run's seed (default 0)")
     parser.add_argument("--duration", type=_positive_float, default=None, metavar="SECONDS",
                         help="run this long, even after an outcome (default: until the outcome)")
@@ -170,6 +210,8 @@ def _check_outputs(args: argparse.Namespace) -> str | None:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``stp sim``; returns the exit code."""
+    if args.scenario is None:
+        args.scenario = "file" if args.setup is not None else "attack"
     if args.zone is not None and args.scenario != "attack":
         return _usage("--zone only applies to --scenario attack")
     zone = 1 if args.zone is None else args.zone
@@ -177,6 +219,11 @@ def run(args: argparse.Namespace) -> int:
         return _usage("--scenario file needs --setup FILE")
     if args.setup is not None and args.scenario != "file":
         return _usage("--setup is only used with --scenario file")
+    if args.confirm and args.setup is None:
+        return _usage("--confirm needs --setup FILE (a set-up with `expect`, as `stp lint "
+                      "--witnesses DIR` writes them)")
+    if args.confirm and args.duration is not None:
+        return _usage("--confirm runs until the situation has settled; drop --duration")
     if args.png_time is not None and not (math.isfinite(args.png_time) and args.png_time >= 0):
         return _usage(f"--png-time must be a non-negative number of seconds, got {args.png_time}")
     if args.png_time is not None and args.png is None:
@@ -185,25 +232,13 @@ def run(args: argparse.Namespace) -> int:
         if value is not None and value > MAX_DURATION_S and not args.force:
             return _usage(f"{opt} {value:g} is over the limit of {MAX_DURATION_S:g} s (one "
                           f"simulated hour); give --force to run that long anyway")
+    bad_input = 2 if args.confirm else 1
     problem = _check_outputs(args)
     if problem:
         print(f"{_PROG}: error: {problem}", file=sys.stderr)
-        return 1
-
-    meta: dict[str, str | int | float | bool | None] = {"behaviour": "scripted"}
-    if args.playbook is not None:
-        code, desc = _check_playbook(args.playbook, args.quiet)
-        if code:
-            return code
-        meta.update({"playbook": args.playbook, "playbook_ran": False})
-        if not args.quiet:
-            print(f"{_PROG}: playbook `{args.playbook}` compiled: {desc}.\n"
-                  f"{_PROG}: note: running plays needs the STP runtime (stp.runtime, a later "
-                  f"issue); this run uses the built-in scripted behaviour.", file=sys.stderr)
+        return bad_input
 
     try:
-        from stp.sim.env import SimEnv
-        from stp.sim.runner import DEFAULT_CAP_S, run_simulation
         from stp.sim.scenarios import make_scenario
 
         try:
@@ -211,8 +246,75 @@ def run(args: argparse.Namespace) -> int:
         except ImportError as exc:  # a part of the simulator missing from this install
             print(f"{_PROG}: error: scenario {args.scenario!r} is not available: {exc}",
                   file=sys.stderr)
-            return 1
-        env = SimEnv(scenario)
+            return bad_input
+    except STPError as exc:
+        print(f"{_PROG}: error: {exc}", file=sys.stderr)
+        return bad_input
+    expect = getattr(scenario, "expect", None)
+    if args.confirm and expect is None:
+        print(f"{_PROG}: error: {args.setup}: the set-up has no `expect` (what to confirm); "
+              f"`stp lint --witnesses DIR` writes set-ups with one", file=sys.stderr)
+        return 2
+
+    playbook = args.playbook
+    from_setup = getattr(scenario, "playbook", None)
+    if playbook is None and from_setup is not None:
+        playbook = from_setup[0]
+        if not os.path.isabs(playbook):  # relative to the set-up file's folder
+            playbook = os.path.relpath(os.path.join(os.path.dirname(os.path.abspath(args.setup)),
+                                                    playbook))
+        if args.playbook_name is None:
+            args.playbook_name = from_setup[1]
+    if args.playbook_name is not None and playbook is None:
+        return _usage("--playbook NAME needs a PLAYBOOK file")
+    if args.allow_unverified and playbook is None:
+        return _usage("--allow-unverified needs a PLAYBOOK file")
+    if args.confirm and playbook is None:
+        return _usage("--confirm needs a playbook: give PLAYBOOK, or a set-up that names one")
+
+    meta: dict[str, str | int | float | bool | None] = {"behaviour": "scripted"}
+    team: Any = None
+    behaviour = "scripted"
+    if playbook is not None:
+        code, desc = _check_playbook(playbook, args.quiet)
+        if code:
+            return bad_input
+        if not _RUNNERS:
+            print(f"{_PROG}: error: running a playbook needs the STP runtime glue, which "
+                  f"`stp` (stp.cli) registers; run this through the `stp` command",
+                  file=sys.stderr)
+            return bad_input
+        try:
+            team = _RUNNERS[-1](playbook, args.playbook_name,
+                                allow_unverified=args.allow_unverified)
+        except STPError as exc:
+            print(f"{_PROG}: error: {exc}", file=sys.stderr)
+            return bad_input
+        behaviour = f"agents (playbook `{team.playbook}` of {playbook})"
+        meta.update({"behaviour": "agents", "playbook": playbook,
+                     "playbook_name": team.playbook, "playbook_ran": True,
+                     "verified": not team.errors})
+        if not args.quiet:
+            print(f"{_PROG}: playbook `{playbook}` compiled: {desc}; running `{team.playbook}` "
+                  f"({', '.join(team.plays)}), one agent per robot", file=sys.stderr)
+            if team.errors:
+                sys.stderr.write(team.errors)
+                print(f"{_PROG}: warning: running `{playbook}` unverified: `stp lint` reports "
+                      f"the errors above (--allow-unverified)", file=sys.stderr)
+            n_own = len(scenario.own_ids)
+            if n_own > team.team_size:
+                print(f"{_PROG}: note: the playbook's vocabulary has teams of {team.team_size}; "
+                      f"the scenario has {n_own} robots of ours, so plays never apply to all "
+                      f"of them (a play's robot range is checked against every active robot)",
+                      file=sys.stderr)
+
+    try:
+        from stp.sim.env import SimEnv
+        from stp.sim.runner import DEFAULT_CAP_S, run_simulation
+
+        env = SimEnv(scenario) if team is None else SimEnv(scenario, own_policy=team.policy)
+        if args.confirm:
+            return _confirm(args, env, expect, meta, behaviour)
         limit = getattr(scenario, "time_limit_s", None)
         cap = args.max_time if args.max_time is not None else (
             DEFAULT_CAP_S if limit is None else limit)
@@ -246,12 +348,12 @@ def run(args: argparse.Namespace) -> int:
             _write_outputs(args, env, result, meta, written)
         except STPError as exc:  # the run is done: keep its summary, then say what failed
             if not args.quiet:
-                _summary(args, result, written)
+                _summary(args, result, written, behaviour)
             print(f"{_PROG}: error: {exc}", file=sys.stderr)
             return 1
     except STPError as exc:
         print(f"{_PROG}: error: {exc}", file=sys.stderr)
-        return 1
+        return bad_input
     except KeyboardInterrupt:
         print(f"\n{_PROG}: interrupted" + (f"; the recording {args.record} ends with "
               f"'aborted'" if args.record else ""), file=sys.stderr)
@@ -262,8 +364,51 @@ def run(args: argparse.Namespace) -> int:
         return 1
 
     if not args.quiet:
-        _summary(args, result, written)
+        _summary(args, result, written, behaviour)
     return 0
+
+
+def _confirm(args: argparse.Namespace, env: Any, expect: Any,
+             meta: dict[str, str | int | float | bool | None], behaviour: str) -> int:
+    """``--confirm``: the verdict (0 confirmed, 1 not), then the outputs asked for, of
+    the same run up to the moment the verdict was read."""
+    from stp.sim.confirm import confirm_run
+    from stp.sim.runner import run_simulation
+
+    try:
+        res = confirm_run(env, expect, seed=args.seed)
+    except ValueError as exc:
+        print(f"{_PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    check = expect.get("check")
+    print(f"set-up    {args.setup}" + (f" ({check})" if check else "") + f", seed {args.seed}")
+    print(f"team      {behaviour}")
+    if res.settled_at_s is not None:
+        hold = (f"hold timers run out by t = {res.settle_s:g} s" if res.settle_s > 0
+                else "hold timers already run out")
+        print(f"settled   {hold}; cycle {res.settled_cycle} voted at t = {res.settled_at_s:.2f} s, "
+              f"decided at t = {res.decided_at_s:.2f} s")
+    else:
+        print(f"settled   no: no decision cycle was tallied by t = {res.end_s:.2f} s")
+    for r in res.results:
+        print(f"{'  ok' if r.holds else '  NOT':<10}{r.detail}")
+    print("result    " + ("confirmed: the finding shows in the simulator" if res.confirmed
+                          else "not confirmed: the finding does not show in the simulator"))
+    if args.record is not None or args.html is not None or args.png is not None:
+        meta = {**meta, "confirm": "confirmed" if res.confirmed else "not confirmed"}
+        try:
+            result = run_simulation(env, seed=args.seed, duration_s=max(res.end_s, env.dt_s),
+                                    record_path=args.record, sample_every=args.record_every,
+                                    keep_frames=args.html is not None,
+                                    snapshot_time_s=args.png_time, meta=meta)
+            written: list[str] = []
+            _write_outputs(args, env, result, meta, written)
+        except STPError as exc:
+            print(f"{_PROG}: error: {exc}", file=sys.stderr)
+            return 2
+        for w in written:
+            print(f"wrote     {w}")
+    return 0 if res.confirmed else 1
 
 
 def _write_outputs(args: argparse.Namespace, env: Any, result: Any,
@@ -298,7 +443,8 @@ def _write_outputs(args: argparse.Namespace, env: Any, result: Any,
             written.append(f"replay {args.html}")
 
 
-def _summary(args: argparse.Namespace, result: object, written: list[str]) -> None:
+def _summary(args: argparse.Namespace, result: object, written: list[str],
+             behaviour: str = "scripted") -> None:
     from collections import Counter
 
     from stp.sim.runner import RunResult
@@ -312,7 +458,7 @@ def _summary(args: argparse.Namespace, result: object, written: list[str]) -> No
     ev = ", ".join(f"{k} {n}" for k, n in sorted(counts.items())) or "none"
     rtf = result.real_time_factor
     cpu_rtf = result.cpu_real_time_factor
-    print(f"scenario  {name}, seed {result.seed}, behaviour scripted")
+    print(f"scenario  {name}, seed {result.seed}, behaviour {behaviour}")
     print(f"outcome   {outcome}  (stopped: {result.stop_reason})")
     print(f"events    {len(result.events)}: {ev}")
     goals = Counter(e.team for e in result.events if e.kind == "goal")

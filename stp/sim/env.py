@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 import secrets
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -34,14 +34,17 @@ from stp.robot import Command
 from stp.sim.physics import Physics, PhysicsConfig, RobotSetup, RobotSpec
 from stp.sim.policy import TeamPolicy, make_policy
 from stp.sim.referee import Event, EventKind, Referee, RefereeConfig, restart_after
-from stp.sim.scenarios import Attack, Placement, Scenario
+from stp.sim.scenarios import Attack, Placement, Scenario, StartState
 from stp.sim.sensing import Sensing, SensingConfig, Snapshot, world_from_snapshot
 from stp.sim.teams import Team
 from stp.world import GameState, WorldState
 
 __all__ = ["SimConfig", "StepResult", "SimEnv"]
 
+Vec2 = tuple[float, float]
+
 _NO_EVENTS: tuple[Event, ...] = ()
+_STOP = Command()
 _new_tuple = tuple.__new__
 _isfinite = math.isfinite
 
@@ -91,7 +94,10 @@ class SimEnv:
                  own_policy: str | TeamPolicy | None | object = ...,
                  opp_policy: str | TeamPolicy | None | object = ...) -> None:
         self.scenario = scenario if scenario is not None else Attack()
-        self.config = config if config is not None else SimConfig()
+        if config is None:
+            ideal = getattr(self.scenario, "sensing_model", "default") == "ideal"
+            config = SimConfig(sensing=SensingConfig.ideal()) if ideal else SimConfig()
+        self.config = config
         self.field = self.scenario.field
         self.dt_s = self.config.physics.dt_s
         self.control_every = self.config.control_every
@@ -124,6 +130,9 @@ class SimEnv:
         self._outcome: str | None = None
         self._terminated = False
         self._restart: tuple[int, tuple[float, float], GameState] | None = None
+        self._off: frozenset[int] = frozenset()
+        """World indices of inactive robots (a start state's)."""
+        self._adjust: _Adjust | None = None
         r = self.config.physics.ball.radius_m
         self._ball_box = (self.field.half_width_m + r, self.field.half_length_m + r)
         """Beyond these |x|, |y| the ball is wholly over a line (the referee's check)."""
@@ -173,7 +182,12 @@ class SimEnv:
         self._outcome = None
         self._terminated = False
         self._restart = None
-        self.referee.reset(holder)
+        start: StartState | None = getattr(self.scenario, "start", None)
+        self.referee.reset(holder, start.game if start is not None else GameState.RUNNING)
+        self._off = frozenset()
+        self._adjust = None
+        if start is not None:
+            self._start_state(start, placement)
         sense_rngs = [np.random.default_rng(s) for s in s_sense.spawn(len(self.robots))]
         detect_rngs = [np.random.default_rng(s) for s in s_detect.spawn(len(self.robots))]
         self.sensing = Sensing(self.config.sensing, self.robots, self.dt_s, sense_rngs, detect_rngs,
@@ -185,6 +199,18 @@ class SimEnv:
         for team, pol in self._policies.items():
             pol.reset(self, team, self.policy_rngs[team])
         return self.true_state(), {"seed": self.seed, "placement": placement}
+
+    def _start_state(self, start: StartState, placement: Placement) -> None:
+        """Apply a scenario's :class:`~stp.sim.scenarios.StartState` after reset."""
+        ref = self.referee
+        if start.possession is not None:
+            team = {"ours": Team.OURS, "theirs": Team.THEIRS, "none": None}[start.possession]
+            ref.possession.reset(team)
+        if start.game not in (GameState.RUNNING, GameState.STOPPED):
+            ref.start_set_piece(0.0, placement.ball_pos)
+        self._off = frozenset(self._key(t, i) for t, i in start.inactive)
+        if self._off or start.beliefs:
+            self._adjust = _Adjust(self, start, placement)
 
     def step(self, commands: Mapping[int, Command] | None = None,
              opponent_commands: Mapping[int, Command] | None = None, *,
@@ -262,6 +288,8 @@ class SimEnv:
     def _apply(self, i: int, c: Command) -> None:
         ph = self.physics
         assert ph is not None
+        if self._off and i in self._off:
+            c = _STOP  # an inactive robot takes no part: it stands still
         vx, vy = c.vel
         omega, kick = c.omega, c.kick_speed_mps
         if not _isfinite(vx + vy + omega + kick):
@@ -359,7 +387,9 @@ class SimEnv:
         if i is None:
             raise ConfigError(f"no robot {robot_id} in team {team.value}")
         v = sensing._views[i]
-        return v if v is not None else sensing.view(i)
+        if v is None:
+            v = sensing.view(i)
+        return v if self._adjust is None else self._adjust.view(i, v, sensing._ticked)
 
     def observations(self) -> dict[tuple[Team, int], WorldState]:
         """Every robot's world model, by ``(team, id)``."""
@@ -374,3 +404,55 @@ class SimEnv:
     def carry_distance_m(self) -> float:
         """How far the current holder has carried the ball (the rules allow 3 m)."""
         return 0.0 if self.physics is None else self.physics.carry_distance_m()
+
+
+class _Adjust:
+    """World models changed by a start state: inactive robots marked so in every
+    view, and our believing robots' ball and opponent estimates offset by their
+    belief minus the truth at the start (computed once, kept for the run)."""
+
+    def __init__(self, env: SimEnv, start: StartState, placement: Placement) -> None:
+        self.inactive = {(t, i) for t, i in start.inactive}
+        self.robots = env.robots
+        truth = {(r.team, r.id): r.pos for r in placement.robots}
+        self.offsets: dict[int, tuple[Vec2 | None, Vec2 | None, dict[int, Vec2]]] = {}
+        for rid, b in start.beliefs.items():
+            i = env._key(Team.OURS, rid)
+            dp = None if b.ball_pos is None else (b.ball_pos[0] - placement.ball_pos[0],
+                                                  b.ball_pos[1] - placement.ball_pos[1])
+            dv = None if b.ball_vel is None else (b.ball_vel[0] - placement.ball_vel[0],
+                                                  b.ball_vel[1] - placement.ball_vel[1])
+            opp: dict[int, Vec2] = {}
+            for oid, q in b.opponents.items():
+                p0 = truth[(Team.THEIRS, oid)]
+                opp[oid] = (q[0] - p0[0], q[1] - p0[1])
+            self.offsets[i] = (dp, dv, opp)
+        self._cache: dict[int, tuple[int, WorldState, WorldState]] = {}
+
+    def view(self, i: int, v: WorldState, tick: int) -> WorldState:
+        """The adjusted world model of the robot with world index ``i``."""
+        hit = self._cache.get(i)
+        if hit is not None and hit[0] == tick and hit[1] is v:
+            return hit[2]
+        team = self.robots[i][0]
+        other = Team.THEIRS if team is Team.OURS else Team.OURS
+        own, opp = v.own, v.opponents
+        if self.inactive:
+            own = tuple(replace(x, active=False) if (team, x.id) in self.inactive else x
+                        for x in own)
+            opp = tuple(replace(x, active=False) if (other, x.id) in self.inactive else x
+                        for x in opp)
+        ball = v.ball
+        off = self.offsets.get(i)
+        if off is not None:
+            dp, dv, dopp = off
+            if dp is not None:
+                ball = replace(ball, pos=(ball.pos[0] + dp[0], ball.pos[1] + dp[1]))
+            if dv is not None:
+                ball = replace(ball, vel=(ball.vel[0] + dv[0], ball.vel[1] + dv[1]))
+            if dopp:
+                opp = tuple(replace(x, pos=(x.pos[0] + dopp[x.id][0], x.pos[1] + dopp[x.id][1]))
+                            if x.id in dopp else x for x in opp)
+        out = replace(v, ball=ball, own=own, opponents=opp)
+        self._cache[i] = (tick, v, out)
+        return out

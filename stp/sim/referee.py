@@ -302,6 +302,12 @@ class Referee:
         if self.possession.on_out():
             self._possession_changed(t)
 
+    def start_set_piece(self, t: float, pos: tuple[float, float]) -> None:
+        """A run that starts in a set piece (a set-up's game state): it is taken, and
+        the game runs, as after :meth:`on_restart` (no restart event: the ball was
+        never out)."""
+        self._set_piece = (t, pos)
+
     @property
     def in_set_piece(self) -> bool:
         """True between a restart and the moment the set piece is taken."""

@@ -19,8 +19,9 @@ runs (same seed, different policies) start identically.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -30,9 +31,9 @@ from stp.sim.attack_outcome import judge_attack, verdict_at_limit
 from stp.sim.field import FieldGeometry, MSL_22x14
 from stp.sim.referee import Event, EventKind, restart_after
 from stp.sim.teams import Team
-from stp.world import Vec
+from stp.world import GameState, Vec
 
-__all__ = ["RobotPlacement", "Placement", "Scenario", "Attack", "Match", "FreeSetup",
+__all__ = ["RobotPlacement", "Placement", "Belief", "StartState", "Scenario", "Attack", "Match", "FreeSetup",
            "eleven_v_eleven", "ZONE_1", "ZONE_2", "attack_zone", "make_scenario", "SCENARIO_NAMES",
            "register_setup_loader"]
 
@@ -61,6 +62,43 @@ class Placement:
     robots: tuple[RobotPlacement, ...]
     ball_vel: Vec = (0.0, 0.0)
     holder: tuple[Team, int] | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Belief:
+    """What one of our robots believes at the start, where it differs from what it
+    senses: the ball's position and velocity, and opponents' positions (by id).
+    The simulator turns each into a constant offset of that robot's sensing (the
+    belief minus the truth at the start), kept for the run, as a calibration error
+    would be; the vocabulary's ``sensed`` variables are exactly these."""
+
+    ball_pos: Vec | None = None
+    ball_vel: Vec | None = None
+    opponents: Mapping[int, Vec] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, slots=True)
+class StartState:
+    """The state a run starts in beyond the placement (set-up files, witnesses):
+
+    - ``possession``: ``"ours"``, ``"theirs"`` or ``"none"``; ``None`` takes it from
+      the placement's holder. A start possession without a holder is kept until a
+      robot takes the ball, kicks it or loses it, or the ball leaves the field;
+    - ``game``: the game state (ours); a set piece starts as the referee's restarts do
+      (running once the ball is touched or moved, or at the set piece's timeout);
+    - ``inactive``: robots, as ``(team, id)``, that take no part: every world model
+      marks them inactive and their commands are ignored (they stand still);
+    - ``beliefs``: our robots' own world models where they differ (:class:`Belief`);
+    - ``hold_timers``: for policies with hysteresis timers: ``"run_out"`` (every held
+      predicate whose body holds at the start has held long enough already), or a
+      mapping from predicate names to ``"run_out"`` / ``"start"``; ``None`` (and
+      ``"start"``): timers start at the first tick, as they would after a reset."""
+
+    possession: str | None = None
+    game: GameState = GameState.RUNNING
+    inactive: frozenset[tuple[Team, int]] = frozenset()
+    beliefs: Mapping[int, Belief] = field(default_factory=dict)
+    hold_timers: str | Mapping[str, str] | None = None
 
 
 @dataclass(frozen=True)
@@ -274,6 +312,16 @@ class FreeSetup(Scenario):
     jitter_m: float = 0.0
     own_policy: str | None = "scripted"
     opp_policy: str | None = "defenders"
+    start: StartState = field(default_factory=StartState)
+    """Possession, game state, inactive robots, beliefs, hold timers at the start."""
+    sensing_model: str = "default"
+    """``"default"``: the simulator's sensing model; ``"ideal"``: every world model is
+    the true state (plus the beliefs' offsets)."""
+    expect: Mapping[str, Any] | None = None
+    """What ``stp sim --confirm`` checks (:mod:`stp.sim.confirm`), or ``None``."""
+    playbook: tuple[str, str | None] | None = None
+    """The playbook the set-up is about: (path, playbook name or ``None``); a relative
+    path is relative to the set-up file's folder."""
 
     def place(self, rng: np.random.Generator) -> Placement:
         """The set-up's placement, jittered if configured."""

@@ -42,6 +42,14 @@ from typing import Any
 import pymunk
 
 from stp.errors import ConfigError
+from stp.sim._setup_start import (
+    START_KEYS,
+    check_notes,
+    parse_expect,
+    parse_finding,
+    parse_playbook,
+    parse_start,
+)
 from stp.sim.field import FieldGeometry, MSL_18x12, MSL_22x14
 from stp.sim.policy import known_policies
 from stp.sim.scenarios import FreeSetup, Placement, RobotPlacement, register_setup_loader
@@ -52,7 +60,7 @@ from stp.world import Vec
 __all__ = ["load_setup", "parse_setup"]
 
 _TOP = {"name", "field", "ball", "ours", "theirs", "own_policy", "opp_policy", "time_limit_s",
-        "jitter_m", "format", "version"}
+        "jitter_m", "format", "version"} | START_KEYS
 _FIELDS = {"msl22x14": MSL_22x14, "msl18x12": MSL_18x12}
 _MAX_BYTES = 1_000_000
 _NET_RADIUS_M = 0.02  # the net segments' radius in stp.sim.physics
@@ -160,6 +168,7 @@ def parse_setup(data: Any, where: str = "<set-up>", default_name: str = "file") 
     obstacles = _Obstacles(geometry)
     robots: list[RobotPlacement] = []
     ids: dict[Team, list[int]] = {Team.OURS: [], Team.THEIRS: []}
+    inactive: set[tuple[Team, int]] = set()
     if "ours" not in top:
         raise c.fail("ours", "missing (a list of our robots)")
     for team, key in ((Team.OURS, "ours"), (Team.THEIRS, "theirs")):
@@ -170,7 +179,7 @@ def parse_setup(data: Any, where: str = "<set-up>", default_name: str = "file") 
             raise c.fail(key, "at least one robot is needed")
         for k, item in enumerate(lst):
             rk = f"{key}[{k}]"
-            r = c.obj(item, rk, {"id", "pos", "heading"})
+            r = c.obj(item, rk, {"id", "pos", "heading", "active"})
             rid = r.get("id")
             if isinstance(rid, bool) or not isinstance(rid, int) or not 0 <= rid < 1000:
                 raise c.fail(f"{rk}.id", f"expected an integer id 0-999, got {_show(rid)}")
@@ -181,6 +190,11 @@ def parse_setup(data: Any, where: str = "<set-up>", default_name: str = "file") 
             pos = c.vec(r["pos"], f"{rk}.pos")
             heading = c.number(r.get("heading", math.pi / 2 * team.sign), f"{rk}.heading")
             obstacles.check(c, f"{rk}.pos", pos, heading=heading)
+            active = r.get("active", True)
+            if not isinstance(active, bool):
+                raise c.fail(f"{rk}.active", f"expected true or false, got {_show(active)}")
+            if not active:
+                inactive.add((team, rid))
             ids[team].append(rid)
             robots.append(RobotPlacement(team, rid, pos, heading))
     for a in range(len(robots)):
@@ -209,6 +223,8 @@ def parse_setup(data: Any, where: str = "<set-up>", default_name: str = "file") 
         holder = (team, int(h["id"]))
         if "pos" in ball:
             _near_mouth(c, next(r for r in robots if (r.team, r.id) == holder), bpos)
+    else:
+        _ball_clear(c, robots, bpos)
     policies: dict[str, str | None] = {}
     for key, default in (("own_policy", "scripted"), ("opp_policy", "defenders")):
         v = top.get(key, default)
@@ -223,10 +239,32 @@ def parse_setup(data: Any, where: str = "<set-up>", default_name: str = "file") 
     tl = top.get("time_limit_s", 60.0)
     time_limit = None if tl is None else c.number(tl, "time_limit_s", positive=True)
     jitter = c.number(top.get("jitter_m", 0.0), "jitter_m", nonneg=True)
+    start, sensing = parse_start(c, top, robots, inactive, holder)
+    expect = parse_expect(c, top.get("expect"), set(ids[Team.OURS]))
+    playbook = parse_playbook(c, top.get("playbook"))
+    parse_finding(c, top.get("finding"))
+    check_notes(c, top.get("notes"))
     return FreeSetup(name=name, field=geometry, own_ids=tuple(ids[Team.OURS]),
                      opp_ids=tuple(ids[Team.THEIRS]), own_policy=policies["own_policy"],
                      opp_policy=policies["opp_policy"], time_limit_s=time_limit,
-                     placement=Placement(bpos, tuple(robots), bvel, holder), jitter_m=jitter)
+                     placement=Placement(bpos, tuple(robots), bvel, holder), jitter_m=jitter,
+                     start=start, sensing_model=sensing, expect=expect, playbook=playbook)
+
+
+def _ball_clear(c: _Ctx, robots: list[RobotPlacement], p: Vec) -> None:
+    """A loose ball must not start inside a robot's body (a 0.52 m square at its
+    heading; the ball's radius around ``p``)."""
+    half = RobotSpec().size_m / 2
+    r = BallSpec().radius_m
+    for rb in robots:
+        # the ball's centre in the robot's frame, against the square grown by the radius
+        dx, dy = p[0] - rb.pos[0], p[1] - rb.pos[1]
+        ch, sh = math.cos(rb.heading), math.sin(rb.heading)
+        u, v = dx * ch + dy * sh, -dx * sh + dy * ch
+        ex, ey = max(abs(u) - half, 0.0), max(abs(v) - half, 0.0)
+        if ex * ex + ey * ey < r * r:
+            raise c.fail("ball.pos", f"({p[0]}, {p[1]}): the ball would overlap robot "
+                         f"{rb.team.value} {rb.id} (give ball.holder to start it in a mouth)")
 
 
 def _field(c: _Ctx, v: Any) -> FieldGeometry:

@@ -96,7 +96,10 @@ def test_html_and_png_time_from_sim(in_tmp: Path, capsys: pytest.CaptureFixture[
         ["sim", "--seed", "x"],
         ["sim", "--scenario", "chess"],
         ["sim", "--scenario", "file"],
-        ["sim", "--setup", "s.json"],
+        ["sim", "--setup", "s.json", "--scenario", "attack"],
+        ["sim", "--confirm"],
+        ["sim", "--playbook", "section5"],
+        ["sim", "--allow-unverified"],
         ["sim", "--png-time", "3"],
         ["sim", "--record-every", "0"],
         ["replay", "x.rec"],
@@ -141,21 +144,16 @@ play JustWait {
 """
 
 
-def test_valid_playbook_is_validated_then_scripted_run(in_tmp: Path,
-                                                       capsys: pytest.CaptureFixture[str]) -> None:
-    from stp.lang.loader import compile_file
-
+def test_valid_playbook_runs_its_agents(in_tmp: Path, capsys: pytest.CaptureFixture[str]) -> None:
     (in_tmp / "mini.stp").write_text(_MINIMAL_PLAYBOOK)
-    root = Path(__file__).resolve().parents[2] / "playbooks"
-    candidates = [in_tmp / "mini.stp", *sorted(p for p in root.rglob("*") if p.is_file())]
-    good = next((p for p in candidates if compile_file(p).ok), None)
-    if good is None:
-        pytest.skip("no playbook compiles (the language is in progress)")
-    code, out, err = _stp(capsys, "sim", str(good), "--duration", "1", "--record", "x.rec")
+    code, out, err = _stp(capsys, "sim", "mini.stp", "--duration", "1", "--record", "x.rec")
     assert code == 0, err
-    assert "compiled: " in err and "needs the STP runtime" in err
-    meta = load_recording(in_tmp / "x.rec").header.meta
-    assert meta["playbook_ran"] is False and meta["playbook"] == str(good)
+    assert "compiled: 1 play (JustWait); running `mini`" in err
+    assert "behaviour agents (playbook `mini` of mini.stp)" in out
+    rec = load_recording(in_tmp / "x.rec")
+    meta = rec.header.meta
+    assert meta["playbook_ran"] is True and meta["playbook"] == "mini.stp"
+    assert meta["playbook_name"] == "mini" and meta["verified"] is True
 
 
 def test_replay_of_a_foreign_file_exits_1(in_tmp: Path, capsys: pytest.CaptureFixture[str]) -> None:
