@@ -1,6 +1,11 @@
 """``stp lint PATH... [--dialect D] [--format text|json|sarif|github]
 [--fail-level error|warning|note] [--timeout-ms N] [--config FILE] [--baseline FILE]
-[-o OUT]``.
+[--witnesses DIR] [-o OUT]``.
+
+``--witnesses DIR`` writes one simulator set-up file per reported finding that has
+a witness (:mod:`stp.checker.witness_files`), runnable with ``stp sim --setup F``
+and checked with ``stp sim --setup F --confirm``, and ``DIR/index.json`` listing
+each finding with its file, or why none was written.
 
 Exit codes (``docs/checker.md``, "Exit codes"): 0 nothing at or above the fail
 level; 1 findings at or above it; 2 usage, configuration or internal error; 3 the
@@ -42,6 +47,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="report only findings whose fingerprint is not in this file")
     parser.add_argument("--timing", action="store_true",
                         help="add solver and wall times to the JSON summary (not reproducible)")
+    parser.add_argument("--witnesses", metavar="DIR", default=None,
+                        help="write one simulator set-up file per finding with a witness into "
+                             "DIR (run one with `stp sim --setup F --confirm`)")
     parser.add_argument("-o", "--output", default=None, help="write the report to this file")
 
 
@@ -62,10 +70,12 @@ def _files(paths: list[str]) -> tuple[list[str], list[str]]:
     return files, missing
 
 
-def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None
+def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None,
+               origins: list[tuple[Any, str, Any]] | None = None,
                ) -> tuple[list[Any], dict[str, str], dict[str, Any], dict[str, Any]]:
     """Compile and check every file; returns (findings, sources, summary, the spans of
-    the plays by name)."""
+    the plays by name). With ``origins``, appends ``(finding, file, compile result)``
+    for each checker finding: the file checked and its compiled program."""
     from stp.lang.loader import compile_file
 
     from .findings import Finding
@@ -106,6 +116,8 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
         res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done)
         spans.update({p.name: p.span for p in cr.resolved.plays.values()})
         findings += list(res.findings)
+        if origins is not None:
+            origins += [(x, f, cr) for x in res.findings]
         shares.update(res.shares)
         queries += res.queries
         solver_s += res.solver_s
@@ -145,9 +157,10 @@ def run(args: argparse.Namespace) -> int:
     if args.timeout_ms is not None and args.timeout_ms <= 0:
         print("stp lint: error: --timeout-ms must be positive", file=sys.stderr)
         return 2
+    origins: list[tuple[Any, str, Any]] = []
     try:
         findings, sources, summary, spans = lint_paths(
-            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms)
+            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms, origins)
         findings = suppress(findings, spans, sources)
         findings = apply_config(findings, cfg)
         findings = sorted(_dedupe(findings), key=_order)
@@ -174,6 +187,17 @@ def run(args: argparse.Namespace) -> int:
         traceback.print_exc(file=sys.stderr)
         print(f"stp lint: internal error: {exc}", file=sys.stderr)
         return 2
+    if args.witnesses is not None:
+        from .witness_out import write_witnesses
+
+        try:
+            lines = write_witnesses(findings, origins, args.witnesses)
+        except OSError as exc:
+            print(f"stp lint: error: cannot write the witnesses to {args.witnesses}: "
+                  f"{exc.strerror or exc}", file=sys.stderr)
+            return 2
+        for line in lines:
+            print(f"stp lint: {line}", file=sys.stderr)
     if args.output:
         try:
             Path(args.output).write_text(text, encoding="utf-8")

@@ -40,6 +40,9 @@ class Witness:
     boundary_only: bool = False
     holds: Mapping[r.Pred, bool] | None = None
     """Transient witnesses only: whether each held predicate's timer has run out."""
+    free_robots: frozenset[tuple[str, int]] = frozenset()
+    """Robots (``("own", id)`` / ``("opp", id)``) whose position the model leaves
+    free: they stand at default spots, and a simulator set-up may move them."""
 
     def context(self, settled: bool | None = None) -> Context:
         """The evaluation context of this witness: settled, or, for a transient
@@ -194,6 +197,10 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
                 for i, s in enumerate(enc.own))
     opp = tuple(_robot(model, s, _OPP_SPOTS[i % len(_OPP_SPOTS)], i)
                 for i, s in enumerate(enc.opponents))
+    free = frozenset([("own", i) for i, s in enumerate(enc.own)
+                      if _val(model, s.x) is None and _val(model, s.y) is None]
+                     + [("opp", i) for i, s in enumerate(enc.opponents)
+                        if _val(model, s.x) is None and _val(model, s.y) is None])
     world = WorldState(0.0, BallState((float(ball[0]), float(ball[1])),
                                       (float(vel[0]), float(vel[1]))),
                        own, opp, possession, game)
@@ -231,7 +238,7 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
                 decisions[(src.name, ())] = (GeoDisc((float(ball[0]), float(ball[1])), 0.5)
                                              if inside else GeoDisc((1000.0, 1000.0), 0.5))
     return Witness(world, facts, locals_, decisions, boundary_only,
-                   holds if enc.transient else None)
+                   holds if enc.transient else None, free)
 
 
 def _set(obj: Any, path: list[str], v: Any) -> Any:

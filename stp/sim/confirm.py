@@ -10,7 +10,9 @@ and ``pred:invariant``. The runtime's agents report exactly these.
 **When a situation has settled.** Let ``S`` be ``expect.settle_s`` (the longest
 hold time still to run; 0 when the set-up's hold timers have already run out).
 The *settled cycle* is the first decision cycle whose first control tick is at
-``t >= S``: its votes are cast on a world in which every hold timer has run out.
+``t >= S``, not counting the run's first cycle (robots that have just started
+abstain in the cycle they started in, ``docs/runtime.md``): its votes are cast on a
+world in which every hold timer has run out.
 Claims ``at: "settled"`` are read there:
 
 - ``applicable`` and ``vote``: at the settled cycle's first tick (what each robot
@@ -20,8 +22,9 @@ Claims ``at: "settled"`` are read there:
 - ``invariant``: at the tick after that (the adopted play's invariant is first
   evaluated there).
 
-Claims ``at: "start"`` are read the same way on the first cycle of the run (t = 0),
-before any hold timer that starts with the run has run out. A claim names the
+Claims ``at: "start"`` are read the same way on the first cycle after the run's
+first (at the runtime's 10 Hz, voted at t = 0.1 s), before a hold timer that
+started with the run has run out (the vocabularies' holds are 0.2 s). A claim names the
 robots it is about (``"all"``: every active robot of ours) and holds when it holds
 for each of them. The run stops once every claim has been read, or
 :data:`MAX_EXTRA_S` after ``S`` at the latest (then the claims not read fail).
@@ -83,13 +86,13 @@ def _phase_ticks(ticks: Sequence[Tick], robots: Sequence[int], since_s: float
     the index of its first tick, the index of the next cycle's first tick, the tick
     after that or ``None``); ``None`` while not all of them have happened."""
     ref = min(robots)
-    prev: Any = object()
+    prev: Any = None
     first: tuple[int, int] | None = None
     for k, tk in enumerate(ticks):
         ann = tk.annotations.get(ref)
         cyc = ann.get("cycle") if ann is not None else None
-        if not isinstance(cyc, int):
-            prev = cyc
+        if not isinstance(cyc, int) or k == 0:
+            prev = cyc  # the run's first cycle: robots that have just started abstain in it
             continue
         if first is None:
             if cyc != prev and tk.t_s >= since_s - _EPS_S:

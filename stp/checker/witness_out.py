@@ -1,0 +1,91 @@
+"""``stp lint --witnesses DIR``: write each reported finding's witness as a
+simulator set-up file (:mod:`stp.checker.witness_files`), placed validly by
+:func:`stp.sim.setup_write.place_validly`, and ``DIR/index.json`` listing every
+finding with a witness: its file, or why none was written.
+
+A consensus pair plugs in through ``finding.data["witness_pair"]``: two
+``(robot id, Witness)`` items, one per robot holding its own world model
+(:func:`~stp.checker.witness_files.setup_for_pair`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from stp.errors import ConfigError
+from stp.lang import ir
+
+from .findings import Finding
+from .witness_files import CONFIRMABLE, file_name, relative_path, setup_for, setup_for_pair
+
+__all__ = ["write_witnesses", "INDEX_NAME"]
+
+INDEX_NAME = "index.json"
+"""The listing written next to the set-ups."""
+
+
+def _origin(f: Finding, origins: Sequence[tuple[Any, str, Any]]) -> tuple[str, Any] | None:
+    for g, path, cr in origins:
+        if g is f or (g.fingerprint == f.fingerprint and g.diagnostic.message
+                      == f.diagnostic.message):
+            return path, cr
+    return None
+
+
+def write_witnesses(findings: Sequence[Finding], origins: Sequence[tuple[Any, str, Any]],
+                    out_dir: str | os.PathLike[str]) -> list[str]:
+    """Write the set-ups of ``findings`` into ``out_dir``; returns lines for the user."""
+    from stp.sim.setup_write import place_validly, write_setup
+
+    d = Path(out_dir)
+    d.mkdir(parents=True, exist_ok=True)
+    index: list[dict[str, Any]] = []
+    lines: list[str] = []
+    written = 0
+    for f in findings:
+        pair = f.data.get("witness_pair")
+        if f.check not in CONFIRMABLE or (f.witness is None and pair is None):
+            continue
+        entry: dict[str, Any] = {"check": f.check, "code": f.diagnostic.code,
+                                 "plays": list(f.plays), "fingerprint": f.fingerprint,
+                                 "message": f.diagnostic.message, "file": None, "problem": None}
+        index.append(entry)
+        origin = _origin(f, origins)
+        if origin is None:
+            entry["problem"] = "the finding's program is not known"
+            continue
+        path, cr = origin
+        own = ({pb.name for pb in cr.root.of_type(ir.Playbook)} if cr.root is not None else set())
+        rel = relative_path(path, str(d))
+        sd = (setup_for_pair(cr.resolved, f, rel, pair[0], pair[1], own) if pair is not None
+              else setup_for(cr.resolved, f, rel, own))
+        if isinstance(sd, str):
+            entry["problem"] = sd
+        else:
+            data, problems = place_validly(sd.data, sd.movable)
+            if problems:
+                entry["problem"] = ("the witness cannot be placed validly: "
+                                    + "; ".join(problems))
+            else:
+                name = file_name(f)
+                try:
+                    write_setup(d / name, data)
+                except ConfigError as exc:
+                    entry["problem"] = f"the witness is not a valid set-up: {exc}"
+                else:
+                    entry["file"] = name
+                    written += 1
+        if entry["problem"]:
+            lines.append(f"{f.diagnostic.code} {f.check} ({', '.join(f.plays)}): no set-up "
+                         f"written: {entry['problem']}")
+    (d / INDEX_NAME).write_text(json.dumps({"format": "stp-witness-index", "version": 1,
+                                            "setups": index}, indent=2) + "\n",
+                                encoding="utf-8")
+    lines.insert(0, f"wrote {written} set-up file{'s' if written != 1 else ''} to {d} "
+                    f"({len(index)} finding{'s' if len(index) != 1 else ''} with a witness; "
+                    f"{d / INDEX_NAME} lists them)")
+    return lines

@@ -1,0 +1,153 @@
+"""Writing set-up files (:mod:`stp.sim.setup_file` reads them): physically valid
+placements for situations other tools describe, such as the checker's witnesses.
+
+:func:`place_validly` takes a set-up as JSON data in which some robots are
+*movable* (the situation does not constrain where they stand) and returns it with
+every robot clear of the walls, posts, nets, the ball and each other: movable
+robots stay where they are if that is valid, else move to the nearest valid spot
+on a 0.25 m grid (inactive ones first to the run-off area beside the field, where
+robots wait that take no part); robots that are not movable keep their place,
+and every problem with them is reported instead (overlapping, inside a post...).
+:func:`write_setup` validates the data with the reader and writes it.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from stp.errors import ConfigError
+from stp.sim.setup_file import _FIELDS, _Obstacles, parse_setup
+from stp.sim.specs import BallSpec, HandlerSpec, RobotSpec
+
+__all__ = ["ROBOT_GAP_M", "BALL_GAP_M", "place_validly", "holder_pose", "write_setup"]
+
+ROBOT_GAP_M = 0.6
+"""Centre distance kept between two placed robots: the 0.52 m footprint's width
+plus 8 cm (the reader refuses less than 0.55 m)."""
+
+BALL_GAP_M = 0.5
+"""Centre distance kept between the ball and a robot that does not hold it: half the
+footprint's diagonal (0.37 m) plus the ball's radius (0.11 m), rounded up."""
+
+_GRID_M = 0.25
+_MAX_RING = 40  # rings of the search: up to 10 m away
+
+
+def holder_pose(ball: tuple[float, float], heading: float) -> tuple[float, float]:
+    """Where a robot facing ``heading`` stands to hold the ball at ``ball`` in its mouth."""
+    reach = RobotSpec().size_m / 2 + BallSpec().radius_m + HandlerSpec().hold_gap_m
+    return (ball[0] - reach * math.cos(heading), ball[1] - reach * math.sin(heading))
+
+
+def _obstacles(data: Mapping[str, Any]) -> _Obstacles:
+    f = data.get("field", "msl22x14")
+    geometry = _FIELDS[f] if isinstance(f, str) else parse_setup(
+        {"field": f, "ours": [{"id": 0, "pos": [0, 0]}]}).field
+    return _Obstacles(geometry)
+
+
+def _clear_of_static(obs: _Obstacles, pos: tuple[float, float], heading: float) -> str | None:
+    class _C:
+        where = "placement"
+
+        def fail(self, key: str, msg: str) -> ConfigError:
+            return ConfigError(msg)
+
+    try:
+        obs.check(_C(), "pos", pos, heading=heading)  # type: ignore[arg-type]
+    except ConfigError as e:
+        return str(e)
+    return None
+
+
+def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]]
+                  ) -> tuple[dict[str, Any], list[str]]:
+    """``data`` (a set-up object) with its movable robots (``("ours", id)`` /
+    ``("theirs", id)``) placed validly; also the problems of the robots that are not
+    movable (empty: the set-up is valid)."""
+    out = json.loads(json.dumps(data))
+    obs = _obstacles(out)
+    mov = set(movable)
+    ball = out.get("ball", {})
+    holder = ball.get("holder")
+    hkey = (holder["team"], holder["id"]) if holder else None
+    bpos = tuple(ball.get("pos", (0.0, 0.0)))
+    problems: list[str] = []
+    placed: list[tuple[tuple[str, int], tuple[float, float]]] = []
+    robots = [(team, r) for team in ("ours", "theirs") for r in out.get(team, [])]
+
+    def conflict(key: tuple[str, int], p: tuple[float, float], heading: float) -> str | None:
+        bad = _clear_of_static(obs, p, heading)
+        if bad is not None:
+            return bad
+        for other, q in placed:
+            if math.dist(p, q) < ROBOT_GAP_M:
+                return f"it would overlap {other[0]} {other[1]} ({math.dist(p, q):.2f} m apart)"
+        if key != hkey and math.dist(p, bpos) < BALL_GAP_M:
+            return f"it would touch the ball ({math.dist(p, bpos):.2f} m from it)"
+        return None
+
+    # robots that are not movable first, in file order: they keep their places
+    for team, r in robots:
+        key = (team, r["id"])
+        if key in mov:
+            continue
+        p = (float(r["pos"][0]), float(r["pos"][1]))
+        why = conflict(key, p, float(r.get("heading", 0.0)))
+        if why is not None:
+            problems.append(f"{team} {r['id']} at ({p[0]:g}, {p[1]:g}), where the situation puts "
+                            f"it: {why}")
+        placed.append((key, p))
+    wx, wy = obs.g.wall_half_extents
+    hw = obs.g.half_width_m
+    for team, r in robots:
+        key = (team, r["id"])
+        if key not in mov:
+            continue
+        heading = float(r.get("heading", 0.0))
+        start = (float(r["pos"][0]), float(r["pos"][1]))
+        if r.get("active", True) is False:
+            # beside the field, in the run-off area: robots that take no part wait there
+            side = -1.0 if team == "ours" else 1.0
+            start = (side * (hw + (wx - hw) / 2), start[1])
+        spot = _search(start, heading, key, conflict, (wx, wy))
+        if spot is None:
+            problems.append(f"{team} {r['id']}: no free spot within {_MAX_RING * _GRID_M:g} m")
+            spot = start
+        r["pos"] = [round(spot[0], 3), round(spot[1], 3)]
+        placed.append((key, spot))
+    return out, problems
+
+
+def _search(start: tuple[float, float], heading: float, key: tuple[str, int], conflict: Any,
+            wall: tuple[float, float]) -> tuple[float, float] | None:
+    """The nearest spot to ``start`` on a grid around it without a conflict."""
+    if conflict(key, start, heading) is None:
+        return start
+    for ring in range(1, _MAX_RING + 1):
+        cands = []
+        for i in range(-ring, ring + 1):
+            for j in range(-ring, ring + 1):
+                if max(abs(i), abs(j)) != ring:
+                    continue
+                p = (start[0] + i * _GRID_M, start[1] + j * _GRID_M)
+                if abs(p[0]) < wall[0] and abs(p[1]) < wall[1]:
+                    cands.append((math.hypot(i, j), i, j, p))
+        for _d, _i, _j, p in sorted(cands):
+            if conflict(key, p, heading) is None:
+                return p
+    return None
+
+
+def write_setup(path: str | os.PathLike[str], data: Mapping[str, Any]) -> Path:
+    """Validate ``data`` as a set-up file (:func:`stp.sim.setup_file.parse_setup`) and
+    write it as JSON (keys in a fixed order, so equal data gives equal bytes)."""
+    p = Path(path)
+    parse_setup(json.loads(json.dumps(data)), str(p), default_name=p.stem)
+    p.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    return p
