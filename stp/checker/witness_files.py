@@ -44,7 +44,7 @@ from .findings import Finding
 from .witness import Witness
 
 __all__ = ["SetupData", "setup_for", "setup_for_pair", "playbook_for", "file_name",
-           "relative_path", "CONFIRMABLE"]
+           "relative_path", "placed_witness", "CONFIRMABLE"]
 
 CONFIRMABLE = ("precondition-overlap", "shadowed-play", "coverage-gap", "transient-gap",
                "invariant-not-implied", "starved-role", "boundary-only", "consensus-fragility")
@@ -57,10 +57,52 @@ decision cycle at the runtime's 10 Hz, so that the timers are well over."""
 
 @dataclass(frozen=True, slots=True)
 class SetupData:
-    """A set-up file's data and the robots it leaves free (``("ours"|"theirs", id)``)."""
+    """A set-up file's data and the robots it leaves free (``("ours"|"theirs", id)``);
+    :meth:`expect_at` recomputes its ``expect`` on another placement, to check that
+    moving robots the solver put somewhere did not change what the set-up shows."""
 
     data: Mapping[str, Any]
     movable: frozenset[tuple[str, int]]
+    res: Resolved
+    finding: Finding
+    playbook: r.Playbook
+    witnesses: tuple[tuple[int | None, Witness], ...]
+    """The witness (robot ``None``), or the pair's two."""
+
+    def expect_at(self, data: Mapping[str, Any]) -> Mapping[str, Any]:
+        """``expect`` for the same witness with the ball and robots where ``data`` puts them."""
+        ws = tuple((rid, placed_witness(w, data)) for rid, w in self.witnesses)
+        if len(ws) == 1:
+            return _expect(self.res, self.playbook, self.finding, ws[0][1])
+        (ra, wa), (rb, wb) = ws
+        assert ra is not None and rb is not None
+        return _pair_expect(self.res, self.playbook, self.finding, (ra, wa), (rb, wb))
+
+
+def placed_witness(w: Witness, data: Mapping[str, Any]) -> Witness:
+    """``w`` with its robots' positions and headings (and a loose ball's position)
+    taken from set-up ``data``."""
+    pos = {(t, x["id"]): (tuple(x["pos"]), x.get("heading")) for t in ("ours", "theirs")
+           for x in data.get(t, [])}
+
+    def move(team: str, xs: tuple[RobotState, ...]) -> tuple[RobotState, ...]:
+        out = []
+        for x in xs:
+            hit = pos.get((team, x.id))
+            if hit is None:
+                out.append(x)
+                continue
+            p, h = hit
+            out.append(replace(x, pos=(float(p[0]), float(p[1])),
+                               heading=float(h) if h is not None else x.heading))
+        return tuple(out)
+
+    world = replace(w.world, own=move("ours", w.world.own), opponents=move("theirs", w.world.opponents))
+    ball = data.get("ball", {})
+    if "pos" in ball and "holder" not in ball:
+        world = replace(world, ball=replace(world.ball, pos=(float(ball["pos"][0]),
+                                                             float(ball["pos"][1]))))
+    return replace(w, world=world)
 
 
 def playbook_for(res: Resolved, f: Finding, own_names: Iterable[str] = ()) -> r.Playbook | None:
@@ -152,6 +194,10 @@ def _world_part(w: Witness) -> tuple[dict[str, Any], set[tuple[str, int]], list[
         "ours": ours,
         "theirs": theirs,
     }
+    if world.ball.age_s > 0:
+        # the believing robot has not seen the ball for that long: so say all of ours
+        data["world_models"] = {str(x["id"]): {"ball": {"age_s": round(world.ball.age_s, 4)}}
+                                for x in ours if x.get("active", True)}
     if w.facts:
         notes.append("the witness sets free predicates, which the simulator's robots cannot be "
                      "told: " + ", ".join(f"{k} = {str(v).lower()}" for k, v in sorted(w.facts.items())))
@@ -176,16 +222,24 @@ def _expect(res: Resolved, pb: r.Playbook, f: Finding, w: Witness) -> dict[str, 
     settle = 0.0
     if f.check == "transient-gap" and w.holds is not None:
         now = _applicability(res, pb, w, settled=False)
-        claims.append({"at": "start", "robots": "all",
-                       "applicable": {p: p in now for p in about},
-                       "what": "start (hold timers just started): no play applies"})
+        if about:
+            claims.append({"at": "start", "robots": "all",
+                           "applicable": {p: p in now for p in about},
+                           "what": "start (hold timers just started): " + (
+                               "no play applies" if not now else
+                               ", ".join(f"`{p}`" for p in now) + " apply")})
         holds = [float(p.hold_s or 0) for p, ran in w.holds.items() if not ran]
         settle = round(max(holds, default=0.0) + _SETTLE_MARGIN_S, 3)
     app = _applicability(res, pb, w)
-    claim: dict[str, Any] = {"at": "settled", "robots": "all",
-                             "applicable": {p: p in app for p in about}}
+    claim: dict[str, Any] = {"at": "settled", "robots": "all"}
+    if about:
+        claim["applicable"] = {p: p in app for p in about}
     ok, sel = _selected(pb, app)
-    if ok:
+    keeps = sel is None or sel == pb.default_play or sel not in res.plays or bool(
+        evaluate(res.plays[sel].invariant, w.context(settled=True)))
+    if ok and (keeps or (f.check == "invariant-not-implied" and settle == 0.0)):
+        # a play whose invariant fails here is dropped as soon as it is adopted: what the
+        # team runs at a given tick then depends on when it was first adopted
         claim["play"] = sel
     claims.append(claim)
     if f.check == "invariant-not-implied" and ok and sel == f.plays[0]:
@@ -236,7 +290,7 @@ def setup_for(res: Resolved, f: Finding, playbook_file: str,
                 "expect": _expect(res, pb, f, w)})
     if notes:
         out["notes"] = notes
-    return SetupData(out, frozenset(movable))
+    return SetupData(out, frozenset(movable), res, f, pb, ((None, w),))
 
 
 def setup_for_pair(res: Resolved, f: Finding, playbook_file: str,
@@ -263,6 +317,8 @@ def setup_for_pair(res: Resolved, f: Finding, playbook_file: str,
         item.pop("active", None)  # a robot that votes is active
     mb = wb.world
     wm: dict[str, Any] = {"ball": {"pos": _pos(mb.ball.pos), "vel": _pos(mb.ball.vel)}}
+    if mb.ball.age_s > 0:
+        wm["ball"]["age_s"] = round(mb.ball.age_s, 4)
     opp = [{"id": x.id, "pos": _pos(x.pos)} for x in mb.opponents
            if x.pos != next((y.pos for y in wa.world.opponents if y.id == x.id), x.pos)]
     if opp:
@@ -271,26 +327,37 @@ def setup_for_pair(res: Resolved, f: Finding, playbook_file: str,
     if differs:
         notes.append("the pair differs in " + ", ".join(differs) + ", which robots share "
                      "(not sensed for themselves): the set-up uses robot A's")
-    claims = []
-    for rid, w in ((ra, wa), (rb, wb)):
-        app = _applicability(res, pb, replace(w, holds=None))
-        ok, sel = _selected(pb, app)
-        c: dict[str, Any] = {"at": "settled", "robots": [rid],
-                             "applicable": {p: p in app for p in [n for n, _ in pb.plays]}}
-        if ok:
-            c["vote"] = sel if sel != pb.default_play else None
-        claims.append(c)
     out = _head(f, (playbook_file, pb.name))
     out.update(data)
     out.update({"own_policy": None, "opp_policy": "idle", "sensing": "ideal",
                 "hold_timers": "run_out", "time_limit_s": 10,
-                "world_models": {str(ra): {"ball": {"pos": _pos(wa.world.ball.pos),
-                                                    "vel": _pos(wa.world.ball.vel)}},
-                                 str(rb): wm},
-                "expect": {"check": f.check, "settle_s": 0.0, "claims": claims}})
+                "world_models": {str(ra): {"ball": _ball_belief(wa.world)}, str(rb): wm},
+                "expect": _pair_expect(res, pb, f, a, b)})
     if notes:
         out["notes"] = notes
-    return SetupData(out, frozenset(movable))
+    return SetupData(out, frozenset(movable), res, f, pb, ((ra, wa), (rb, wb)))
+
+
+def _ball_belief(world: WorldState) -> dict[str, Any]:
+    out: dict[str, Any] = {"pos": _pos(world.ball.pos), "vel": _pos(world.ball.vel)}
+    if world.ball.age_s > 0:
+        out["age_s"] = round(world.ball.age_s, 4)
+    return out
+
+
+def _pair_expect(res: Resolved, pb: r.Playbook, f: Finding, a: tuple[int, Witness],
+                 b: tuple[int, Witness]) -> dict[str, Any]:
+    claims = []
+    for rid, w in (a, b):
+        app = _applicability(res, pb, replace(w, holds=None))
+        ok, sel = _selected(pb, app)
+        c: dict[str, Any] = {"at": "settled", "robots": [rid]}
+        if pb.plays:
+            c["applicable"] = {p: p in app for p in [n for n, _ in pb.plays]}
+        if ok:
+            c["vote"] = sel if sel != pb.default_play else None
+        claims.append(c)
+    return {"check": f.check, "settle_s": 0.0, "claims": claims}
 
 
 def relative_path(target: str, start_dir: str) -> str:

@@ -20,7 +20,14 @@ from stp.errors import ConfigError
 from stp.lang import ir
 
 from .findings import Finding
-from .witness_files import CONFIRMABLE, file_name, relative_path, setup_for, setup_for_pair
+from .witness_files import (
+    CONFIRMABLE,
+    SetupData,
+    file_name,
+    relative_path,
+    setup_for,
+    setup_for_pair,
+)
 
 __all__ = ["write_witnesses", "INDEX_NAME"]
 
@@ -34,6 +41,28 @@ def _origin(f: Finding, origins: Sequence[tuple[Any, str, Any]]) -> tuple[str, A
                       == f.diagnostic.message):
             return path, cr
     return None
+
+
+def _place(sd: SetupData, place: Any) -> tuple[dict[str, Any], list[str]]:
+    """Place the set-up validly: first moving only the robots the witness leaves
+    free; where that is not enough, also the robots (and the ball) in the way, as long
+    as the reference evaluator still gives the same ``expect`` there; otherwise the
+    problems."""
+    data, problems = place(sd.data, sd.movable)
+    if not problems:
+        return data, []
+    in_way = {k for k, _ in problems if k is not None}
+    moved, again = place(sd.data, sd.movable | in_way, ball_movable=True)
+    if not again and sd.expect_at(moved) == sd.data["expect"]:
+        names = ", ".join(f"{t} {i}" for t, i in sorted(in_way))
+        note = (f"moved from where the solver put them, to be physically valid, without "
+                f"changing what the set-up shows: {names or 'the ball'}"
+                + (" and the ball" if names and moved["ball"] != sd.data["ball"] else ""))
+        moved["notes"] = [*moved.get("notes", []), note]
+        return moved, []
+    if not again:
+        return data, [m for _k, m in problems] + ["moving them changes what the witness shows"]
+    return data, [m for _k, m in problems]
 
 
 def write_witnesses(findings: Sequence[Finding], origins: Sequence[tuple[Any, str, Any]],
@@ -66,7 +95,7 @@ def write_witnesses(findings: Sequence[Finding], origins: Sequence[tuple[Any, st
         if isinstance(sd, str):
             entry["problem"] = sd
         else:
-            data, problems = place_validly(sd.data, sd.movable)
+            data, problems = _place(sd, place_validly)
             if problems:
                 entry["problem"] = ("the witness cannot be placed validly: "
                                     + "; ".join(problems))

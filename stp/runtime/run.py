@@ -96,13 +96,16 @@ def lint_errors(path: str | os.PathLike[str]) -> str:
 
 
 def playbook_policy(path: str | os.PathLike[str], playbook: str | None = None, *,
-                    allow_unverified: bool = False, **options: Any) -> PlaybookPolicy:
+                    allow_unverified: bool = False, lint: bool = True,
+                    **options: Any) -> PlaybookPolicy:
     """The agent team for ``stp sim PATH [--playbook NAME]``. A file with compile
     errors raises :class:`~stp.errors.CompileError`; one with lint errors raises
     :class:`~stp.errors.ConfigError` (saying so, with the findings) unless
-    ``allow_unverified``. ``options`` go to :func:`team_for_file`."""
+    ``allow_unverified``; ``lint=False`` skips the check (``stp sim --confirm``, which
+    runs a set-up made from one of the checker's findings). ``options`` go to
+    :func:`team_for_file`."""
     team, name = team_for_file(path, playbook, **options)
-    errors = lint_errors(path)
+    errors = lint_errors(path) if lint else ""
     if errors and not allow_unverified:
         raise ConfigError(f"`{os.fspath(path)}` has lint errors (`stp lint` finds them; "
                           f"give --allow-unverified to run it anyway):\n{errors.rstrip()}")

@@ -135,11 +135,15 @@ def _world_models(c: _Ctx, v: Any, robots: list[RobotPlacement]) -> dict[int, Be
         if not (k.isdigit() and int(k) in ours):
             raise c.fail(key, f"expected the id of one of our robots ({', '.join(map(str, sorted(ours)))})")
         m = c.obj(wm, key, {"ball", "theirs"})
-        pos = vel = None
+        pos = vel = age = None
         if "ball" in m:
-            b = c.obj(m["ball"], f"{key}.ball", {"pos", "vel"})
+            b = c.obj(m["ball"], f"{key}.ball", {"pos", "vel", "age_s"})
             pos = c.vec(b["pos"], f"{key}.ball.pos") if "pos" in b else None
             vel = c.vec(b["vel"], f"{key}.ball.vel") if "vel" in b else None
+            if "age_s" in b:
+                age = c.number(b["age_s"], f"{key}.ball.age_s", nonneg=True)
+                if age > 3600:
+                    raise c.fail(f"{key}.ball.age_s", f"expected at most 3600 s, got {age}")
         opp: dict[int, Vec] = {}
         lst = m.get("theirs", [])
         if not isinstance(lst, list):
@@ -155,7 +159,7 @@ def _world_models(c: _Ctx, v: Any, robots: list[RobotPlacement]) -> dict[int, Be
             if "pos" not in o:
                 raise c.fail(f"{rk}.pos", "missing")
             opp[int(oid)] = c.vec(o["pos"], f"{rk}.pos")
-        out[int(k)] = Belief(pos, vel, opp)
+        out[int(k)] = Belief(pos, vel, opp, age)
     return out
 
 

@@ -285,15 +285,18 @@ def run(args: argparse.Namespace) -> int:
                   file=sys.stderr)
             return bad_input
         try:
+            # --confirm shows one of the checker's findings: its playbook has findings by
+            # construction, so it is not linted again (nor refused)
             team = _RUNNERS[-1](playbook, args.playbook_name,
-                                allow_unverified=args.allow_unverified)
+                                allow_unverified=args.allow_unverified or args.confirm,
+                                lint=not args.confirm)
         except STPError as exc:
             print(f"{_PROG}: error: {exc}", file=sys.stderr)
             return bad_input
         behaviour = f"agents (playbook `{team.playbook}` of {playbook})"
         meta.update({"behaviour": "agents", "playbook": playbook,
                      "playbook_name": team.playbook, "playbook_ran": True,
-                     "verified": not team.errors})
+                     "verified": not team.errors and not args.confirm})
         if not args.quiet:
             print(f"{_PROG}: playbook `{playbook}` compiled: {desc}; running `{team.playbook}` "
                   f"({', '.join(team.plays)}), one agent per robot", file=sys.stderr)

@@ -37,7 +37,7 @@ from stp.sim.referee import Event, EventKind, Referee, RefereeConfig, restart_af
 from stp.sim.scenarios import Attack, Placement, Scenario, StartState
 from stp.sim.sensing import Sensing, SensingConfig, Snapshot, world_from_snapshot
 from stp.sim.teams import Team
-from stp.world import GameState, WorldState
+from stp.world import BallState, GameState, WorldState
 
 __all__ = ["SimConfig", "StepResult", "SimEnv"]
 
@@ -416,6 +416,8 @@ class _Adjust:
         self.robots = env.robots
         truth = {(r.team, r.id): r.pos for r in placement.robots}
         self.offsets: dict[int, tuple[Vec2 | None, Vec2 | None, dict[int, Vec2]]] = {}
+        self.unseen: dict[int, tuple[Vec2, Vec2, float]] = {}
+        """Robots that do not see the ball: their estimate at the start, and its age then."""
         for rid, b in start.beliefs.items():
             i = env._key(Team.OURS, rid)
             dp = None if b.ball_pos is None else (b.ball_pos[0] - placement.ball_pos[0],
@@ -427,6 +429,10 @@ class _Adjust:
                 p0 = truth[(Team.THEIRS, oid)]
                 opp[oid] = (q[0] - p0[0], q[1] - p0[1])
             self.offsets[i] = (dp, dv, opp)
+            if b.ball_age_s is not None:
+                bp = b.ball_pos if b.ball_pos is not None else placement.ball_pos
+                bv = b.ball_vel if b.ball_vel is not None else placement.ball_vel
+                self.unseen[i] = (bp, bv, b.ball_age_s)
         self._cache: dict[int, tuple[int, WorldState, WorldState]] = {}
 
     def view(self, i: int, v: WorldState, tick: int) -> WorldState:
@@ -453,6 +459,9 @@ class _Adjust:
             if dopp:
                 opp = tuple(replace(x, pos=(x.pos[0] + dopp[x.id][0], x.pos[1] + dopp[x.id][1]))
                             if x.id in dopp else x for x in opp)
+        gone = self.unseen.get(i)
+        if gone is not None:
+            ball = BallState(gone[0], gone[1], gone[2] + v.t_s)
         out = replace(v, ball=ball, own=own, opponents=opp)
         self._cache[i] = (tick, v, out)
         return out

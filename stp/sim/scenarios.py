@@ -70,11 +70,16 @@ class Belief:
     senses: the ball's position and velocity, and opponents' positions (by id).
     The simulator turns each into a constant offset of that robot's sensing (the
     belief minus the truth at the start), kept for the run, as a calibration error
-    would be; the vocabulary's ``sensed`` variables are exactly these."""
+    would be; the vocabulary's ``sensed`` variables are exactly these. A robot may
+    also not see the ball (``ball_age_s``)."""
 
     ball_pos: Vec | None = None
     ball_vel: Vec | None = None
     opponents: Mapping[int, Vec] = field(default_factory=dict)
+    ball_age_s: float | None = None
+    """The robot has not seen the ball for this long at the start and does not see it
+    during the run: its estimate stays where it was (its belief, or the truth, at the
+    start), and ``age_s`` grows from this value."""
 
 
 @dataclass(frozen=True, slots=True)

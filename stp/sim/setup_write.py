@@ -24,7 +24,7 @@ from stp.errors import ConfigError
 from stp.sim.setup_file import _FIELDS, _Obstacles, parse_setup
 from stp.sim.specs import BallSpec, HandlerSpec, RobotSpec
 
-__all__ = ["ROBOT_GAP_M", "BALL_GAP_M", "place_validly", "holder_pose", "write_setup"]
+__all__ = ["ROBOT_GAP_M", "BALL_GAP_M", "Problem", "place_validly", "holder_pose", "write_setup"]
 
 ROBOT_GAP_M = 0.6
 """Centre distance kept between two placed robots: the 0.52 m footprint's width
@@ -51,7 +51,11 @@ def _obstacles(data: Mapping[str, Any]) -> _Obstacles:
     return _Obstacles(geometry)
 
 
-def _clear_of_static(obs: _Obstacles, pos: tuple[float, float], heading: float) -> str | None:
+def _static(obs: _Obstacles, pos: tuple[float, float], heading: float | None = None
+            ) -> str | None:
+    """What of the field's static shapes a robot (``heading`` given) or the ball at
+    ``pos`` touches, or ``None``."""
+
     class _C:
         where = "placement"
 
@@ -65,11 +69,16 @@ def _clear_of_static(obs: _Obstacles, pos: tuple[float, float], heading: float) 
     return None
 
 
-def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]]
-                  ) -> tuple[dict[str, Any], list[str]]:
+Problem = tuple[tuple[str, int] | None, str]
+"""A placement problem: the robot (``None``: the ball) and what is wrong."""
+
+
+def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]], *,
+                  ball_movable: bool = False) -> tuple[dict[str, Any], list[Problem]]:
     """``data`` (a set-up object) with its movable robots (``("ours", id)`` /
-    ``("theirs", id)``) placed validly; also the problems of the robots that are not
-    movable (empty: the set-up is valid)."""
+    ``("theirs", id)``) placed validly; also the problems of what is not movable
+    (empty: the set-up is valid). With ``ball_movable``, a loose ball that touches
+    the wall, a post or a net moves up to 0.5 m towards the centre spot first."""
     out = json.loads(json.dumps(data))
     obs = _obstacles(out)
     mov = set(movable)
@@ -77,12 +86,25 @@ def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]]
     holder = ball.get("holder")
     hkey = (holder["team"], holder["id"]) if holder else None
     bpos = tuple(ball.get("pos", (0.0, 0.0)))
-    problems: list[str] = []
+    problems: list[Problem] = []
+    if not holder:
+        why = _static(obs, bpos)
+        if why is not None and ball_movable:
+            d = math.hypot(*bpos)
+            for k in range(1, 11):
+                f = max(0.0, 1 - 0.05 * k / d) if d > 0 else 0.0
+                q = (round(bpos[0] * f, 3), round(bpos[1] * f, 3))
+                if _static(obs, q) is None:
+                    bpos, why = q, None
+                    ball["pos"] = list(q)
+                    break
+        if why is not None:
+            problems.append((None, f"the ball at ({bpos[0]:g}, {bpos[1]:g}): {why}"))
     placed: list[tuple[tuple[str, int], tuple[float, float]]] = []
     robots = [(team, r) for team in ("ours", "theirs") for r in out.get(team, [])]
 
     def conflict(key: tuple[str, int], p: tuple[float, float], heading: float) -> str | None:
-        bad = _clear_of_static(obs, p, heading)
+        bad = _static(obs, p, heading)
         if bad is not None:
             return bad
         for other, q in placed:
@@ -100,8 +122,8 @@ def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]]
         p = (float(r["pos"][0]), float(r["pos"][1]))
         why = conflict(key, p, float(r.get("heading", 0.0)))
         if why is not None:
-            problems.append(f"{team} {r['id']} at ({p[0]:g}, {p[1]:g}), where the situation puts "
-                            f"it: {why}")
+            problems.append((key, f"{team} {r['id']} at ({p[0]:g}, {p[1]:g}), where the "
+                                  f"situation puts it: {why}"))
         placed.append((key, p))
     wx, wy = obs.g.wall_half_extents
     hw = obs.g.half_width_m
@@ -117,7 +139,8 @@ def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]]
             start = (side * (hw + (wx - hw) / 2), start[1])
         spot = _search(start, heading, key, conflict, (wx, wy))
         if spot is None:
-            problems.append(f"{team} {r['id']}: no free spot within {_MAX_RING * _GRID_M:g} m")
+            problems.append((key, f"{team} {r['id']}: no free spot within "
+                                  f"{_MAX_RING * _GRID_M:g} m"))
             spot = start
         r["pos"] = [round(spot[0], 3), round(spot[1], 3)]
         placed.append((key, spot))
