@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -172,5 +173,11 @@ def write_setup(path: str | os.PathLike[str], data: Mapping[str, Any]) -> Path:
     write it as JSON (keys in a fixed order, so equal data gives equal bytes)."""
     p = Path(path)
     parse_setup(json.loads(json.dumps(data)), str(p), default_name=p.stem)
-    p.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    text = json.dumps(data, indent=2)
+    # a pair of numbers on one line: [x, y]
+    text = _PAIR.sub(lambda m: f"[{m.group(1)}, {m.group(2)}]", text)
+    p.write_text(text + "\n", encoding="utf-8")
     return p
+
+
+_PAIR = re.compile(r"\[\s*(-?[0-9][0-9.eE+-]*),\s*(-?[0-9][0-9.eE+-]*)\s*\]")
