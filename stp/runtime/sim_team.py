@@ -73,8 +73,7 @@ class AgentTeam:
             robot = self.robots[i]
             robot.observe(env.observe(i, team))
             if prime is not None and prime != "start":
-                agent.prime_holds(t, None if prime == "run_out" else (
-                    lambda name, m=prime: m.get(name) == "run_out"))
+                agent.prime_holds(t, None if prime == "run_out" else _named(prime))
             anns[i] = agent.tick(t)
             out[i] = robot.command
         self.log.append(anns)
@@ -100,3 +99,9 @@ class AgentTeam:
                 ann[f"pred:{name}"] = value
             out[i] = ann
         return out
+
+
+def _named(timers: Any) -> Any:
+    """The predicate names a set-up's per-name ``hold_timers`` says have run out."""
+    chosen = frozenset(n for n, v in dict(timers).items() if v == "run_out")
+    return chosen.__contains__

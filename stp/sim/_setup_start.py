@@ -184,11 +184,10 @@ def parse_expect(c: _Ctx, v: Any, own_ids: set[int]) -> Mapping[str, Any] | None
         if at not in ("start", "settled"):
             raise c.fail(f"{key}.at", f"expected \"start\" or \"settled\", got {_show(at)}")
         robots = cl.get("robots", "all")
-        if robots != "all":
-            if not isinstance(robots, list) or not robots or any(
-                    isinstance(r, bool) or r not in own_ids for r in robots):
-                raise c.fail(f"{key}.robots", f"expected \"all\" or a list of our robots' ids "
-                             f"({', '.join(map(str, sorted(own_ids)))}), got {_show(robots)}")
+        if robots != "all" and (not isinstance(robots, list) or not robots or any(
+                isinstance(r, bool) or r not in own_ids for r in robots)):
+            raise c.fail(f"{key}.robots", f"expected \"all\" or a list of our robots' ids "
+                         f"({', '.join(map(str, sorted(own_ids)))}), got {_show(robots)}")
         claim: dict[str, Any] = {"at": at, "robots": robots}
         if "applicable" in cl:
             ap = cl["applicable"]

@@ -179,3 +179,18 @@ def test_a_consensus_pair_shows_the_disagreement(tmp_path: Path) -> None:
     code, out, err = _run("sim", "--setup", str(setup), "--confirm")
     assert code == 0, out + err
     assert "robot 1 votes `AttackWithThree`" in out and "robot 2 votes no play" in out
+
+
+def test_the_checker_doc_example_is_what_the_commands_print(witnesses: Path) -> None:
+    import re
+
+    doc = (ROOT / "docs" / "checker.md").read_text()
+    block = re.search(r"```text\n\$ stp lint (\S+) --witnesses \S+\n"
+                      r"\$ stp sim --setup \S+/(\S+) --confirm\n(.*?)```", doc, re.S)
+    assert block, "the --witnesses example of docs/checker.md"
+    fixture, name, shown = block.groups()
+    assert (ROOT / fixture).exists() and (witnesses / name).exists()
+    code, out, _err = _run("sim", "--setup", str(witnesses / name), "--confirm")
+    assert code == 0
+    for line in shown.splitlines():
+        assert line in out, line

@@ -34,3 +34,18 @@ def test_simulator_skills_md_example_runs_right_after_reset(code: str) -> None:
     ns: dict[str, object] = {"env": env}
     exec(compile(code, "docs/simulator-skills.md", "exec"), ns)  # noqa: S102 - our own docs
     assert env.step_count == 1
+
+
+def test_simulator_md_set_up_files_load(tmp_path: Path) -> None:
+    """The JSON set-ups of docs/simulator.md are valid set-up files."""
+    from stp.sim.setup_file import load_setup
+
+    blocks = re.findall(r"```json\n(.*?)```", (DOCS / "simulator.md").read_text(encoding="utf-8"),
+                        re.S)
+    assert len(blocks) >= 2
+    for k, text in enumerate(blocks):
+        f = tmp_path / f"s{k}.json"
+        f.write_text(text)
+        sc = load_setup(f)
+        assert sc.own_ids
+    assert sc.expect is not None and sc.start.hold_timers == "run_out"
