@@ -181,16 +181,21 @@ def test_a_consensus_pair_shows_the_disagreement(tmp_path: Path) -> None:
     assert "robot 1 votes `AttackWithThree`" in out and "robot 2 votes no play" in out
 
 
-def test_the_checker_doc_example_is_what_the_commands_print(witnesses: Path) -> None:
+def test_the_checker_doc_example_is_what_the_commands_print(tmp_path: Path) -> None:
     import re
+    import subprocess
+    import sys
 
     doc = (ROOT / "docs" / "checker.md").read_text()
     block = re.search(r"```text\n\$ stp lint (\S+) --witnesses \S+\n"
                       r"\$ stp sim --setup \S+/(\S+) --confirm\n(.*?)```", doc, re.S)
     assert block, "the --witnesses example of docs/checker.md"
     fixture, name, shown = block.groups()
-    assert (ROOT / fixture).exists() and (witnesses / name).exists()
-    code, out, _err = _run("sim", "--setup", str(witnesses / name), "--confirm")
+    proc = subprocess.run([sys.executable, "-m", "stp.cli", "lint", fixture, "--witnesses",
+                           str(tmp_path)], cwd=ROOT, capture_output=True, text=True, check=False)
+    assert proc.returncode in (0, 1), proc.stderr
+    assert (tmp_path / name).exists()
+    code, out, _err = _run("sim", "--setup", str(tmp_path / name), "--confirm")
     assert code == 0
     for line in shown.splitlines():
         assert line in out, line
