@@ -307,8 +307,8 @@ def run(args: argparse.Namespace) -> int:
             n_own = len(scenario.own_ids)
             if n_own > team.team_size:
                 print(f"{_PROG}: note: the playbook's vocabulary has teams of {team.team_size}; "
-                      f"the scenario has {n_own} robots of ours, so plays never apply to all "
-                      f"of them (a play's robot range is checked against every active robot)",
+                      f"the scenario has {n_own} robots of ours: plays are run with the first "
+                      f"{team.team_size} (docs/semantics.md, play robots), the others get no role",
                       file=sys.stderr)
 
     try:

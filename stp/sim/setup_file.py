@@ -26,7 +26,15 @@ without touching it, a goal post or a goal's net; robots must not overlap; a
 ball with a ``holder`` starts in that robot's mouth: ``holder`` takes precedence
 over ``pos``, and a ``pos`` given with it must lie within 0.5 m of that mouth (an
 error otherwise, never silently ignored); ``vel`` with a ``holder`` is an error; policy
-names must be known ones (:func:`stp.sim.policy.known_policies`).
+names must be known ones (:func:`stp.sim.policy.known_policies`); a loose ball must
+not start inside a robot.
+
+Beyond the placement (:mod:`stp.sim._setup_start`, ``docs/simulator.md``, "Set-up
+files: the start state, world models, expectations"): ``possession``, ``game``,
+a robot's ``active``, ``hold_timers``, ``sensing`` (``default`` / ``ideal``),
+``world_models`` (our robots' own beliefs about the ball and the opponents),
+``playbook``, ``expect`` (what ``stp sim --confirm`` checks), ``finding`` and
+``notes``. :mod:`stp.sim.setup_write` writes set-ups.
 """
 
 from __future__ import annotations
