@@ -70,7 +70,8 @@ embeds every frame and a browser keeps them all in memory."""
 
 
 PlaybookRunner = Callable[..., Any]
-"""``runner(path, playbook_name_or_None, allow_unverified=bool)`` returns an object
+"""``runner(path, playbook_name_or_None, allow_unverified=bool, lint=bool)`` (``lint``
+false: do not lint, for ``--confirm``) returns an object
 with ``policy`` (a :class:`~stp.sim.policy.TeamPolicy` for our team), ``playbook``
 (the name that runs), ``plays``, ``team_size`` and ``errors`` (lint errors as text,
 when allowed), or raises :class:`~stp.errors.STPError`."""

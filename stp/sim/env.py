@@ -370,8 +370,16 @@ class SimEnv:
         return self._ids[team]
 
     def true_state(self) -> WorldState:
-        """The true state, our view (field frame)."""
-        return world_from_snapshot(self._snapshot(), Team.OURS, self.robots)
+        """The true state, our view (field frame); robots a start state makes
+        inactive are marked so."""
+        w = world_from_snapshot(self._snapshot(), Team.OURS, self.robots)
+        if self._off:
+            off = {self.robots[i] for i in self._off}
+            w = replace(w, own=tuple(replace(x, active=False) if (Team.OURS, x.id) in off else x
+                                     for x in w.own),
+                        opponents=tuple(replace(x, active=False) if (Team.THEIRS, x.id) in off
+                                        else x for x in w.opponents))
+        return w
 
     def opponents_view(self) -> WorldState:
         """The true state, the opponents' view (their mirrored frame)."""

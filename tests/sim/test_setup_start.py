@@ -92,6 +92,7 @@ def test_the_start_state_reaches_the_world_models(tmp_path: Path) -> None:
     assert w2.ball.pos == pytest.approx((0.0, 0.0)) and w2.ball.age_s == pytest.approx(0.5 + w2.t_s)
     assert w2.opponents[0].pos == pytest.approx((0, 5))  # only robot 1 believes otherwise
     assert env.true_state().ball.pos == pytest.approx((0.0, 0.0))
+    assert [x.active for x in env.true_state().own] == [True, False]  # recordings show it
     # the inactive robot ignores commands; the active one follows them
     for _ in range(50):
         env.step({1: Command(vel=(0.5, 0.0)), 2: Command(vel=(0.5, 0.0))})
