@@ -100,3 +100,16 @@ def test_no_import_circle_in_stp_sim() -> None:
     assert "stp.sim.env" in graph and graph["stp.sim.env"], "the graph was read"
     # the package's __init__ re-exports the modules; no module may import it back
     assert _cycles(graph) == []
+
+
+def test_the_simulator_never_imports_the_runtime_or_the_checker() -> None:
+    """DESIGN: the simulator knows skills, not playbooks; `stp sim PLAYBOOK` gets the
+    runtime's factory from `stp.cli` (glue above both), never by importing it."""
+    bad = []
+    for path in _ROOT.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            bad += [f"{path.name}: {n}" for n in names
+                    if n.startswith(("stp.runtime", "stp.checker", "stp.experiments"))]
+    assert bad == []
