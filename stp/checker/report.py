@@ -67,6 +67,8 @@ def _diag_json(f: Finding) -> dict[str, Any]:
 
 
 def _plain(v: Any) -> Any:
+    if callable(getattr(v, "to_json", None)):  # a Witness in data (a consensus pair's)
+        return v.to_json()
     if isinstance(v, Mapping):
         return {str(k): _plain(x) for k, x in v.items()}
     if isinstance(v, list | tuple):

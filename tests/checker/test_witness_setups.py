@@ -199,3 +199,14 @@ def test_the_checker_doc_example_is_what_the_commands_print(tmp_path: Path) -> N
     assert code == 0
     for line in shown.splitlines():
         assert line in out, line
+
+
+def test_a_pair_in_the_data_renders_as_json() -> None:
+    from stp.checker.report import render_json
+
+    w = Witness(_world((1.0, -3.1)))
+    f = make("precondition-overlap", None, "a pair", plays=("AttackWithThree",),
+             data={"witness_pair": ((1, w), (2, w))})
+    out = json.loads(render_json([f], {}))
+    pair = out["diagnostics"][0]["data"]["witness_pair"]
+    assert pair[0][0] == 1 and pair[1][1]["ball"]["pos"] == [1.0, -3.1]
