@@ -133,7 +133,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--zone", type=int, default=None, choices=(1, 2),
                         help="ball zone of the attack (default 1)")
     parser.add_argument("--setup", metavar="FILE", default=None,
-                        help="JSON set-up file (with --scenario file)")
+                        help="JSON set-up file (implies --scenario file; may name a playbook)")
     parser.add_argument("--confirm", action="store_true",
                         help="with --setup: run until the situation has settled and say whether "
                              "the set-up's finding shows (exit 0 confirmed, 1 not, 2 errors)")
