@@ -71,7 +71,7 @@ def _files(paths: list[str]) -> tuple[list[str], list[str]]:
 
 
 def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None,
-               origins: list[tuple[Any, str, Any]] | None = None,
+               consensus: Any = None, origins: list[tuple[Any, str, Any]] | None = None,
                ) -> tuple[list[Any], dict[str, str], dict[str, Any], dict[str, Any]]:
     """Compile and check every file; returns (findings, sources, summary, the spans of
     the plays by name). With ``origins``, appends ``(finding, file, compile result)``
@@ -113,7 +113,8 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
                      if d.code not in _REPLACED]
         if not cr.ok:
             continue
-        res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done)
+        res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done,
+                             consensus=consensus)
         spans.update({p.name: p.span for p in cr.resolved.plays.values()})
         findings += list(res.findings)
         if origins is not None:
@@ -160,7 +161,8 @@ def run(args: argparse.Namespace) -> int:
     origins: list[tuple[Any, str, Any]] = []
     try:
         findings, sources, summary, spans = lint_paths(
-            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms, origins)
+            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms, cfg.consensus,
+            origins)
         findings = suppress(findings, spans, sources)
         findings = apply_config(findings, cfg)
         findings = sorted(_dedupe(findings), key=_order)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +21,7 @@ from stp.errors import ConfigError
 from stp.lang import ir
 
 from .findings import Finding
+from .witness import Witness
 from .witness_files import (
     CONFIRMABLE,
     SetupData,
@@ -41,6 +43,34 @@ def _origin(f: Finding, origins: Sequence[tuple[Any, str, Any]]) -> tuple[str, A
                       == f.diagnostic.message):
             return path, cr
     return None
+
+
+def _pair(f: Finding) -> Any:
+    """The finding's consensus pair as two ``(robot id, Witness)`` items, or ``None``:
+    ``data["witness_pair"]`` as given, or :attr:`Finding.pair` of a selection pair
+    (robots 1 and 2 of the finding's notes are the two lowest active ids of A's world)."""
+    given = f.data.get("witness_pair")
+    if given is not None:
+        return given
+    if f.pair is None or f.data.get("running") is not None:
+        return None
+    w1, w2 = f.pair
+    ids = [x.id for x in w1.world.own if x.active and any(
+        y.id == x.id and y.active for y in w2.world.own)]
+    if len(ids) >= 2:
+        return ((ids[0], w1), (ids[1], w2))
+    # each view has only its believer active: the second robot must take part (the set-up
+    # then has both active in both views; its expect is recomputed on that)
+    rest = [x.id for x in w1.world.own if x.id not in ids]
+    if not ids or not rest:
+        return None
+    b = rest[0]
+
+    def on(w: Witness) -> Witness:
+        own = tuple(replace(x, active=True) if x.id == b else x for x in w.world.own)
+        return replace(w, world=replace(w.world, own=own))
+
+    return ((ids[0], on(w1)), (b, on(w2)))
 
 
 def _place(sd: SetupData, place: Any) -> tuple[dict[str, Any], list[str]]:
@@ -76,7 +106,7 @@ def write_witnesses(findings: Sequence[Finding], origins: Sequence[tuple[Any, st
     lines: list[str] = []
     written = 0
     for f in findings:
-        pair = f.data.get("witness_pair")
+        pair = _pair(f)
         if f.check not in CONFIRMABLE or (f.witness is None and pair is None):
             continue
         entry: dict[str, Any] = {"check": f.check, "code": f.diagnostic.code,
@@ -92,8 +122,15 @@ def write_witnesses(findings: Sequence[Finding], origins: Sequence[tuple[Any, st
         rel = relative_path(path, str(d))
         sd = (setup_for_pair(cr.resolved, f, rel, pair[0], pair[1], own) if pair is not None
               else setup_for(cr.resolved, f, rel, own))
-        if isinstance(sd, str):
+        if f.pair is not None and pair is None:
+            entry["problem"] = ("a pair while a play runs needs the team to be running it at "
+                                "the start, which a set-up cannot say yet")
+        elif isinstance(sd, str):
             entry["problem"] = sd
+        elif pair is not None and len({str(c.get("vote", "?")) for c in
+                                       sd.data["expect"]["claims"]}) < 2:
+            entry["problem"] = ("with both robots of the pair active, their views no longer "
+                                "select different plays")
         else:
             data, problems = _place(sd, place_validly)
             if problems:
