@@ -41,8 +41,10 @@ class Witness:
     holds: Mapping[r.Pred, bool] | None = None
     """Transient witnesses only: whether each held predicate's timer has run out."""
     free_robots: frozenset[tuple[str, int]] = frozenset()
-    """Robots (``("own", id)`` / ``("opp", id)``) whose position the model leaves
-    free: they stand at default spots, and a simulator set-up may move them."""
+    """Robots (``("own", id)`` / ``("opp", id)``) that stand at their default spots,
+    where the model left their position free (read from the positions, without asking
+    z3 again: evaluating more terms of a model can change what later queries find); a
+    simulator set-up may move them."""
 
     def context(self, settled: bool | None = None) -> Context:
         """The evaluation context of this witness: settled, or, for a transient
@@ -197,10 +199,11 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
                 for i, s in enumerate(enc.own))
     opp = tuple(_robot(model, s, _OPP_SPOTS[i % len(_OPP_SPOTS)], i)
                 for i, s in enumerate(enc.opponents))
-    free = frozenset([("own", i) for i, s in enumerate(enc.own)
-                      if _val(model, s.x) is None and _val(model, s.y) is None]
-                     + [("opp", i) for i, s in enumerate(enc.opponents)
-                        if _val(model, s.x) is None and _val(model, s.y) is None])
+    # a robot is free where the model gave its position no value (it stands at its spot)
+    free = frozenset([("own", x.id) for x, spot in zip(own, _OWN_SPOTS * 2, strict=False)
+                      if x.pos == spot]
+                     + [("opp", x.id) for x, spot in zip(opp, _OPP_SPOTS * 2, strict=False)
+                        if x.pos == spot])
     world = WorldState(0.0, BallState((float(ball[0]), float(ball[1])),
                                       (float(vel[0]), float(vel[1]))),
                        own, opp, possession, game)

@@ -63,9 +63,13 @@ def test_every_witness_gets_a_valid_set_up(witnesses: Path) -> None:
     assert {e["check"] for e in index} >= set(EXAMPLES)
     assert all(e["check"] in CONFIRMABLE for e in index)
     problems = [e for e in index if e["problem"]]
-    assert problems == []
+    # every witness of one world gets a set-up; a consensus pair may not (docs/checker.md)
+    assert [e for e in problems if e["check"] != "consensus-fragility"] == []
+    reasons = ("a pair while a play runs", "no longer select different plays",
+               "cannot be placed validly")
+    assert all(any(r in e["problem"] for r in reasons) for e in problems)
     files = sorted(p.name for p in witnesses.glob("C*.json"))
-    assert files == sorted(e["file"] for e in index)
+    assert files == sorted(e["file"] for e in index if e["file"])
     for name in files:
         data = json.loads((witnesses / name).read_text())
         assert data["format"] == "stp-setup" and data["expect"]["claims"]
