@@ -177,17 +177,18 @@ class Agent:
         self.plays = {n: res.plays[n] for n, _ in playbook.plays}
         if playbook.default_play and playbook.default_play in res.plays:
             self.plays.setdefault(playbook.default_play, res.plays[playbook.default_play])
-        self._pre = {n: compile_expr(p.precondition) for n, p in self.plays.items()}
-        self._inv = {n: compile_expr(p.invariant) for n, p in self.plays.items()}
-        self._done = {n: tuple((o.value, compile_expr(e)) for o, e in p.done)
+        self._pre = {n: _compiled(p.precondition) for n, p in self.plays.items()}
+        self._inv = {n: _compiled(p.invariant) for n, p in self.plays.items()}
+        self._done = {n: tuple((o.value, _compiled(e)) for o, e in p.done)
                       for n, p in self.plays.items()}
         self._targets: dict[tuple[str, int], Compiled | None] = {
-            (n, role.index): (compile_expr(role.target) if role.target is not None else None)
+            (n, role.index): (_compiled(role.target) if role.target is not None else None)
             for n, p in self.plays.items() for role in p.roles}
         exprs: list[Any] = []
         for p in self.plays.values():
             exprs += [p.precondition, p.invariant] + [e for _, e in p.done]
-        self._held = [(p, compile_expr(p.body)) for p in held_predicates(exprs) if p.body is not None]
+        self._held = [(p, _compiled(p.body)) for p in _held_predicates(res, playbook, exprs)
+                      if p.body is not None]
         self.holds = HoldTimers()
         self.events = TeamEvents(self.robot_id, epoch)
         self.runner: RoleRunner | None = None
@@ -203,6 +204,9 @@ class Agent:
         self._mats: dict[int, dict[int, tuple[str | None, tuple[int, ...], Any]]] = {}
         self.history: list[PlayRecord] = []
         self.last_world_t: float | None = None
+        self._pred_labels = tuple(sorted((f"applicable:{p}", p) for p in self.plays
+                                         if p != playbook.default_play))
+        """The annotation's applicability entries, sorted by label (fixed per playbook)."""
 
     # ------------------------------------------------------------------ helpers
     def _ctx(self, world: WorldState, now: float) -> Context:
@@ -297,8 +301,7 @@ class Agent:
         extra.update(self.events.beacon_fields(cycle))
         self.transport.send(self.node.frame(**extra))
         role = cur.assignment.role_of(self.robot_id) if cur and cur.assignment else None
-        preds = tuple(sorted((f"applicable:{p}", p in applic) for p in self.plays
-                             if p != self.pb.default_play))
+        preds = tuple((label, p in applic) for label, p in self._pred_labels)
         if cur is not None:
             preds += (("invariant", bool(invariant)),)
         return Annotation(now, cycle, self.node.vote, self.node.reason.value,
@@ -344,6 +347,11 @@ class Agent:
         play = self.plays[cur.name]
         if play.fixed_roles and cur.assignment is not None:
             return
+        lowest_id = self.config.agreement is AgreementMode.LOWEST_ID
+        won = self._lowest_proposal(cur.name, play, robots) if lowest_id else None
+        if won is not None and _pure_targets(play):
+            cur.assignment = won  # what agree() picks; the targets have no effects to keep
+            return
         roles = list(filled_roles(play, len(robots)))
         ctx = self._ctx(world, world.t_s)
         specs = []
@@ -358,22 +366,21 @@ class Agent:
                     target = None
             specs.append(RoleSpec(role.index, target, role.pinned_robot))
         pos = {x.id: x.pos for x in world.own if x.id in robots}
-        lim = {self.robot_id: motion_limits_of(self.robot)}
+        lim = ({self.robot_id: motion_limits_of(self.robot)} if self.config.cost is CostKind.TIME
+               else None)  # distances need no limits (and the protocol check is slow)
         rs = list(robots)
-        cost = cost_matrix(rs, pos, specs, self.config.cost, lim)
         method = Method.FIXED if play.fixed_roles else self.config.method
         kw: dict[str, Any] = dict(method=method, previous=cur.assignment,
                                   switch_cost=self.config.switch_cost, fixed_roles=play.fixed_roles)
-        own = assign(rs, specs, cost, **kw)
-        if self.config.agreement is AgreementMode.LOWEST_ID:
-            props = {}
-            for sender, b in self.node.peers.items():
-                if (self._peer_play(b) == cur.name and sender in robots
-                        and len(b.assignment) == len(play.roles)):
-                    pairs = tuple((i, rob) for i, rob in enumerate(b.assignment) if rob >= 0)
-                    props[sender] = Assignment(pairs, 0)
-            cur.assignment = agree(AgreementMode.LOWEST_ID, self.robot_id, own, props)
+        if lowest_id:
+            if won is not None:  # the targets were evaluated for their decisions' effects
+                cur.assignment = won
+                return
+            own = assign(rs, specs, cost_matrix(rs, pos, specs, self.config.cost, lim), **kw)
+            cur.assignment = agree(AgreementMode.LOWEST_ID, self.robot_id, own, {})
         else:
+            cost = cost_matrix(rs, pos, specs, self.config.cost, lim)
+            own = assign(rs, specs, cost, **kw)
             # average the matrices every robot sent in the previous cycle (its own
             # included), so that robots that received the same ones agree exactly
             c = self.node.cycle if self.node.cycle is not None else 0
@@ -388,6 +395,22 @@ class Agent:
             for old in [k for k in self._mats if k < c - 2]:
                 del self._mats[old]
 
+    def _lowest_proposal(self, name: str, play: r.Play, robots: tuple[int, ...],
+                         ) -> Assignment | None:
+        """The proposal ``lowest-id`` agreement executes when a teammate with a lower
+        id than this robot proposes for play ``name`` (``None``: this robot is the
+        lowest, and executes its own). ``agree()`` picks the lowest id among this
+        robot and the proposers; only that proposal is built."""
+        lowest: Beacon | None = None
+        for sender, b in self.node.peers.items():
+            if (sender < self.robot_id and (lowest is None or sender < lowest.sender)
+                    and self._peer_play(b) == name and sender in robots
+                    and len(b.assignment) == len(play.roles)):
+                lowest = b
+        if lowest is None:
+            return None
+        return Assignment(tuple((i, rob) for i, rob in enumerate(lowest.assignment) if rob >= 0), 0)
+
     def _peer_play(self, b: Beacon) -> str | None:
         """The play a teammate runs, by name (its beacon says ``None`` for the default)."""
         return b.play if b.play is not None else self.pb.default_play
@@ -395,7 +418,7 @@ class Agent:
     def _execute(self, world: WorldState, now: float, robots: tuple[int, ...],
                  ) -> tuple[str | None, str | None]:
         """Run this robot's tactic for one control tick; returns (tactic, state)."""
-        if self.robot_id in outside_robots(self.res, world) and self._outside_play is not None:
+        if self._outside_play is not None and self.robot_id in outside_robots(self.res, world):
             play, role, roles = self._outside_play, 0, {0: self.robot_id}
         else:
             cur = self.current
@@ -466,7 +489,78 @@ def decision_params(program: Program) -> dict[str, tuple[str, ...]]:
             if isinstance(d, ir.DecisionDecl)}
 
 
+_COMPILED: dict[int, tuple[Any, Compiled]] = {}
+_PURE: dict[int, tuple[r.Play, bool]] = {}
+
+
+def _pure_targets(play: r.Play) -> bool:
+    """No role target of ``play`` calls a decision function (a decision may cache
+    its value in the robot, so evaluating it has an effect on later ticks)."""
+    hit = _PURE.get(id(play))
+    if hit is not None and hit[0] is play:
+        return hit[1]
+    pure = not any(_calls_decision(role.target) for role in play.roles)
+    if len(_PURE) >= 1024:
+        _PURE.clear()
+    _PURE[id(play)] = (play, pure)
+    return pure
+
+
+def _calls_decision(node: Any) -> bool:
+    if isinstance(node, r.Decision):
+        return True
+    if isinstance(node, tuple):
+        return any(_calls_decision(x) for x in node)
+    slots = getattr(type(node), "__slots__", None)
+    if slots is None or isinstance(node, str | int | float | bool):
+        return False
+    return any(_calls_decision(getattr(node, s, None)) for s in slots if s != "span")
+_HASHES: dict[tuple[int, int], tuple[Resolved, r.Playbook, str]] = {}
+
+
+def _compiled(e: Any) -> Compiled:
+    """:func:`compile_expr`, once per resolved node and process (a compiled
+    expression is a pure closure; the node is kept alive so its id stays its own).
+    Every attack of an experiment makes new agents for the same playbook."""
+    hit = _COMPILED.get(id(e))
+    if hit is not None and hit[0] is e:
+        return hit[1]
+    if len(_COMPILED) >= 4096:
+        _COMPILED.clear()
+    f = compile_expr(e)
+    _COMPILED[id(e)] = (e, f)
+    return f
+
+
+_HELD: dict[tuple[int, int], tuple[Resolved, r.Playbook, tuple[r.Pred, ...]]] = {}
+
+
+def _held_predicates(res: Resolved, pb: r.Playbook, exprs: list[Any]) -> tuple[r.Pred, ...]:
+    """:func:`held_predicates` of the playbook's conditions, once per (resolved
+    program, playbook) and process."""
+    hit = _HELD.get((id(res), id(pb)))
+    if hit is not None and hit[0] is res and hit[1] is pb:
+        return hit[2]
+    if len(_HELD) >= 64:
+        _HELD.clear()
+    held = held_predicates(exprs)
+    _HELD[(id(res), id(pb))] = (res, pb, held)
+    return held
+
+
 def _hash_playbook(res: Resolved, pb: r.Playbook) -> str:
+    """:func:`_playbook_hash`, once per (resolved program, playbook) and process."""
+    hit = _HASHES.get((id(res), id(pb)))
+    if hit is not None and hit[0] is res and hit[1] is pb:
+        return hit[2]
+    if len(_HASHES) >= 64:
+        _HASHES.clear()
+    h = _playbook_hash(res, pb)
+    _HASHES[(id(res), id(pb))] = (res, pb, h)
+    return h
+
+
+def _playbook_hash(res: Resolved, pb: r.Playbook) -> str:
     """A hash of what the team must share: the playbook's plays (names, weights,
     conditions, roles) and selection rule, from their resolved form."""
     parts = [pb.name, pb.selection.value, str(pb.default_play)]
