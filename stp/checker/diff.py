@@ -27,6 +27,7 @@ from stp.lang.ir.resolve import Resolved
 from stp.semantics.context import Context
 from stp.semantics.plays import applicable, play_robots
 
+from .boxes import BallFilter
 from .context import Analysis
 from .regions import _ball_var, _cuts, _field_bounds, _merge, _with_ball
 from .show import num
@@ -68,11 +69,16 @@ def _playbook(res: Resolved) -> r.Playbook:
     return own[-1] if own else res.playbook()
 
 
-def selected(res: Resolved, pb: r.Playbook, ctx: Context) -> str:
+def selected(res: Resolved, pb: r.Playbook, ctx: Context, flt: BallFilter | None = None) -> str:
     """The selection on a state, by the reference evaluator: the first applicable
-    play (priority) or the applicable set (weights); ``default`` when none applies."""
+    play (priority) or the applicable set (weights); ``default`` when none applies.
+    ``flt`` (a :class:`~stp.checker.boxes.BallFilter` over the playbook's plays'
+    preconditions, in order) skips the plays that are false at this ball position
+    (clearly outside their ball box), which gives the same selection."""
     n = len(play_robots(res, ctx.world))
-    names = [name for name, _w in pb.plays if applicable(res.plays[name], n, ctx, exact=True)]
+    order = range(len(pb.plays)) if flt is None else flt.candidates(ctx.world.ball.pos)
+    names = [pb.plays[i][0] for i in order
+             if applicable(res.plays[pb.plays[i][0]], n, ctx, exact=True)]
     if not names:
         return f"default ({pb.default_play})" if pb.default_play else "none"
     if pb.selection == ir.SelectionMode.PRIORITY:
@@ -104,7 +110,7 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
     # an_old's encoding names its variables as an's does (by binding and slot), so
     # the two versions' conditions speak about the same world state
     sel_old, sel_new = _sel_terms(an_old, old, pa), _sel_terms(an, new, pb)
-    an.solver.s.add(an_old.enc.domain())
+    an.solver.assert_domain(an_old.enc.domain())
     blocks: list[Any] = []
     changes: list[Change] = []
     ball = _ball_var(new)
@@ -112,6 +118,8 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
     exprs = [new.plays[n].precondition for n, _ in pb.plays] + [
         old.plays[n].precondition for n, _ in pa.plays]
     differ = _differ(pa, pb, sel_old, sel_new)
+    flt_old = BallFilter([old.plays[n].precondition for n, _ in pa.plays])
+    flt_new = BallFilter([new.plays[n].precondition for n, _ in pb.plays])
     more = False
     while True:
         ans = an.solver.find(z3.And(differ, *blocks), None)
@@ -134,12 +142,15 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
                     wc = replace(w, world=_with_ball(w.world, (xs[i] + xs[i + 1]) / 2,
                                                      (ys[j] + ys[j + 1]) / 2))
                     c2 = wc.context()
-                    if selected(old, pa, c2) == was and selected(new, pb, c2) == now:
+                    if selected(old, pa, c2, flt_old) == was and \
+                            selected(new, pb, c2, flt_new) == now:
                         cells.add((i, j))
             boxes = [(xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1])
                      for i0, i1, j0, j1 in _merge(frozenset(cells), xs, ys)[:8]]
         changes.append(Change(was, now, tuple(boxes), w))
         blocks.append(z3.Not(z3.And(_label_term(pa, sel_old, was), _label_term(pb, sel_new, now))))
+    # listed in a canonical order (not in the order z3's witnesses found them)
+    changes.sort(key=lambda c: (c.was, c.now))
     return changes, more
 
 

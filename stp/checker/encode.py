@@ -32,6 +32,7 @@ unsat
 from __future__ import annotations
 
 import hashlib
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 from fractions import Fraction
@@ -368,18 +369,19 @@ class Encoding:
         vs = a
         assert isinstance(z, r.Polygon)
         n = len(vs)
-        crosses = []
+        crosses: list[Any] = []
         lengths: list[Fraction] = []
         const = z.constant
-        for i in range(n):
+        if const:
+            crosses, lengths = self._const_crosses(z, p, robots)
+        for i in range(n if not const else 0):
             (x1, y1), (x2, y2) = vs[i], vs[(i + 1) % n]
             crosses.append((x2 - x1) * (p[1] - y1) - (y2 - y1) * (p[0] - x1))
             if const:
                 c1, c2 = z.vertices[i], z.vertices[(i + 1) % n]
                 assert isinstance(c1, r.Const) and isinstance(c2, r.Const)
                 (a1, b1), (a2, b2) = c1.value, c2.value  # type: ignore[misc]
-                # an upper bound of the edge's length, so that the margin is at least m
-                lengths.append(Fraction(float((a2 - a1) ** 2 + (b2 - b1) ** 2) ** 0.5 * 1.000001))
+                lengths.append(_length_bound(a2 - a1, b2 - b1))
             else:
                 lengths.append(Fraction(1))
         if const:
@@ -401,6 +403,44 @@ class Encoding:
             return z3.If(area2 < 0, cw_in, ccw_in)
         return z3.If(area2 < 0, z3.Or([c >= mm for c in crosses]),
                      z3.Or([c <= -mm for c in crosses]))
+
+    def _const_crosses(self, z: r.Polygon, p: Any, robots: dict[str, RobotSlot]
+                       ) -> tuple[list[Any], list[Fraction]]:
+        """The edge cross products of a point against a constant polygon, as linear
+        terms ``A*x + B*y + C`` with exact coefficients (equal to the textbook
+        ``(x2-x1)(y-y1) - (y2-y1)(x-x1)``, with fewer z3 operations), and each
+        edge's length bound; shared by the exact and the margin encodings."""
+        key = ("cross", id(z), p[0].get_id(), p[1].get_id())
+        hit = self._cache.get(key)  # type: ignore[arg-type]
+        if hit is not None:
+            return hit
+        pts = []
+        for v in z.vertices:
+            assert isinstance(v, r.Const)
+            pts.append(v.value)
+        n = len(pts)
+        crosses: list[Any] = []
+        lengths: list[Fraction] = []
+        for i in range(n):
+            (x1, y1), (x2, y2) = pts[i], pts[(i + 1) % n]  # type: ignore[misc]
+            ca, cb = -(y2 - y1), x2 - x1
+            cc = (y2 - y1) * x1 - (x2 - x1) * y1
+            terms = []
+            for coef, var in ((ca, p[0]), (cb, p[1])):
+                if coef == 1:
+                    terms.append(var)
+                elif coef == -1:
+                    terms.append(-var)
+                elif coef != 0:
+                    terms.append(q(coef) * var)
+            if cc != 0 or not terms:
+                terms.append(q(cc))
+            crosses.append(terms[0] if len(terms) == 1 else z3.Sum(terms))
+            lengths.append(_length_bound(x2 - x1, y2 - y1))
+        out = (crosses, lengths)
+        self._cache[key] = out  # type: ignore[index]
+        self._keep.append((z, p))  # alive: their ids are not reused
+        return out
 
     def _count(self, e: r.Count, robots: dict[str, RobotSlot], m: Fraction | None) -> Any:
         terms = []
@@ -467,6 +507,20 @@ class Encoding:
             return z3.Or(a + mm <= b, a >= b + mm)
         v = self._ev(e, robots, None)
         return v if positive else z3.Not(v)
+
+
+_SCALE = 10**6
+
+
+def _length_bound(dx: Fraction, dy: Fraction) -> Fraction:
+    """An upper bound of the length of ``(dx, dy)`` with a small denominator (z3's
+    simplex then works on small rationals), so that the margin is at least m: the
+    length times 1.000001, exact for an axis-aligned edge, else rounded up to
+    1e-6 (a float square root is far more accurate than that)."""
+    if dx == 0 or dy == 0:
+        return abs(dx + dy) * Fraction(_SCALE + 1, _SCALE)
+    f = float(dx * dx + dy * dy) ** 0.5 * 1.000001
+    return Fraction(math.ceil(f * _SCALE) + 1, _SCALE)
 
 
 _NEG = {ir.CmpOp.LT: ir.CmpOp.GE, ir.CmpOp.GE: ir.CmpOp.LT, ir.CmpOp.LE: ir.CmpOp.GT,

@@ -18,7 +18,10 @@ from stp.diagnostics import Related, Severity
 from stp.lang import ir
 from stp.lang.ir import resolved as r
 
+from . import boxes as _boxes
+from . import boxform
 from .context import Analysis, conjuncts, reads
+from .encode import q
 from .findings import Finding, make
 from .regions import gap_regions
 from .show import show
@@ -80,6 +83,15 @@ def check_plays(an: Analysis, plays: list[r.Play]) -> list[Finding]:
 def _per_play(an: Analysis, play: r.Play) -> list[Finding]:
     enc, s = an.enc, an.solver
     out: list[Finding] = []
+    m = s.model(an.applies(play))
+    if m is not None:
+        # one model of the play's applicability answers the satisfiable questions
+        # below (precondition, range, invariant) exactly, without a search each
+        n = enc.n_play_robots()
+        s.holds_at(m, enc.expr(play.precondition))
+        s.holds_at(m, enc.expr(play.precondition), n >= play.min_robots, n <= play.max_robots)
+        if s.holds_at(m, enc.expr(play.invariant)):
+            s.holds_at(m, an.applies(play), enc.expr(play.invariant))
     unsat_pre = _unsat(an, play, "precondition", play.precondition)
     out += unsat_pre
     unsat_inv = _unsat(an, play, "invariant", play.invariant)
@@ -173,7 +185,7 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
     plays = [an.res.plays[name] for name, _w in pb.plays]
     weights = dict(pb.plays)
     live = [p for p in plays if an.guarded("applicability", p.span, (p.name,),
-                                           functools.partial(an.solver.sat, an.applies(p)))]
+                                           functools.partial(_applies_at_all, an, p))]
     out: list[Finding] = []
     pairs: dict[str, list[str]] = {}
     out += _overlaps(an, pb, live, weights, pairs)
@@ -185,6 +197,11 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
     return out
 
 
+def _applies_at_all(an: Analysis, play: r.Play) -> bool:
+    """Whether the play applies somewhere (its model is kept for certificates)."""
+    return an.solver.model(an.applies(play)) is not None
+
+
 def _abstract(an: Analysis, play: r.Play) -> dict[str, frozenset[int]]:
     """For each enum state variable, the values under which the play can apply (a
     sound filter: plays with disjoint value sets cannot overlap)."""
@@ -194,97 +211,58 @@ def _abstract(an: Analysis, play: r.Play) -> dict[str, frozenset[int]]:
         if isinstance(sv, r.StateVar) and sv.ty.kind == "enum" and sv.name in reads(
                 play.precondition):
             v = an.enc.state_var(sv)
-            vals = frozenset(i for i in range(len(an.res.enums.get(sv.ty.enum or "", ())))
-                             if an.solver.sat(app, v == i))
-            out[name] = vals
+            # one model per value, then a proof that no other value is possible
+            # (as many queries as values, plus one; not one per member)
+            found: set[int] = set()
+            while True:
+                m = an.solver.model(z3.And(app, *[v != i for i in sorted(found)]))
+                if m is None:
+                    break
+                val = m.eval(v, model_completion=True)
+                found.add(val.as_long())
+            out[name] = frozenset(found)
     return out
 
 
-Box = tuple[Fraction | None, Fraction | None, Fraction | None, Fraction | None]
-
-
-def _ball_box(e: Any, box: Box | None = None) -> Box:
-    """An over-approximation of the ball positions under which ``e`` can hold, from
-    its top-level conjuncts (through predicates): zones the ball must be in, and
-    comparisons of a ball coordinate with a constant. ``None``: unbounded."""
-    lo_x, hi_x, lo_y, hi_y = box or (None, None, None, None)
-
-    def tighten(lo: Any, hi: Any, v_lo: Any, v_hi: Any) -> tuple[Any, Any]:
-        if v_lo is not None:
-            lo = v_lo if lo is None else max(lo, v_lo)
-        if v_hi is not None:
-            hi = v_hi if hi is None else min(hi, v_hi)
-        return lo, hi
-
-    stack = [e]
-    while stack:
-        c = stack.pop()
-        if isinstance(c, r.Pred) and c.body is not None:
-            stack.append(c.body)
-        elif isinstance(c, r.BoolOp) and c.op == ir.BoolOperator.AND:
-            stack.extend(c.operands)
-        elif isinstance(c, r.InZone) and _is_ball(c.point):
-            z = c.zone
-            pts: list[Any] = []
-            if isinstance(z, r.Polygon) and z.constant:
-                pts = [v.value for v in z.vertices if isinstance(v, r.Const)]
-            elif isinstance(z, r.Disc) and z.constant:
-                assert isinstance(z.center, r.Const) and isinstance(z.radius, r.Const)
-                cv, rv = z.center.value, z.radius.value
-                assert isinstance(cv, tuple) and isinstance(rv, Fraction)
-                pts = [(cv[0] - rv, cv[1] - rv), (cv[0] + rv, cv[1] + rv)]
-            if pts:
-                lo_x, hi_x = tighten(lo_x, hi_x, min(p[0] for p in pts), max(p[0] for p in pts))
-                lo_y, hi_y = tighten(lo_y, hi_y, min(p[1] for p in pts), max(p[1] for p in pts))
-        elif isinstance(c, r.Compare) and c.op not in (ir.CmpOp.NE,):
-            for side, other, flip in ((c.left, c.right, False), (c.right, c.left, True)):
-                if isinstance(side, r.Attr) and _is_ball(side.value) and isinstance(
-                        other, r.Const) and isinstance(other.value, Fraction):
-                    v = other.value
-                    op = c.op
-                    upper = op in (ir.CmpOp.LT, ir.CmpOp.LE)
-                    if flip:
-                        upper = op in (ir.CmpOp.GT, ir.CmpOp.GE)
-                    lo, hi = (None, v) if upper else (v, None)
-                    if op == ir.CmpOp.EQ:
-                        lo, hi = v, v
-                    if side.attr == "x":
-                        lo_x, hi_x = tighten(lo_x, hi_x, lo, hi)
-                    else:
-                        lo_y, hi_y = tighten(lo_y, hi_y, lo, hi)
-    return lo_x, hi_x, lo_y, hi_y
-
-
-def _is_ball(e: Any) -> bool:
-    return isinstance(e, r.StateVar) and e.binding == "ball.pos"
-
-
-def _disjoint(a: Box, b: Box) -> bool:
-    def apart(lo1: Any, hi1: Any, lo2: Any, hi2: Any) -> bool:
-        return (hi1 is not None and lo2 is not None and hi1 < lo2) or (
-            hi2 is not None and lo1 is not None and hi2 < lo1)
-
-    return apart(a[0], a[1], b[0], b[1]) or apart(a[2], a[3], b[2], b[3])
+Box = _boxes.Box
+_ball_box = _boxes.ball_box
+_disjoint = _boxes.disjoint
 
 
 def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
               weights: dict[str, Fraction], found: dict[str, list[str]]) -> list[Finding]:
+    dom = boxform.domain_form(an.res)
+    forms = {p.name: boxform.play_form(dom, p) if dom is not None else None for p in plays}
     abstract = {p.name: an.guarded("applicability", p.span, (p.name,),
-                                   functools.partial(_abstract, an, p)) or {} for p in plays}
+                                   functools.partial(_abstract, an, p)) or {}
+                for p in plays if forms[p.name] is None}
     boxes = {p.name: _ball_box(p.precondition) for p in plays}
     pairs: dict[str, list[tuple[r.Play, Any]]] = {}
+    near = boxform.Near([forms[p.name] for p in plays])
     for j, b in enumerate(plays):
-        for a in plays[:j]:
+        for i, a in enumerate(plays[:j]):
             if a.max_robots < b.min_robots or b.max_robots < a.min_robots:
                 continue
-            aa, ab = abstract[a.name], abstract[b.name]
+            fa, fb = forms[a.name], forms[b.name]
+            if dom is not None and fa is not None and fb is not None:
+                # both in box form: decided exactly by intersecting the factors
+                if not near.near(i, j):
+                    continue  # their boxes are clearly apart
+                ex, rb = boxform.overlap(dom, fa, fb)
+                if ex:
+                    an.solver.remember((an.applies(a), an.applies(b)), True)
+                    pairs.setdefault(b.name, []).append((a, "real" if rb else "edge"))
+                    found.setdefault(b.name, []).append(a.name)
+                continue
+            aa, ab = abstract.get(a.name, {}), abstract.get(b.name, {})
             if any(k in ab and not (aa[k] & ab[k]) for k in aa):
                 continue
             if _disjoint(boxes[a.name], boxes[b.name]):
                 continue
             ans = an.guarded(f"the overlap of `{a.name}` and `{b.name}`", b.span,
-                             (a.name, b.name), functools.partial(_overlap, an, a, b,
-                                                                 bool(pairs.get(b.name))))
+                             (a.name, b.name), functools.partial(
+                                 _overlap, an, a, b, bool(pairs.get(b.name)),
+                                 _inside(boxes[a.name], boxes[b.name])))
             if ans is not None and ans[0]:
                 pairs.setdefault(b.name, []).append((a, ans[1]))
                 found.setdefault(b.name, []).append(a.name)
@@ -336,26 +314,66 @@ def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
     return out
 
 
-def _overlap(an: Analysis, a: r.Play, b: r.Play, have: bool) -> tuple[bool, Any]:
+def _inside(a: Box, b: Box) -> tuple[Fraction, Fraction] | None:
+    """The centre of the intersection of two bounded ball boxes (``None``: unbounded
+    or empty): where to try a certificate of their overlap."""
+    if any(v is None for v in (*a, *b)):
+        return None
+    lo_x, hi_x = max(a[0], b[0]), min(a[1], b[1])  # type: ignore[type-var]
+    lo_y, hi_y = max(a[2], b[2]), min(a[3], b[3])  # type: ignore[type-var]
+    if lo_x > hi_x or lo_y > hi_y:  # type: ignore[operator]
+        return None
+    return (lo_x + hi_x) / 2, (lo_y + hi_y) / 2  # type: ignore[operator]
+
+
+def _moved(an: Analysis, model: Any, pt: tuple[Fraction, Fraction]) -> Any:
+    """A copy of a z3 model with the ball at ``pt``."""
+    from .regions import _ball_var
+
+    ball = _ball_var(an.res)
+    if ball is None:
+        return None
+    bx, by = an.enc.state_var(ball)
+    return an.solver.moved(model, {bx: q(pt[0]), by: q(pt[1])})
+
+
+def _overlap(an: Analysis, a: r.Play, b: r.Play, have: bool,
+             pt: tuple[Fraction, Fraction] | None = None) -> tuple[bool, Any]:
     """Whether ``a`` and ``b`` overlap: ``(False, None)``, ``(True, "edge")`` (only on a
-    boundary), ``(True, "real")``. Two assumption checks; the witness is found later,
-    for the first overlapping play only."""
+    boundary), ``(True, "real")``. The witness is found later, for the first
+    overlapping play only.
+
+    Before z3 is asked, a certificate is tried: the model of one play's
+    applicability with the ball moved to ``pt`` (the centre of the two ball boxes'
+    intersection). When z3 evaluates both plays' applicability (or, for "real",
+    their margin versions) and the domain to true there, the answer is exact
+    without a search; otherwise z3 decides."""
     s = an.solver
-    if not s.sat(an.applies(a), an.applies(b)):
+    exact = robust = False
+    if pt is not None:
+        for base in (s.model(an.applies(b)), s.model(an.applies(a))):
+            m = _moved(an, base, pt) if base is not None else None
+            if m is not None and s.holds_at(m, an.applies(a), an.applies(b)):
+                exact = True
+                robust = s.holds_at(m, an.applies_robust(a), an.applies_robust(b),
+                                    *s._robust_domain())
+                break
+    if not exact and not s.sat(an.applies(a), an.applies(b)):
         return False, None
-    real = s.sat(an.applies_robust(a), an.applies_robust(b), *s._robust_domain())
+    real = robust or s.sat(an.applies_robust(a), an.applies_robust(b), *s._robust_domain())
     return True, ("real" if real else "edge")
 
 
 def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
               overlapping: dict[str, list[str]]) -> list[Finding]:
     out: list[Finding] = []
+    live_names = {p.name for p in live}  # by name: comparing plays field by field is slow
     for j, b in enumerate(plays):
-        if b not in live or j == 0:
+        if b.name not in live_names or j == 0:
             continue
         # only the earlier plays that overlap it can take it
         names = set(overlapping.get(b.name, ()))
-        higher = [a for a in plays[:j] if a in live and a.name in names]
+        higher = [a for a in plays[:j] if a.name in live_names and a.name in names]
         if not higher:
             continue
         free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
@@ -363,11 +381,16 @@ def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
                         functools.partial(an.solver.sat, free))
         if ok is None or ok:
             continue
-        ans = an.solver.find(an.applies(b), an.applies_robust(b))
-        assert ans.witness is not None
         from stp.semantics.plays import applicable_plays  # noqa: F401  (documented link)
 
         takers = [a.name for a in higher if an.solver.sat(an.applies(a), an.applies(b))]
+        # the witness shows the play applying and the first play that takes it (it
+        # is taken everywhere, so some taker applies at any witness; the finding
+        # names the first)
+        t0 = an.res.plays[takers[0]]
+        ans = an.solver.find(z3.And(an.applies(b), an.applies(t0)),
+                             z3.And(an.applies_robust(b), an.applies_robust(t0)))
+        assert ans.witness is not None
         out.append(make(
             "shadowed-play", b.span,
             f"`{b.name}` can never be selected: wherever it applies a higher-priority play "

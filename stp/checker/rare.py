@@ -123,16 +123,25 @@ def _draw(res: Resolved, box: tuple[float, float, float, float], names: Any, fre
 
 def play_shares(res: Resolved, plays: list[r.Play], n: int = SAMPLES) -> dict[str, float]:
     """Each play's share of the sampled states in which it applies."""
+    from .boxes import BallFilter
+
     ctxs = samples(res, plays, n)
     nplay = [len(play_robots(res, c.world)) for c in ctxs]
+    # the samples each play may apply in: a play is false where the ball is clearly
+    # outside its ball box (``stp.checker.boxes``), so those samples are not evaluated
+    flt = BallFilter([p.precondition for p in plays])
+    where: list[list[int]] = [[] for _ in plays]
+    for j, c in enumerate(ctxs):
+        for i in flt.candidates(c.world.ball.pos):
+            where[i].append(j)
     out: dict[str, float] = {}
-    for p in plays:
+    for i, p in enumerate(plays):
         f = compile_expr(p.precondition)
         hits = 0
-        for c, k in zip(ctxs, nplay, strict=True):
-            if p.min_robots <= k <= p.max_robots:
+        for j in where[i]:
+            if p.min_robots <= nplay[j] <= p.max_robots:
                 with contextlib.suppress(EvalError):
-                    hits += bool(f(c))
+                    hits += bool(f(ctxs[j]))
         out[p.name] = hits / len(ctxs) if ctxs else 0.0
     return out
 

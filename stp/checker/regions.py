@@ -35,6 +35,7 @@ from stp.semantics.fast import compile_expr
 from stp.semantics.plays import play_robots
 from stp.world import GameState, Possession, RobotState, WorldState
 
+from .boxes import BallFilter
 from .context import Analysis
 from .encode import q
 from .findings import Finding, make
@@ -46,8 +47,11 @@ __all__ = ["gap_regions", "Region", "Box", "MAX_REGIONS", "MAX_CUTS"]
 MAX_REGIONS = 6
 """How many gap regions one playbook reports (the finding says when there are more)."""
 
-MAX_CUTS = 48
-"""At most this many cuts per axis (evenly thinned beyond)."""
+MAX_CUTS = 128
+"""At most this many cuts per axis (evenly thinned beyond). Below it every cell is
+atomic: no condition's boundary crosses it, so its centre speaks for all of it.
+(It was 48; a 200-play playbook on a 0.5 m grid needs about 50 per axis, and
+thinned cells made the search report one region again and again.)"""
 
 MAX_COMBOS = 16
 """Widening an atom checks at most this many combinations of the values kept so far."""
@@ -189,6 +193,7 @@ class _Gap:
     def __init__(self, an: Analysis, plays: list[r.Play], coverage: r.Expr | None) -> None:
         self.an = an
         self.plays = [(p, compile_expr(p.precondition)) for p in plays]
+        self.filter = BallFilter([p.precondition for p in plays])
         self.cov = compile_expr(coverage) if coverage is not None else None
         self.cons = [compile_expr(c.expr) for c in an.res.constraints]
 
@@ -201,7 +206,10 @@ class _Gap:
             if self.cov is not None and not self.cov(ctx):
                 return False
             n = len(play_robots(self.an.res, world))
-            return not any(p.min_robots <= n <= p.max_robots and f(ctx) for p, f in self.plays)
+            plays = self.plays
+            # the plays clearly away from the ball are false there: not evaluated
+            return not any(plays[i][0].min_robots <= n <= plays[i][0].max_robots
+                           and plays[i][1](ctx) for i in self.filter.candidates(world.ball.pos))
         except EvalError:
             return False
 
@@ -337,8 +345,10 @@ def gap_regions(an: Analysis, pb: r.Playbook, plays: list[r.Play]) -> list[Findi
             break
         w = ans.witness
         assert w is not None
-        region = _region(an, w, gapf, exprs, bounds, ball, cov)
+        region, extra = _region(an, w, gapf, exprs, bounds, ball, cov)
         regions.append((region, w))
+        if extra is not None:
+            blocks.append(z3.Not(extra))
         atom_conds = [_atom_cond(an, n, v) for n, v in region.atoms if v is not None]
         exact = [b for b in region.boxes if b.exact]
         if exact and ball is not None:
@@ -370,8 +380,8 @@ def gap_regions(an: Analysis, pb: r.Playbook, plays: list[r.Play]) -> list[Findi
     return out
 
 
-def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any],
-            bounds: Any, ball: r.StateVar | None, cov: r.Expr | None) -> Region:
+def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any], bounds: Any,
+            ball: r.StateVar | None, cov: r.Expr | None) -> tuple[Region, Any]:
     world = w.world
     xs = ys = [Fraction(0)]
     base_cells: frozenset[tuple[int, int]] = frozenset()
@@ -392,7 +402,8 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any],
                 return False
         return True
 
-    raw = _merge(base_cells, xs, ys)[:8] if bounds is not None and ball is not None else []
+    merged = _merge(base_cells, xs, ys) if bounds is not None and ball is not None else []
+    raw = merged[:8]
     some_play = z3.Or(*[an.applies(p) for p, _f in gapf.plays],
                       *([] if cov is None else [z3.Not(an.enc.expr(cov))]))
     atom_list = _atoms(an, w)
@@ -432,7 +443,24 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any],
         boxes = [b for b in boxes if b.exact] or boxes
     else:
         atoms = _widen_by_cells(an, w, world, atom_list, same)
-    return Region(tuple(boxes), tuple(atoms))
+    # the gap boxes beyond the listed ones: when z3 proves them all in the gap (for
+    # the witness's values of the discrete atoms), the search blocks them too, so
+    # that a later witness does not land in them and repeat this region
+    extra = None
+    if len(merged) > len(raw) and interiors:
+        assert ball is not None
+        bx, by = an.enc.state_var(ball)
+        rest = [(xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1]) for i0, i1, j0, j1 in merged[len(raw):]]
+        inside_rest = z3.Or([z3.And(bx > q(b[0]), bx < q(b[1]), by > q(b[2]), by < q(b[3]))
+                             for b in rest])
+        closed = z3.Or([z3.And(bx >= q(b[0]), bx <= q(b[1]), by >= q(b[2]), by <= q(b[3]))
+                        for b in rest])
+        wide = [_atom_cond(an, n, v) for n, v in atoms if v is not None]
+        if _proved(an, inside_rest, *wide, some_play):  # for the region's values
+            extra = z3.And(*wide, closed)
+        elif _proved(an, inside_rest, *fixed, some_play):  # for the witness's values
+            extra = z3.And(*fixed, closed)
+    return Region(tuple(boxes), tuple(atoms)), extra
 
 
 def _proved(an: Analysis, *conds: Any) -> bool:

@@ -108,9 +108,9 @@ def _val(model: z3.ModelRef, v: Any) -> Any:
         if a is None and b is None:
             return None
         return (a if a is not None else Fraction(0), b if b is not None else Fraction(0))
-    if not _in_model(model, v):
+    x = _model_value(model, v)
+    if x is None:
         return None
-    x = model.eval(v, model_completion=True)
     if z3.is_true(x):
         return True
     if z3.is_false(x):
@@ -125,6 +125,39 @@ def _val(model: z3.ModelRef, v: Any) -> Any:
 
 
 _NAMES: dict[int, tuple[z3.ModelRef, frozenset[str]]] = {}
+_VALUES: dict[int, tuple[z3.ModelRef, dict[str, Any]]] = {}
+_VAR_NAMES: dict[int, tuple[Any, str | None]] = {}
+
+
+def _var_name(v: Any) -> str | None:
+    """The name of a z3 constant (cached by object: the encoding's variables live as
+    long as it does; the entry keeps its object alive, so the id is not reused)."""
+    hit = _VAR_NAMES.get(id(v))
+    if hit is None or hit[0] is not v:
+        try:
+            name: str | None = v.decl().name()
+        except (z3.Z3Exception, AttributeError):
+            name = None
+        hit = (v, name)
+        if len(_VAR_NAMES) > 200_000:
+            _VAR_NAMES.clear()
+        _VAR_NAMES[id(v)] = hit
+    return hit[1]
+
+
+def _model_value(model: z3.ModelRef, v: Any) -> Any:
+    """The model's value of the constant ``v`` (``None``: the model leaves it free);
+    the model's assignments are read once per model."""
+    hit = _VALUES.get(id(model))
+    if hit is None or hit[0] is not model:
+        _VALUES.clear()
+        hit = (model, {d.name(): d for d in model.decls() if d.arity() == 0})
+        _VALUES[id(model)] = hit
+    name = _var_name(v)
+    d = hit[1].get(name) if name is not None else None
+    if d is None:
+        return None
+    return model.get_interp(d)
 
 
 def _in_model(model: z3.ModelRef, v: Any) -> bool:

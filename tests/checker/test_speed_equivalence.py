@@ -1,0 +1,234 @@
+"""The checker's speed work (issue 8, "Speed") changed no finding.
+
+``baseline/*.json`` are the ``stp lint --format json`` reports of the checker before
+that work (commit c0df35d), stripped by :func:`baseline_strip.strip` to what does not
+depend on which witness z3 chose: every finding's code, check, severity, location,
+plays, related locations, data and fingerprint, and every message except those
+built from a witness. Those must be identical now.
+
+What may differ, and why: a witness is *some* state z3 finds. Before, the model came
+from the one solver that had also answered every yes/no query before it, so it
+depended on how many queries came first; now decisions go to their own solver (with
+assumption literals, remembered answers, exact certificates and box-form plays
+answered without a search) and witnesses come from a solver that sees only witness
+queries. So witnesses changed once, and with them what is grown from a witness: a
+coverage-gap region's boxes and widened atoms, and the held predicates a transient
+witness waits on. Each such witness is checked here the way every witness is: by
+the reference evaluator and the fast evaluator (``stp.checker.confirm``).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+import z3
+
+from stp.checker import boxform, check_resolved
+from stp.checker.confirm import claims, confirm
+from stp.checker.context import Analysis
+from stp.checker.play_logic import _overlap
+from stp.checker.regions import MAX_REGIONS
+from stp.cli import main
+from stp.lang.loader import compile_file, compile_text
+
+from .baseline_strip import strip
+from .conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "bench"))
+from gen_playbook import generate  # noqa: E402
+
+BASE = Path(__file__).resolve().parent / "baseline"
+
+
+def _order(d: dict[str, Any]) -> tuple[Any, ...]:
+    return (d.get("file") or "", d.get("line") or 0, d.get("column") or 0, d["code"],
+            d["fingerprint"], d.get("message", ""))
+
+
+def _lint_json(path: Path, out: Path) -> dict[str, Any]:
+    main(["lint", str(path), "--format", "json", "-o", str(out)])
+    doc: dict[str, Any] = json.loads(out.read_text(encoding="utf-8"))
+    return doc
+
+
+def _is_gap(d: dict[str, Any]) -> bool:
+    return "message" not in d and d["check"] in ("coverage-gap", "boundary-only")
+
+
+def _same_as_baseline(doc: dict[str, Any], name: str) -> None:
+    now = strip(doc)
+    was = json.loads((BASE / f"{name}.json").read_text(encoding="utf-8"))
+    for d in (now, was):
+        d["diagnostics"].sort(key=_order)
+    rest_now = [d for d in now["diagnostics"] if not _is_gap(d)]
+    rest_was = [d for d in was["diagnostics"] if not _is_gap(d)]
+    assert len(rest_now) == len(rest_was)
+    for a, b in zip(rest_was, rest_now, strict=True):
+        assert a == b
+    # gap regions: every region the old checker listed is listed now. The old one
+    # sometimes listed fewer than MAX_REGIONS although it said more exist: a later
+    # witness landed in gap boxes beyond the eight a region names, the search grew
+    # the same region again, and the repeat was dropped as a duplicate. The search
+    # now blocks those boxes too (``regions.gap_regions``), so it can list more.
+    gaps_now = [d for d in now["diagnostics"] if _is_gap(d)]
+    gaps_was = [d for d in was["diagnostics"] if _is_gap(d)]
+    for d in gaps_was:
+        assert d in gaps_now
+    if len(gaps_now) > len(gaps_was):
+        by_pb: dict[str, list[dict[str, Any]]] = {}
+        for d in gaps_was:
+            by_pb.setdefault(d["data"]["playbook"], []).append(d)
+        for d in gaps_now:
+            if d not in gaps_was:
+                old = by_pb[d["data"]["playbook"]]
+                assert old[0]["data"]["more"] and len(old) < MAX_REGIONS, d
+                # the summary counts it: take it out to compare the rest
+                now["summary"]["counts"][d["check"]] -= 1
+                now["summary"]["severities"][d["severity"]] -= 1
+    assert now["summary"] == was["summary"]
+
+
+@pytest.mark.parametrize(("path", "name"), [("playbooks", "playbooks"),
+                                            ("tests/checker/fixtures", "fixtures")])
+def test_findings_unchanged(path: str, name: str, tmp_path: Path) -> None:
+    _same_as_baseline(_lint_json(ROOT / path, tmp_path / "out.json"), name)
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory: pytest.TempPathFactory) -> dict[int, Path]:
+    d = tmp_path_factory.mktemp("gen")
+    out = {}
+    for n in (20, 60):
+        p = d / f"gen{n}.stp"
+        p.write_text(generate(n), encoding="utf-8")
+        out[n] = p
+    return out
+
+
+@pytest.mark.parametrize("n", [20, 60])
+def test_generated_findings_unchanged_and_witnesses_confirmed(
+        n: int, generated: dict[int, Path], tmp_path: Path) -> None:
+    _same_as_baseline(_lint_json(generated[n], tmp_path / "out.json"), f"gen{n}")
+    cr = compile_file(generated[n])
+    res = check_resolved(cr.resolved)
+    for f in res.findings:
+        if f.witness is None:
+            continue
+        assert claims(cr.resolved, f), f.check
+        assert confirm(cr.resolved, f) == [], f.diagnostic.message
+
+
+def test_generated_lint_is_byte_identical_across_runs(generated: dict[int, Path],
+                                                      tmp_path: Path) -> None:
+    # separate processes (within one, z3's term ids and so its models depend on
+    # what the process built before; see test_lint_cli.test_two_runs_byte_identical)
+    import subprocess
+
+    outs = []
+    for k in range(2):
+        out = tmp_path / f"{k}.json"
+        subprocess.run([sys.executable, "-m", "stp.cli", "lint", str(generated[20]),
+                        "--format", "json", "-o", str(out)], check=False, cwd=ROOT)
+        outs.append(out.read_bytes())
+    assert outs[0] == outs[1] and outs[0]
+
+
+def _z3_overlap(an: Analysis, a: Any, b: Any) -> tuple[bool, bool]:
+    ex, kind = _overlap(an, a, b, False, None)  # no certificate: z3 decides
+    return ex, ex and kind == "real"
+
+
+def test_box_form_overlaps_agree_with_z3_on_every_pair(generated: dict[int, Path]) -> None:
+    cr = compile_file(generated[60])
+    res = cr.resolved
+    an = Analysis(res)
+    dom = boxform.domain_form(res)
+    assert dom is not None
+    plays = [p for p in res.plays.values() if p.name.startswith("Gen")]
+    forms = {p.name: boxform.play_form(dom, p) for p in plays}
+    assert all(f is not None for f in forms.values())
+    seen = set()
+    for j, b in enumerate(plays):
+        for a in plays[:j]:
+            fa, fb = forms[a.name], forms[b.name]
+            assert fa is not None and fb is not None
+            ex, rb = boxform.overlap(dom, fa, fb)
+            got = (ex, ex and rb)
+            assert got == _z3_overlap(an, a, b), (a.name, b.name)
+            seen.add(got)
+    assert seen == {(False, False), (True, False), (True, True)}  # all three verdicts
+
+
+_ROLES = ("role 0 keeper: Goalkeeper\n  role 1 main: AttackerMain\n  role 2 left: AttackerAssist\n"
+          "  role 3 right: AttackerAssist\n  role 4 back: Defender")
+_EDGE_PLAYS = (
+    ("Touch1", "ourBall && BALL_POS in A", "1..5"),
+    ("Touch2", "ourBall && BALL_POS in B", "1..5"),
+    ("Thin", "ourBall && BALL_POS in D", "1..5"),
+    ("Wide", "!theirBall && BALL_POS in C && n_own_active >= 3", "1..5"),
+    ("Few", "possession != theirs && n_own_active <= 2", "1..5"),
+    ("Range", "looseBall && BALL_POS in A", "4..5"),
+    ("Never", "ourBall && false", "1..5"),
+    ("Out", "ourBall && BALL_POS in E", "1..5"),
+)
+EDGE_CASES = "\n".join([
+    'import "tu"',
+    "zone A = rect({0, 0}, {2, 2})",
+    "zone B = rect({2, 0}, {4, 2})",
+    "zone C = rect({1.9, 0}, {4, 2})",
+    "zone D = rect({1.95, 0}, {4, 2})",
+    "zone E = rect({20, 20}, {21, 21})",
+    *(f"play {n} {{\n  pre {pre}\n  robots {rng}\n  {_ROLES}\n}}" for n, pre, rng in _EDGE_PLAYS),
+    "",
+])
+
+
+def test_box_form_edge_cases_agree_with_z3() -> None:
+    cr = compile_text(EDGE_CASES, "<edge>")
+    assert cr.ok, cr.render_diagnostics()
+    res = cr.resolved
+    an = Analysis(res)
+    dom = boxform.domain_form(res)
+    assert dom is not None
+    names = ["Touch1", "Touch2", "Thin", "Wide", "Few", "Range", "Never", "Out"]
+    plays = [res.plays[n] for n in names]
+    forms = {p.name: boxform.play_form(dom, p) for p in plays}
+    # `!theirBall` is a negation: not a box-form conjunct (z3 decides that play)
+    assert forms["Wide"] is None
+    assert all(forms[n] is not None for n in names if n != "Wide")
+    for j, b in enumerate(plays):
+        for a in plays[:j]:
+            fa, fb = forms[a.name], forms[b.name]
+            if fa is None or fb is None:
+                continue
+            ex, rb = boxform.overlap(dom, fa, fb)
+            assert (ex, ex and rb) == _z3_overlap(an, a, b), (a.name, b.name)
+    touch1, touch2 = forms["Touch1"], forms["Touch2"]
+    thin = forms["Thin"]
+    assert touch1 is not None and touch2 is not None and thin is not None
+    assert boxform.overlap(dom, touch1, touch2) == (True, False)  # an edge: boundary only
+    assert boxform.overlap(dom, touch1, thin) == (True, False)  # 5 cm wide: under 2 margins
+
+
+def test_certificates_are_exact() -> None:
+    """A certificate is z3's own evaluation of the conditions and the domain at a
+    full assignment: true there means satisfiable; it never claims what is not."""
+    cr = compile_text(EDGE_CASES, "<edge>")
+    res = cr.resolved
+    an = Analysis(res)
+    s = an.solver
+    m = s.model(an.applies(res.plays["Touch1"]))
+    assert m is not None
+    ball = next(sv for sv in res.state.values() if getattr(sv, "binding", "") == "ball.pos")
+    bx, by = an.enc.state_var(ball)
+    inside = s.moved(m, {bx: z3.RealVal(1), by: z3.RealVal(1)})
+    assert s.holds_at(inside, an.applies(res.plays["Touch1"]))
+    outside = s.moved(m, {bx: z3.RealVal(30), by: z3.RealVal(1)})  # off the field
+    assert not s.holds_at(outside, an.applies(res.plays["Touch1"]))
+    assert s.sat(an.applies(res.plays["Touch1"]))
+    assert not s.sat(an.applies(res.plays["Out"]))
+    assert s.model(an.applies(res.plays["Never"])) is None
