@@ -34,7 +34,8 @@ from stp.lang.typecheck._types import INT, REAL
 
 from .encode import DEFAULT_MARGIN_M
 
-__all__ = ["Form", "Domain", "Near", "domain_form", "play_form", "overlap", "edge_margin"]
+__all__ = ["Form", "Domain", "Near", "domain_form", "play_form", "overlap", "edge_margin",
+           "applies_at"]
 
 Rect = tuple[Fraction, Fraction, Fraction, Fraction]
 
@@ -64,6 +65,30 @@ class Form:
     box: Rect | None
     enums: tuple[tuple[str, frozenset[str]], ...]
     counts: frozenset[int]
+
+
+_WORLD_ENUMS = {"possession": "possession", "game": "game"}
+"""Enum bindings a world state carries directly (``WorldState`` field names)."""
+
+
+def applies_at(form: Form, world: Any, n_play: int) -> bool | None:
+    """Whether a box-form play applies in a settled world state with ``n_play``
+    play robots, read exactly off its factors (the ball as an exact rational: a
+    closed box, as zones are closed). ``None`` when the form reads an enum the world
+    state does not carry by that name (then an evaluator decides)."""
+    if n_play not in form.counts:
+        return False
+    for binding, allowed in form.enums:
+        field = _WORLD_ENUMS.get(binding)
+        if field is None:
+            return None
+        if getattr(world, field).value not in allowed:
+            return False
+    if form.box is None:
+        return True
+    x, y = Fraction(world.ball.pos[0]), Fraction(world.ball.pos[1])
+    b = form.box
+    return b[0] <= x <= b[1] and b[2] <= y <= b[3]
 
 
 def _rect(z: Any) -> Rect | None:

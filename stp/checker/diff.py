@@ -27,6 +27,7 @@ from stp.lang.ir.resolve import Resolved
 from stp.semantics.context import Context
 from stp.semantics.plays import applicable, play_robots
 
+from . import boxform
 from .boxes import BallFilter
 from .context import Analysis
 from .regions import _ball_var, _cuts, _field_bounds, _merge, _with_ball
@@ -69,16 +70,27 @@ def _playbook(res: Resolved) -> r.Playbook:
     return own[-1] if own else res.playbook()
 
 
-def selected(res: Resolved, pb: r.Playbook, ctx: Context, flt: BallFilter | None = None) -> str:
+def selected(res: Resolved, pb: r.Playbook, ctx: Context, flt: BallFilter | None = None,
+             forms: list[boxform.Form | None] | None = None) -> str:
     """The selection on a state, by the reference evaluator: the first applicable
     play (priority) or the applicable set (weights); ``default`` when none applies.
     ``flt`` (a :class:`~stp.checker.boxes.BallFilter` over the playbook's plays'
     preconditions, in order) skips the plays that are false at this ball position
-    (clearly outside their ball box), which gives the same selection."""
+    (clearly outside their ball box), which gives the same selection; ``forms``
+    (their box forms, ``stp.checker.boxform``) reads a box-form play's
+    applicability exactly off its factors, on a settled state."""
     n = len(play_robots(res, ctx.world))
     order = range(len(pb.plays)) if flt is None else flt.candidates(ctx.world.ball.pos)
-    names = [pb.plays[i][0] for i in order
-             if applicable(res.plays[pb.plays[i][0]], n, ctx, exact=True)]
+    names = []
+    for i in order:
+        name = pb.plays[i][0]
+        hit = None
+        if forms is not None and forms[i] is not None and ctx.settled:
+            hit = boxform.applies_at(forms[i], ctx.world, n)  # type: ignore[arg-type]
+        if hit is None:
+            hit = applicable(res.plays[name], n, ctx, exact=True)
+        if hit:
+            names.append(name)
     if not names:
         return f"default ({pb.default_play})" if pb.default_play else "none"
     if pb.selection == ir.SelectionMode.PRIORITY:
@@ -120,6 +132,9 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
     differ = _differ(pa, pb, sel_old, sel_new)
     flt_old = BallFilter([old.plays[n].precondition for n, _ in pa.plays])
     flt_new = BallFilter([new.plays[n].precondition for n, _ in pb.plays])
+    dom_old, dom_new = boxform.domain_form(old), boxform.domain_form(new)
+    fm_old = [boxform.play_form(dom_old, old.plays[n]) if dom_old else None for n, _ in pa.plays]
+    fm_new = [boxform.play_form(dom_new, new.plays[n]) if dom_new else None for n, _ in pb.plays]
     more = False
     while True:
         ans = an.solver.find(z3.And(differ, *blocks), None)
@@ -142,8 +157,8 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
                     wc = replace(w, world=_with_ball(w.world, (xs[i] + xs[i + 1]) / 2,
                                                      (ys[j] + ys[j + 1]) / 2))
                     c2 = wc.context()
-                    if selected(old, pa, c2, flt_old) == was and \
-                            selected(new, pb, c2, flt_new) == now:
+                    if selected(old, pa, c2, flt_old, fm_old) == was and \
+                            selected(new, pb, c2, flt_new, fm_new) == now:
                         cells.add((i, j))
             boxes = [(xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1])
                      for i0, i1, j0, j1 in _merge(frozenset(cells), xs, ys)[:8]]

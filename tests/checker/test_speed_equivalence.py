@@ -232,3 +232,39 @@ def test_certificates_are_exact() -> None:
     assert s.sat(an.applies(res.plays["Touch1"]))
     assert not s.sat(an.applies(res.plays["Out"]))
     assert s.model(an.applies(res.plays["Never"])) is None
+
+
+def test_box_form_applicability_agrees_with_the_reference_evaluator(
+        generated: dict[int, Path]) -> None:
+    """``stp diff`` reads box-form plays off their factors: the same answer as the
+    reference evaluator, on sampled states and on states exactly on zone edges."""
+    from dataclasses import replace
+    from fractions import Fraction
+
+    from stp.checker.rare import samples
+    from stp.semantics.plays import applicable, play_robots
+
+    cr = compile_file(generated[20])
+    res = cr.resolved
+    dom = boxform.domain_form(res)
+    assert dom is not None
+    plays = [p for p in res.plays.values() if p.name.startswith("Gen")]
+    ctxs = samples(res, plays, 300)
+    edge = []
+    for c, p in zip(ctxs, plays * 15, strict=False):
+        f = boxform.play_form(dom, p)
+        assert f is not None and f.box is not None
+        x0, x1, y0, y1 = f.box
+        for pt in ((x0, y0), (x1, (y0 + y1) / 2), ((x0 + x1) / 2, y1), (x1 + Fraction(1, 100), y0)):
+            edge.append(replace(c, world=replace(c.world, ball=replace(
+                c.world.ball, pos=(float(pt[0]), float(pt[1]))))))
+    hits = 0
+    for c in [*ctxs, *edge]:
+        n = len(play_robots(res, c.world))
+        for p in plays:
+            f = boxform.play_form(dom, p)
+            assert f is not None
+            want = applicable(p, n, c, exact=True)
+            assert boxform.applies_at(f, c.world, n) == want, (p.name, c.world.ball.pos)
+            hits += want
+    assert hits > 50
