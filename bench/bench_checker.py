@@ -1,7 +1,9 @@
-"""The checker's figures (``make bench``): ``stp lint playbooks/`` wall time with
-start-up, generated playbooks of 200 and 1,000 plays, and the tactic and
-cross-role analyses of a 5-role play with 10-state tactics, for every team size.
-Targets from the checker's issue; the machine load is printed with them."""
+"""The checker's figures (``make bench``): ``stp lint playbooks/`` with start-up,
+generated playbooks of 200 and 1,000 plays, ``stp diff`` of two versions of the
+200-play playbook, and the tactic and cross-role analyses of a 5-role play with
+10-state tactics, for every team size. Targets from the checker's issue; each
+figure is printed with wall and CPU time and the machine load when it was taken
+(the machine is shared: CPU time is the steadier figure, and the verdict uses it)."""
 
 from __future__ import annotations
 
@@ -18,11 +20,29 @@ sys.path.insert(0, str(ROOT / "bench"))
 from gen_playbook import generate  # noqa: E402
 
 
-def _lint_wall(args: list[str]) -> float:
+def _run(args: list[str]) -> tuple[float, float]:
+    """(wall, CPU) seconds of one ``stp`` process, start-up included; CPU is the
+    child's user + system time (less noisy than wall on a shared machine)."""
+    before = os.times()
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "stp.cli", "lint", *args, "--format", "json",
-                    "-o", os.devnull], cwd=ROOT, check=False)
-    return time.perf_counter() - t0
+    subprocess.run([sys.executable, "-m", "stp.cli", *args], cwd=ROOT, check=False,
+                   stdout=subprocess.DEVNULL)
+    wall = time.perf_counter() - t0
+    after = os.times()
+    cpu = (after.children_user - before.children_user) + (
+        after.children_system - before.children_system)
+    return wall, cpu
+
+
+def _load() -> str:
+    one, five, _ = os.getloadavg()
+    return f"load {one:.1f}/{five:.1f}"
+
+
+def _verdict(cpu: float, target: float) -> str:
+    if cpu <= target:
+        return f"met by {target - cpu:.2f} s on CPU"
+    return f"missed by {cpu - target:.2f} s on CPU ({cpu / target:.1f}x)"
 
 
 def _tactic_text() -> str:
@@ -59,25 +79,39 @@ def main() -> int:
     from stp.lang.loader import compile_file
 
     print(f"load: {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} (1, 5 min; 2 cores shared)")
-    w = _lint_wall(["playbooks"])
-    print(f"stp lint playbooks/ (start-up included): {w:.2f} s wall  [target < 1 s]")
+    ld = _load()
+    w, c = _run(["lint", "playbooks", "--format", "json", "-o", os.devnull])
+    print(f"stp lint playbooks/ (start-up included): {w:.2f} s wall, {c:.2f} s CPU, {ld}  "
+          f"[target < 1 s: {_verdict(c, 1.0)}]")
     with tempfile.TemporaryDirectory() as d:
         sizes = [(200, 2.0)]
         if os.environ.get("STP_BENCH_LARGE"):
             sizes.append((1000, 15.0))
         else:
-            print("generated 1000 plays: skipped (set STP_BENCH_LARGE=1; it took 474 s at load 6 "
-                  "on 2 cores when last measured)  [target < 15 s]")
+            print("generated 1000 plays: skipped (set STP_BENCH_LARGE=1)  [target < 15 s]")
         for n, target in sizes:
             p = Path(d) / f"gen{n}.stp"
             p.write_text(generate(n))
             cr = compile_file(p)
+            ld = _load()
             t0 = time.perf_counter()
+            c0 = time.process_time()
             res = check_resolved(cr.resolved, shares=True)
             dt = time.perf_counter() - t0
-            print(f"generated {n} plays: check {dt:.2f} s ({res.queries} z3 queries, "
-                  f"{res.solver_s:.2f} s in z3, {len(res.findings)} findings)  "
-                  f"[target < {target:g} s]")
+            dc = time.process_time() - c0
+            print(f"generated {n} plays: check {dt:.2f} s wall, {dc:.2f} s CPU, {ld} "
+                  f"({res.queries} z3 queries, {res.solver_s:.2f} s in z3, "
+                  f"{len(res.findings)} findings)  [target < {target:g} s: {_verdict(dc, target)}]")
+            w, c = _run(["lint", str(p), "--format", "json", "-o", os.devnull])
+            print(f"  stp lint of it, start-up and report included: {w:.2f} s wall, "
+                  f"{c:.2f} s CPU, {_load()}")
+        old, new = Path(d) / "old200.stp", Path(d) / "new200.stp"
+        old.write_text(generate(200))
+        new.write_text(generate(200, variant=7))
+        ld = _load()
+        w, c = _run(["diff", str(old), str(new), "--format", "json"])
+        print(f"stp diff of two versions of the 200-play playbook (every 7th zone moved): "
+              f"{w:.2f} s wall, {c:.2f} s CPU, {ld}  [target < 5 s: {_verdict(c, 5.0)}]")
         p = Path(d) / "tactics.stp"
         p.write_text(_tactic_text())
         cr = compile_file(p)
@@ -88,7 +122,7 @@ def main() -> int:
         fs = check_tactics(an, [res_.plays["FiveRoles"]])
         dt = time.perf_counter() - t0
         print(f"tactic + cross-role analyses, 5 roles x 10 states, 3 events, team sizes 1..5: "
-              f"{dt:.3f} s ({len(fs)} findings)  [target < 1 s]")
+              f"{dt:.3f} s ({len(fs)} findings), {_load()}  [target < 1 s]")
     return 0
 
 
