@@ -71,6 +71,36 @@ def _tactic_text() -> str:
     return "\n".join(lines)
 
 
+class _Timed:
+    """Wraps ``stp.checker.run.check_disagreement`` (the consensus checks) to add up
+    its wall time and solver queries inside a whole check."""
+
+    def __init__(self) -> None:
+        import stp.checker.run as run
+
+        self.run = run
+        self.orig = run.check_disagreement
+        self.seconds = 0.0
+        self.queries = 0
+        self.findings = 0
+        run.check_disagreement = self  # type: ignore[assignment]
+
+    def __call__(self, *args: object, **kw: object) -> object:
+        t0 = time.perf_counter()
+        out, q = self.orig(*args, **kw)  # type: ignore[arg-type]
+        self.seconds += time.perf_counter() - t0
+        self.queries += q
+        self.findings += len(out)
+        return out, q
+
+    def reset(self) -> None:
+        self.seconds, self.queries, self.findings = 0.0, 0, 0
+
+    def words(self) -> str:
+        return (f"consensus-fragility + chattering {self.seconds:.2f} s ({self.queries} z3 "
+                f"queries, {self.findings} findings)")
+
+
 def main() -> int:
     """Print the figures."""
     from stp.checker import check_resolved
@@ -83,6 +113,13 @@ def main() -> int:
     w, c = _run(["lint", "playbooks", "--format", "json", "-o", os.devnull])
     print(f"stp lint playbooks/ (start-up included): {w:.2f} s wall, {c:.2f} s CPU, {ld}  "
           f"[target < 1 s: {_verdict(c, 1.0)}]")
+    timed = _Timed()
+    from stp.checker.cli_lint import lint_paths
+
+    t0 = time.perf_counter()
+    lint_paths([str(ROOT / "playbooks")])
+    print(f"  of which, in-process ({time.perf_counter() - t0:.2f} s without start-up): "
+          f"{timed.words()}")
     with tempfile.TemporaryDirectory() as d:
         sizes = [(200, 2.0)]
         if os.environ.get("STP_BENCH_LARGE"):
@@ -94,6 +131,7 @@ def main() -> int:
             p.write_text(generate(n))
             cr = compile_file(p)
             ld = _load()
+            timed.reset()
             t0 = time.perf_counter()
             c0 = time.process_time()
             res = check_resolved(cr.resolved, shares=True)
@@ -102,6 +140,7 @@ def main() -> int:
             print(f"generated {n} plays: check {dt:.2f} s wall, {dc:.2f} s CPU, {ld} "
                   f"({res.queries} z3 queries, {res.solver_s:.2f} s in z3, "
                   f"{len(res.findings)} findings)  [target < {target:g} s: {_verdict(dc, target)}]")
+            print(f"  of which {timed.words()}")
             w, c = _run(["lint", str(p), "--format", "json", "-o", os.devnull])
             print(f"  stp lint of it, start-up and report included: {w:.2f} s wall, "
                   f"{c:.2f} s CPU, {_load()}")

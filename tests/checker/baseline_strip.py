@@ -23,7 +23,8 @@ def strip(report: dict[str, Any]) -> dict[str, Any]:
     """The parts of a report that do not depend on which witness z3 chose."""
     out = []
     for d in report["diagnostics"]:
-        e = {k: v for k, v in d.items() if k not in ("witness", "notes")}
+        # witness_pair: a field added since (the consensus checks), None elsewhere
+        e = {k: v for k, v in d.items() if k not in ("witness", "notes", "witness_pair")}
         e["file"] = os.path.basename(e["file"]) if e.get("file") else e.get("file")
         e["related"] = [{**r, "file": os.path.basename(r["file"]) if r.get("file") else None}
                         for r in e.get("related", [])]

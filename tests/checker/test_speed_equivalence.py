@@ -59,9 +59,29 @@ def _is_gap(d: dict[str, Any]) -> bool:
     return "message" not in d and d["check"] in ("coverage-gap", "boundary-only")
 
 
+OLD_CHECKS = frozenset({
+    "unsat-precondition", "unsat-invariant", "precondition-overlap", "shadowed-play",
+    "coverage-gap", "invariant-not-implied", "unreachable-done", "role-count", "rare-play",
+    "transient-gap", "boundary-only", "dead-transition", "stuck-state", "unreachable-state",
+    "no-exit", "starved-role", "solver-unknown", "unused-suppression"})
+"""The checks the baseline's checker had; checks added since (the consensus checks)
+are left out of the comparison, and so is the severity tally their findings join."""
+
+
 def _same_as_baseline(doc: dict[str, Any], name: str) -> None:
     now = strip(doc)
+    now["diagnostics"] = [d for d in now["diagnostics"]
+                          if d["check"] in OLD_CHECKS or d["code"][0] != "C"]
     was = json.loads((BASE / f"{name}.json").read_text(encoding="utf-8"))
+    # fixture files added since (for the consensus checks) are not in the baseline
+    files = {d.get("file") for d in was["diagnostics"]}
+    now["diagnostics"] = [d for d in now["diagnostics"] if d.get("file") in files]
+    for d in (now, was):
+        d["summary"].pop("severities", None)
+        d["summary"].pop("counts", None)  # the diagnostics are compared one by one
+        d["summary"]["files"] = [f for f in d["summary"].get("files", []) if f in files]
+    assert set(was["summary"]["shares"]) <= set(now["summary"]["shares"])
+    now["summary"]["shares"] = {k: now["summary"]["shares"][k] for k in was["summary"]["shares"]}
     for d in (now, was):
         d["diagnostics"].sort(key=_order)
     rest_now = [d for d in now["diagnostics"] if not _is_gap(d)]
@@ -86,9 +106,6 @@ def _same_as_baseline(doc: dict[str, Any], name: str) -> None:
             if d not in gaps_was:
                 old = by_pb[d["data"]["playbook"]]
                 assert old[0]["data"]["more"] and len(old) < MAX_REGIONS, d
-                # the summary counts it: take it out to compare the rest
-                now["summary"]["counts"][d["check"]] -= 1
-                now["summary"]["severities"][d["severity"]] -= 1
     assert now["summary"] == was["summary"]
 
 
