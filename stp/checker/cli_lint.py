@@ -43,6 +43,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--timing", action="store_true",
                         help="add solver and wall times to the JSON summary (not reproducible)")
     parser.add_argument("-o", "--output", default=None, help="write the report to this file")
+    parser.add_argument("--png", default=None, metavar="DIR",
+                        help="draw each finding's witness or region into DIR, one PNG per "
+                        "finding (docs/checker.md, \"Pictures\")")
 
 
 def _files(paths: list[str]) -> tuple[list[str], list[str]]:
@@ -62,10 +65,12 @@ def _files(paths: list[str]) -> tuple[list[str], list[str]]:
     return files, missing
 
 
-def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None
+def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None,
+               programs: list[Any] | None = None
                ) -> tuple[list[Any], dict[str, str], dict[str, Any], dict[str, Any]]:
     """Compile and check every file; returns (findings, sources, summary, the spans of
-    the plays by name)."""
+    the plays by name). ``programs``, if given, receives each checked program as
+    ``(resolved, vocabulary)`` (for ``--png``)."""
     from stp.lang.loader import compile_file
 
     from .findings import Finding
@@ -104,6 +109,8 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
         if not cr.ok:
             continue
         res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done)
+        if programs is not None:
+            programs.append((cr.resolved, cr.vocabulary))
         spans.update({p.name: p.span for p in cr.resolved.plays.values()})
         findings += list(res.findings)
         shares.update(res.shares)
@@ -145,9 +152,10 @@ def run(args: argparse.Namespace) -> int:
     if args.timeout_ms is not None and args.timeout_ms <= 0:
         print("stp lint: error: --timeout-ms must be positive", file=sys.stderr)
         return 2
+    programs: list[Any] = []
     try:
         findings, sources, summary, spans = lint_paths(
-            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms)
+            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms, programs)
         findings = suppress(findings, spans, sources)
         findings = apply_config(findings, cfg)
         findings = sorted(_dedupe(findings), key=_order)
@@ -174,6 +182,17 @@ def run(args: argparse.Namespace) -> int:
         traceback.print_exc(file=sys.stderr)
         print(f"stp lint: internal error: {exc}", file=sys.stderr)
         return 2
+    if args.png:
+        from .draw import draw_findings
+
+        try:
+            written, blank = draw_findings(findings, programs, Path(args.png))
+        except (OSError, ValueError) as exc:
+            print(f"stp lint: error: cannot write pictures to {args.png}: {exc}", file=sys.stderr)
+            return 2
+        print(f"stp lint: {len(written)} picture{'s' if len(written) != 1 else ''} in "
+              f"{args.png} ({blank} finding{'s' if blank != 1 else ''} without a witness or "
+              "region)", file=sys.stderr)
     if args.output:
         try:
             Path(args.output).write_text(text, encoding="utf-8")

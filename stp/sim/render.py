@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 import os
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -31,8 +31,9 @@ from stp.geometry import Polygon, Zone
 from stp.sim._outputs import check_extension, write_error
 from stp.sim.recording import DEFAULT_FIELD, Frame, Recording, Scalar
 
-__all__ = ["ROLE_ABBREVIATIONS", "ROBOT_ID_FONT_PT", "role_label", "zone_label_anchor",
-           "clamp_to_view", "snapshot_title", "render_frame_png", "render_recording_png"]
+__all__ = ["ROLE_ABBREVIATIONS", "ROBOT_ID_FONT_PT", "REGION_COLOURS", "role_label",
+           "zone_label_anchor", "clamp_to_view", "snapshot_title", "render_frame_png",
+           "render_recording_png", "HASH_SALT"]
 
 ROLE_ABBREVIATIONS: dict[str, str] = {
     "Goalkeeper": "GK",
@@ -57,6 +58,16 @@ _THEIRS = "#d01919"
 _BALL = "#ff8c00"
 _MAIN_TARGET = "#e41a1c"
 _OTHER_TARGET = "#1f5fd1"
+_INACTIVE = "#8a8a8a"
+
+REGION_COLOURS = ("#e7298a", "#1f5fd1", "#ff7f00", "#6a3d9a", "#00a3a3", "#b15928", "#f0e442",
+                  "#666666")
+"""The colours of highlighted regions (``render_frame_png(regions=...)``), in order:
+distinct from the field's greens, our black, their red and the ball's orange."""
+
+HASH_SALT = "stp-snapshot"
+"""matplotlib's ``svg.hashsalt`` while drawing: ids in an SVG would otherwise be random;
+with it and no date or software metadata, the same picture gives the same bytes."""
 
 
 def role_label(ann: Mapping[str, Scalar]) -> str | None:
@@ -196,15 +207,15 @@ def _draw_zone(ax: Any, zone: Zone, color: str, alpha: float, name: str | None,
 
 
 def _draw_robot(ax: Any, pos: tuple[float, float], heading: float, color: str,
-                label: str | None, rid: int, has_ball: bool) -> None:
+                label: str | None, rid: int, has_ball: bool, edge: str = "white") -> None:
     from matplotlib.patches import Rectangle
     from matplotlib.transforms import Affine2D
 
     sx, sy = _scr(pos)
     s = ROBOT_SIZE_M
     screen_heading = heading - math.pi / 2  # the same rotation as _scr
-    rect = Rectangle((sx - s / 2, sy - s / 2), s, s, facecolor=color, edgecolor="white",
-                     linewidth=0.8, zorder=5)
+    rect = Rectangle((sx - s / 2, sy - s / 2), s, s, facecolor=color, edgecolor=edge,
+                     linewidth=0.8 if edge == "white" else 2.0, zorder=5)
     rect.set_transform(Affine2D().rotate_around(sx, sy, screen_heading) + ax.transData)
     ax.add_patch(rect)
     hx, hy = math.cos(screen_heading), math.sin(screen_heading)
@@ -273,10 +284,28 @@ def render_frame_png(
     title: str | None = None,
     size_px: tuple[int, int] = (1200, 800),
     dpi: int = 100,
+    regions: Sequence[tuple[str, Zone]] = (),
+    caption: Sequence[str] = (),
+    show_inactive: bool = False,
 ) -> Path:
     """Draw ``frame`` on the field and write a PNG of exactly ``size_px`` pixels.
     ``zones`` are shaded: zones named in a robot's ``zone`` annotation strongly, the
-    others (e.g. the scenario's ball zones) lightly. Returns the output path."""
+    others (e.g. the scenario's ball zones) lightly. ``regions`` (label, zone) are
+    highlighted, one colour of :data:`REGION_COLOURS` per label, the label drawn
+    on the first zone that has it (the checker's gap boxes and changed regions); ``caption`` lines go under the title; with ``show_inactive``,
+    inactive robots are drawn grey (a witness's active flags). Returns the output path."""
+    import matplotlib
+
+    with matplotlib.rc_context({"svg.hashsalt": HASH_SALT, "font.family": "DejaVu Sans"}):
+        return _render_frame_png(frame, out_path, field, zones, title, size_px, dpi, regions,
+                                 caption, show_inactive)
+
+
+def _render_frame_png(frame: Frame, out_path: str | os.PathLike[str],  # noqa: C901
+                      field: Mapping[str, float] | None, zones: Mapping[str, Zone] | None,
+                      title: str | None, size_px: tuple[int, int], dpi: int,
+                      regions: Sequence[tuple[str, Zone]], caption: Sequence[str],
+                      show_inactive: bool) -> Path:
     # the Agg canvas is attached to this figure only: no pyplot, no global backend switch
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -289,7 +318,8 @@ def render_frame_png(
         raise ValueError(f"a snapshot needs at least 100 x 100 pixels, got {w} x {h}")
     fig = Figure(figsize=(w / dpi, h / dpi), dpi=dpi)
     FigureCanvasAgg(fig)
-    ax = fig.add_axes((0.0, 0.0, 1.0, 0.94 if title else 1.0))
+    head = (0.06 if title else 0.0) + 0.035 * len(caption)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0 - head))
     ax.set_aspect("equal")
     ax.axis("off")
     half_l = fld["length_m"] / 2 + fld["runoff_m"] + 0.3
@@ -308,6 +338,12 @@ def render_frame_png(
         strong = name in bound
         _draw_zone(ax, zone, _OTHER_TARGET if strong else "#f2f2a0", 0.35 if strong else 0.22, name,
                    obstacles)
+    colour_of: dict[str, str] = {}  # one colour per label, the label on its first zone only
+    for name, zone in regions:
+        first = name not in colour_of
+        if first:
+            colour_of[name] = REGION_COLOURS[len(colour_of) % len(REGION_COLOURS)]
+        _draw_zone(ax, zone, colour_of[name], 0.4, name if first else None, obstacles)
     _draw_goal_notes(ax, fld)
     view = (-half_l + 0.4, half_l - 0.4, -half_w + 0.4, half_w - 0.4)  # a marker stays whole
     for rid, ann in frame.annotations.items():
@@ -336,6 +372,18 @@ def render_frame_png(
         if r.active:
             _draw_robot(ax, r.pos, r.heading, _THEIRS,
                         role_label(frame.opponent_annotations.get(r.id, {})), r.id, r.has_ball)
+    if show_inactive:  # in a row in the run-off below the field: where they are does not count
+        y = -fld["width_m"] / 2 - fld["runoff_m"] / 2
+        for side, robots, edge in ((-1, state.own, _OURS), (1, state.opponents, _THEIRS)):
+            off = [r for r in robots if not r.active]
+            if not off:
+                continue
+            x0 = side * 2.0
+            ax.text(x0, y, "inactive:", color="white", fontsize=8, ha="right", va="center",
+                    zorder=3)
+            for k, r in enumerate(off):
+                _draw_robot(ax, (-y, x0 + 0.45 + 0.7 * k), math.pi / 2, _INACTIVE, None, r.id,
+                            False, edge=edge)
     from matplotlib.patches import Circle
 
     bx, by = _scr(state.ball.pos)
@@ -345,7 +393,10 @@ def render_frame_png(
             f"t = {state.t_s:.2f} s   possession: {state.possession.value}   {state.game.value}",
             color="white", fontsize=9, zorder=10)
     if title:
-        fig.text(0.5, 0.97, title, ha="center", va="center", fontsize=12)
+        fig.text(0.5, 1.0 - 0.03, title, ha="center", va="center", fontsize=12)
+    for i, line in enumerate(caption):
+        fig.text(0.01, 1.0 - (0.06 if title else 0.0) - 0.035 * i - 0.0175, line, ha="left",
+                 va="center", fontsize=9)
     out = Path(out_path)
     bad_name = check_extension(out, "snapshot", ".png", "a PNG image")
     if bad_name is not None:
