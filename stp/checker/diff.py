@@ -11,6 +11,13 @@ selections differ; for each change the checker reports ``was``, ``now``, a witne
 values as in the witness) in which the same change holds, as boxes over the
 field's cells. Changes are blocked one (was, now) pair at a time, at most
 :data:`MAX_CHANGES`.
+
+Each witness is searched at the margin first (every atom of both versions' play
+conditions at least the default margin from its boundary), else it lies on a
+boundary (``boundary_only``); it is confirmed by the reference and the fast
+evaluator (:func:`confirm_change`). The region's cells are tested by the fast
+evaluator at their centres, the witness's other values (possession, game state,
+robots, free predicates) kept; they are listed in the region's ``kept``.
 """
 
 from __future__ import annotations
@@ -32,7 +39,8 @@ from .regions import _ball_var, _cuts, _field_bounds, _merge, _with_ball
 from .show import num
 from .witness import Witness, describe_world
 
-__all__ = ["Change", "diff_resolved", "MAX_CHANGES", "selected"]
+__all__ = ["Change", "diff_resolved", "MAX_CHANGES", "selected", "confirm_change",
+           "kept_values"]
 
 MAX_CHANGES = 12
 """At most this many changes are reported (the JSON says when there are more)."""
@@ -46,20 +54,42 @@ class Change:
     now: str
     boxes: tuple[tuple[Fraction, Fraction, Fraction, Fraction], ...]
     witness: Witness
+    kept: tuple[tuple[str, Any], ...] = ()
+    """The witness's values the boxes keep (possession, game, play robots, facts)."""
 
     def words(self) -> str:
         """The region in words."""
         b = " or ".join(f"x {num(x0)}..{num(x1)} m, y {num(y0)}..{num(y1)} m"
                         for x0, x1, y0, y1 in self.boxes)
-        return f"ball in {b}" if b else "(no ball region)"
+        where = f"ball in {b}" if b else "(no ball region)"
+        if self.kept:
+            where += ", with " + ", ".join(f"{k} {_word(v)}" for k, v in self.kept)
+        return where
 
     def to_json(self) -> dict[str, Any]:
-        """As JSON."""
+        """As JSON (``docs/checker.schema.json``, ``$defs/diff``)."""
         return {"was": self.was, "now": self.now, "region": {
             "words": self.words(),
             "boxes": [{"x": [float(a), float(b)], "y": [float(c), float(d)]}
-                      for a, b, c, d in self.boxes]},
+                      for a, b, c, d in self.boxes],
+            "kept": dict(self.kept)},
             "witness": self.witness.to_json(), "witness_words": describe_world(self.witness)}
+
+
+def _word(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return str(v)
+
+
+def kept_values(res: Resolved, w: Witness) -> tuple[tuple[str, Any], ...]:
+    """The values of a witness that a change's ball region keeps."""
+    world = w.world
+    out: list[tuple[str, Any]] = [("possession", world.possession.value),
+                                  ("game", world.game.value),
+                                  ("play robots", len(play_robots(res, world)))]
+    out += [(k, v) for k, v in sorted(w.facts.items())]
+    return tuple(out)
 
 
 def _playbook(res: Resolved) -> r.Playbook:
@@ -68,11 +98,12 @@ def _playbook(res: Resolved) -> r.Playbook:
     return own[-1] if own else res.playbook()
 
 
-def selected(res: Resolved, pb: r.Playbook, ctx: Context) -> str:
-    """The selection on a state, by the reference evaluator: the first applicable
-    play (priority) or the applicable set (weights); ``default`` when none applies."""
+def selected(res: Resolved, pb: r.Playbook, ctx: Context, exact: bool = True) -> str:
+    """The selection on a state, by the reference evaluator (``exact``) or the fast
+    one: the first applicable play (priority) or the applicable set (weights);
+    ``default`` when none applies."""
     n = len(play_robots(res, ctx.world))
-    names = [name for name, _w in pb.plays if applicable(res.plays[name], n, ctx, exact=True)]
+    names = [name for name, _w in pb.plays if applicable(res.plays[name], n, ctx, exact=exact)]
     if not names:
         return f"default ({pb.default_play})" if pb.default_play else "none"
     if pb.selection == ir.SelectionMode.PRIORITY:
@@ -94,6 +125,19 @@ def _sel_terms(an: Analysis, res: Resolved, pb: r.Playbook) -> dict[str, Any]:
         none_before.append(z3.Not(app))
     out["__none__"] = z3.And(*none_before) if none_before else z3.BoolVal(True)
     return out
+
+
+def confirm_change(old: Resolved, new: Resolved, c: Change) -> list[str]:
+    """What of the change its witness does not show, by the reference and the fast
+    evaluator (empty: confirmed)."""
+    problems = []
+    ctx = c.witness.context()
+    for exact, ev in ((True, "reference"), (False, "fast")):
+        was = selected(old, _playbook(old), ctx, exact)
+        now = selected(new, _playbook(new), ctx, exact)
+        if (was, now) != (c.was, c.now):
+            problems.append(f"the {ev} evaluator gives was {was}, now {now}")
+    return problems
 
 
 def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple[list[Change], bool]:
@@ -120,11 +164,16 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
         if len(changes) == MAX_CHANGES:
             more = True
             break
-        w = ans.witness
-        ctx = w.context()
+        ctx = ans.witness.context()
         was, now = selected(old, pa, ctx), selected(new, pb, ctx)
         if was == now:  # cannot happen when z3 and the reference agree
             raise AssertionError(f"diff witness shows no change: {was}")
+        pair = z3.And(_label_term(pa, sel_old, was), _label_term(pb, sel_new, now))
+        robust = z3.And(_label_robust(an_old, old, pa, was), _label_robust(an, new, pb, now))
+        again = an.solver.find(z3.And(pair, *blocks), z3.And(robust, pair, *blocks))
+        w = again.witness if again.sat and again.witness is not None else ans.witness
+        if (selected(old, pa, w.context()), selected(new, pb, w.context())) != (was, now):
+            raise AssertionError("diff witness at the margin shows another change")
         boxes: list[tuple[Fraction, Fraction, Fraction, Fraction]] = []
         if bounds is not None:
             xs, ys, _c = _cuts(exprs, bounds[0], bounds[1])
@@ -134,13 +183,29 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
                     wc = replace(w, world=_with_ball(w.world, (xs[i] + xs[i + 1]) / 2,
                                                      (ys[j] + ys[j + 1]) / 2))
                     c2 = wc.context()
-                    if selected(old, pa, c2) == was and selected(new, pb, c2) == now:
+                    if selected(old, pa, c2, False) == was and selected(new, pb, c2, False) == now:
                         cells.add((i, j))
             boxes = [(xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1])
                      for i0, i1, j0, j1 in _merge(frozenset(cells), xs, ys)[:8]]
-        changes.append(Change(was, now, tuple(boxes), w))
-        blocks.append(z3.Not(z3.And(_label_term(pa, sel_old, was), _label_term(pb, sel_new, now))))
+        changes.append(Change(was, now, tuple(boxes), w, kept_values(new, w)))
+        blocks.append(z3.Not(pair))
     return changes, more
+
+
+def _label_robust(an: Analysis, res: Resolved, pb: r.Playbook, label: str) -> Any:
+    """The selection ``label`` with every atom of the conditions it reads at the margin."""
+    plays = [res.plays[n] for n, _w in pb.plays]
+    if label.startswith("default") or label == "none":
+        return z3.And(*[an.applies_robust(p, positive=False) for p in plays])
+    if pb.selection == ir.SelectionMode.PRIORITY:
+        out = []
+        for p in plays:
+            out.append(an.applies_robust(p, positive=p.name == label))
+            if p.name == label:
+                break
+        return z3.And(*out)
+    names = set(label.split(" | "))
+    return z3.And(*[an.applies_robust(p, positive=p.name in names) for p in plays])
 
 
 def _label_term(pb: r.Playbook, sel: dict[str, Any], label: str) -> Any:
@@ -156,10 +221,10 @@ def _differ(pa: r.Playbook, pb: r.Playbook, so: dict[str, Any], sn: dict[str, An
     """Some selection differs: for every label of the old version, the new one is not
     the same label."""
     if pa.selection == pb.selection == ir.SelectionMode.PRIORITY:
-        labels = set(so) | set(sn)
+        labels = sorted(set(so) | set(sn))  # sorted: the term, and so the witness, is canonical
         same = [z3.And(so[k], sn[k]) for k in labels if k in so and k in sn]
         return z3.Not(z3.Or(same)) if same else z3.BoolVal(True)
-    names = {n for n, _ in pa.plays} | {n for n, _ in pb.plays}
+    names = sorted({n for n, _ in pa.plays} | {n for n, _ in pb.plays})
     diffs = [so[n] != sn[n] for n in names if n in so and n in sn]
     diffs += [so[n] for n in names if n in so and n not in sn]
     diffs += [sn[n] for n in names if n in sn and n not in so]

@@ -39,7 +39,7 @@ from .findings import Finding
 from .witness import Witness, describe_world
 
 __all__ = ["png_name", "field_of", "finding_boxes", "draw_finding", "draw_findings",
-           "draw_boxes", "REGION_CHECKS", "Box4"]
+           "draw_boxes", "draw_diff", "diff_png_path", "REGION_CHECKS", "Box4"]
 
 REGION_CHECKS = frozenset({"precondition-overlap", "shadowed-play", "invariant-not-implied"})
 """The checks whose region is computed from the witness's claims (gaps carry theirs)."""
@@ -205,3 +205,31 @@ def _program_of(f: Finding, programs: Sequence[tuple[Resolved, Mapping[str, Any]
             return res, vocab
     return None
 
+
+
+def diff_png_path(target: str) -> Path:
+    """``stp diff --png``'s file: ``target`` itself when it ends in ``.png``, else
+    ``diff.png`` in the folder ``target`` (created)."""
+    p = Path(target)
+    if p.suffix.lower() == ".png":
+        return p
+    p.mkdir(parents=True, exist_ok=True)
+    return p / "diff.png"
+
+
+def draw_diff(changes: Sequence[Any], fld: Mapping[str, float], path: Path,
+              title: str = "stp diff") -> Path:
+    """The field map of ``stp diff``: each change's boxes labelled "was X, now Y", the
+    ball at the first change's witness, each change's witness in the caption."""
+    boxes: list[tuple[Box4, str]] = []
+    caption: list[str] = []
+    for k, c in enumerate(changes, 1):
+        label = f"{k}: was {c.was}, now {c.now}"
+        boxes += [(b, label) for b in c.boxes]
+        caption.append(textwrap.shorten(f"{label}; witness: {describe_world(c.witness)}", 160))
+    if not changes:
+        caption = ["no change: the same play is selected in every settled state"]
+    witness = changes[0].witness if changes else None
+    if witness is not None:  # a map of regions: the witness's robots would only clutter it
+        witness = replace(witness, world=replace(witness.world, own=(), opponents=()))
+    return draw_boxes(path, fld, witness, boxes, title, caption[:8])

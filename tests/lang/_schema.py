@@ -22,6 +22,9 @@ def errors(value: Any, schema: dict[str, Any], root: dict[str, Any], path: str =
     if t == "integer":
         if not isinstance(value, int) or isinstance(value, bool):
             return [f"{path}: expected integer, got {value!r}"]
+    elif t == "number":
+        if not isinstance(value, int | float) or isinstance(value, bool):
+            return [f"{path}: expected number, got {value!r}"]
     elif t is not None and not isinstance(value, _TYPES[t]):
         return [f"{path}: expected {t}, got {type(value).__name__}"]
     if "const" in schema and value != schema["const"]:
