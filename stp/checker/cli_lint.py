@@ -74,6 +74,7 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
     from stp.lang.loader import compile_file
 
     from .findings import Finding
+    from .locate import to_user_lines
     from .run import check_resolved
     from .solver import DEFAULT_TIMEOUT_MS
 
@@ -112,7 +113,7 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
         if programs is not None:
             programs.append((cr.resolved, cr.vocabulary))
         spans.update({p.name: p.span for p in cr.resolved.plays.values()})
-        findings += list(res.findings)
+        findings += to_user_lines(res.findings, cr.modules, cr.resolved)
         shares.update(res.shares)
         queries += res.queries
         solver_s += res.solver_s

@@ -23,6 +23,7 @@ EXPECTED = {
     "tactics_dead.stp": {"C201", "C202", "C203", "C204"},
     "starved_role.stp": {"C301"},
     "ball_not_seen.stp": {"C106"},
+    "prelude_dead.stp": {"C201", "C105"},
 }
 
 

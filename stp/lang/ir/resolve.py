@@ -23,10 +23,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from typing import Any
 
+from stp.diagnostics import Span
 from stp.lang import ir
 from stp.lang.ir import resolved as r
 from stp.lang.ir.program import GAME_STATE_ENUM, GAME_STATE_VAR, Program
@@ -103,6 +104,16 @@ def _num_ty(a: Ty, b: Ty, op: ir.ArithOp | None = None) -> Ty:
     return REAL
 
 
+def _at(node: r.Expr, span: Span | None) -> r.Expr:
+    """A predicate or state variable reached by name carries the span of the name
+    (its use), as a predicate called with arguments does; its declaration's span stays
+    on the node of ``Resolved.predicates`` / ``Resolved.state``. Spans take no part in
+    equality, so the two nodes are equal."""
+    if span is not None and isinstance(node, r.Pred | r.StateVar | r.ActiveCount):
+        return replace(node, span=span)
+    return node
+
+
 class _Resolver:
     def __init__(self, prog: Program) -> None:
         self.prog = prog
@@ -120,7 +131,7 @@ class _Resolver:
         if e.id in scope:
             return scope[e.id]
         if e.id in self._global:
-            return self._global[e.id]
+            return _at(self._global[e.id], e.span)
         decl = self.prog.vocabulary.get(e.id)
         if decl is not None:
             if e.id in self._busy:
@@ -131,7 +142,7 @@ class _Resolver:
             finally:
                 self._busy.discard(e.id)
             self._global[e.id] = out
-            return out
+            return _at(out, e.span)
         if e.id == GAME_STATE_VAR and self.prog.game_states is not None:
             return r.StateVar(GAME_STATE_VAR, GAME_STATE_VAR, Ty("enum", GAME_STATE_ENUM))
         enum_name = self.members.get(e.id)
