@@ -68,6 +68,7 @@ from stp.semantics import (
     play_robots,
 )
 from stp.semantics.fast import Compiled
+from stp.semantics.opponents import bind_opponent_roles
 from stp.semantics.plays import tick_outcome, timed_out
 from stp.semantics.selection import NO_DEFAULT_FALLBACK
 from stp.world import GameState, WorldState
@@ -146,6 +147,8 @@ class _PlayState:
     ended_cycle: int | None = None
     assignment: Assignment | None = None
     default: bool = False
+    opponents: dict[str, int | None] | None = None
+    """cmd02 opponent roles, bound when the play starts here (``stp.semantics.opponents``)."""
 
 
 class Agent:
@@ -321,7 +324,10 @@ class Agent:
             self.current = None
             self.events.clear()
         if run is not None and run in self.plays and self.current is None:
-            self.current = _PlayState(run, now, default=adopted is None)
+            play = self.plays[run]
+            opp = bind_opponent_roles(play, lambda f: self._decide(f, ())) \
+                if play.opponent_roles else None
+            self.current = _PlayState(run, now, default=adopted is None, opponents=opp)
 
     def _assign(self, world: WorldState, robots: tuple[int, ...]) -> None:
         """Assign roles for the adopted play (every decision cycle, hysteresis
@@ -403,7 +409,10 @@ class Agent:
                       decide=self._decide)
         rn = self.runner
         if rn is None or rn.play is not play or rn.role != role:
-            rn = self.runner = RoleRunner(self.res, play, role, self.robot, self.events)
+            opp = self.current.opponents if self.current is not None and \
+                play is not self._outside_play else None
+            rn = self.runner = RoleRunner(self.res, play, role, self.robot, self.events,
+                                          opponents=opp)
             rn.start(ctx, self._takeover(play, role))
         rn.tick(ctx)
         if self.current is not None and not self.current.default and self.current.ended is None \

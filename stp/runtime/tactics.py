@@ -19,10 +19,17 @@ no role (:func:`stp.semantics.events.role_decision`). A role passed to a skill
 becomes the id of the robot holding it; a skill given none fails without being
 called. Tactic arguments are evaluated when the tactic starts, except those the
 resolved IR marks ``tick`` (cmd02 ``dynamic(...)``), evaluated every tick.
+
+cmd02 opponent roles (:mod:`stp.semantics.opponents`): the play's ``OROLE`` s are
+bound when the role starts, unless the agent passes the binding it made when the
+play started (``opponents``); an ``opponent`` argument (``mark 0``) becomes what the
+``mark`` skill takes, the index in the world model's opponents of the robot ``opp0``
+names, and ``opp<n>`` in a condition is that opponent's current state.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -32,6 +39,7 @@ from stp.robot import Robot, SkillStatus, restart_skill
 from stp.semantics import Context, EvalError, compile_expr
 from stp.semantics.events import role_decision
 from stp.semantics.fast import Compiled
+from stp.semantics.opponents import bind_opponent_roles, opponent_argument, opponent_locals
 
 __all__ = ["RoleState", "RoleRunner"]
 
@@ -67,6 +75,8 @@ class RoleRunner:
     failed: bool = False
     status: SkillStatus | None = None
     locals: dict[str, Any] = field(default_factory=dict)
+    opponents: Mapping[str, int | None] | None = None
+    """The play's opponent roles, ``opp<n>`` -> opponent id (bound at the start if None)."""
     _tick_args: dict[str, Compiled] = field(default_factory=dict)
     _cache: dict[int, Compiled] = field(default_factory=dict)
 
@@ -84,6 +94,9 @@ class RoleRunner:
         return self.res.tactics[self._calls()[self.tactic].tactic]
 
     def _ctx(self, ctx: Context) -> Context:
+        if self.opponents:
+            return replace(ctx, locals={**ctx.locals, **opponent_locals(self.opponents, ctx.world),
+                                        **self.locals})
         return replace(ctx, locals={**ctx.locals, **self.locals})
 
     def progress(self) -> RoleState:
@@ -96,6 +109,9 @@ class RoleRunner:
         if not self._calls():
             self.done = True
             return
+        if self.opponents is None:
+            robot = self.robot
+            self.opponents = bind_opponent_roles(self.play, lambda f: robot.decide(f, {}))
         if at is not None and 0 <= at.tactic < len(self._calls()):
             self.tactic = at.tactic
             self._bind_tactic(ctx)
@@ -113,7 +129,9 @@ class RoleRunner:
             if a.when is r.EvalTime.TICK:
                 self._tick_args[a.param] = self._f(a.value)
             else:
-                self.locals[a.param] = self._value(a.value, ctx)
+                v = self._value(a.value, ctx)
+                self.locals[a.param] = opponent_argument(self.play, a.param, v,
+                                                         self.opponents or {}, ctx.world)
 
     def _start_tactic(self, ctx: Context) -> None:
         self._bind_tactic(ctx)
