@@ -101,7 +101,7 @@ def _import_site(span: Span, f: Finding, modules: Sequence[ir.Module], res: Any)
         for n in f.plays:
             p = res.plays.get(n)
             if p is not None and p.span is not None and not in_prelude(p.span):
-                return p.span  # type: ignore[no-any-return]
+                return p.span
     return legacy
 
 
