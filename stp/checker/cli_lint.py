@@ -66,7 +66,7 @@ def _files(paths: list[str]) -> tuple[list[str], list[str]]:
 
 
 def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None,
-               programs: list[Any] | None = None
+               consensus: Any = None, programs: list[Any] | None = None
                ) -> tuple[list[Any], dict[str, str], dict[str, Any], dict[str, Any]]:
     """Compile and check every file; returns (findings, sources, summary, the spans of
     the plays by name). ``programs``, if given, receives each checked program as
@@ -109,7 +109,8 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
                      if d.code not in _REPLACED]
         if not cr.ok:
             continue
-        res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done)
+        res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done,
+                             consensus=consensus)
         if programs is not None:
             programs.append((cr.resolved, cr.vocabulary))
         spans.update({p.name: p.span for p in cr.resolved.plays.values()})
@@ -156,7 +157,8 @@ def run(args: argparse.Namespace) -> int:
     programs: list[Any] = []
     try:
         findings, sources, summary, spans = lint_paths(
-            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms, programs)
+            args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms, cfg.consensus,
+            programs=programs)
         findings = suppress(findings, spans, sources)
         findings = apply_config(findings, cfg)
         findings = sorted(_dedupe(findings), key=_order)

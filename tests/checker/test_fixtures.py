@@ -24,6 +24,8 @@ EXPECTED = {
     "starved_role.stp": {"C301"},
     "ball_not_seen.stp": {"C106"},
     "prelude_dead.stp": {"C201", "C105"},
+    "consensus_fragility.stp": {"C401"},
+    "chattering.stp": {"C401", "C402"},
 }
 
 
