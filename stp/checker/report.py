@@ -175,7 +175,8 @@ _GH_LEVEL = {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.NOTE
 
 def render_github(findings: Sequence[Finding]) -> str:
     """``::error file=...,line=...,col=...::message`` lines, at most
-    :data:`GITHUB_LIMIT` per level, then a summary of the rest."""
+    :data:`GITHUB_LIMIT` per level, then a summary of the rest. A cross-role
+    finding's trace follows its message, one step a line."""
     lines = []
     shown: Counter[str] = Counter()
     left: Counter[str] = Counter()
@@ -195,6 +196,8 @@ def render_github(findings: Sequence[Finding]) -> str:
         msg = d.message
         if f.pair is not None and d.notes:
             msg += f" ({d.notes[0]})"  # the witness pair in words
+        if f.trace:
+            msg += "".join(f"\n{n}" for n in d.notes)  # a cross-role finding's trace
         lines.append(f"::{level} {','.join(props)}::{_gh_escape(msg)}")
     if left:
         rest = ", ".join(f"{n} more {lv}{'s' if n != 1 else ''}" for lv, n in sorted(left.items()))

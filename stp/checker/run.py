@@ -21,6 +21,7 @@ from .disagree import check_disagreement
 from .findings import Finding
 from .fsm import check_tactics
 from .play_logic import check_playbook, check_plays
+from .product import check_cross_roles
 from .rare import play_shares
 from .solver import DEFAULT_TIMEOUT_MS
 from .views import ConsensusSettings
@@ -70,6 +71,8 @@ def check_resolved(res: Resolved, timeout_ms: int = DEFAULT_TIMEOUT_MS,
             findings += check_playbook(an, pb)
             checked.append(pb)
     findings += check_tactics(an, plays)
+    for play in plays:
+        findings += check_cross_roles(an, play)
     extra, n_views = check_disagreement(res, plays, checked, consensus or ConsensusSettings(),
                                         timeout_ms, an.enc)
     findings += extra

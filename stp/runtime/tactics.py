@@ -30,7 +30,7 @@ names, and ``opp<n>`` in a condition is that opponent's current state.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 from stp.lang import ir
@@ -45,6 +45,34 @@ __all__ = ["RoleState", "RoleRunner"]
 
 _OUTCOME = {ir.SkillOutcome.SUCCEEDED: SkillStatus.SUCCEEDED,
             ir.SkillOutcome.FAILED: SkillStatus.FAILED}
+
+
+_CONTEXT_SLOTS = Context.__slots__
+_COMPILED: dict[int, tuple[Any, Compiled]] = {}
+
+
+def _compiled(e: Any) -> Compiled:
+    """:func:`compile_expr`, once per resolved node and process (compiled
+    expressions are pure closures; the node is kept so that its id stays its own):
+    every play start makes new runners for the same tactics."""
+    hit = _COMPILED.get(id(e))
+    if hit is not None and hit[0] is e:
+        return hit[1]
+    if len(_COMPILED) >= 4096:
+        _COMPILED.clear()
+    f = compile_expr(e)
+    _COMPILED[id(e)] = (e, f)
+    return f
+
+
+def _with_locals(ctx: Context, local: dict[str, Any]) -> Context:
+    """``dataclasses.replace(ctx, locals=local)`` without its per-call field
+    introspection (every control tick)."""
+    c = object.__new__(Context)
+    for name in _CONTEXT_SLOTS:
+        object.__setattr__(c, name, getattr(ctx, name))
+    c.locals = local
+    return c
 
 
 @dataclass(frozen=True, slots=True)
@@ -79,12 +107,13 @@ class RoleRunner:
     """The play's opponent roles, ``opp<n>`` -> opponent id (bound at the start if None)."""
     _tick_args: dict[str, Compiled] = field(default_factory=dict)
     _cache: dict[int, Compiled] = field(default_factory=dict)
+    _states: dict[tuple[int, str], r.State] = field(default_factory=dict)
 
     # ------------------------------------------------------------------ helpers
     def _f(self, e: Any) -> Compiled:
         f = self._cache.get(id(e))
         if f is None:
-            f = self._cache[id(e)] = compile_expr(e)
+            f = self._cache[id(e)] = _compiled(e)
         return f
 
     def _calls(self) -> tuple[r.TacticCall, ...]:
@@ -94,10 +123,20 @@ class RoleRunner:
         return self.res.tactics[self._calls()[self.tactic].tactic]
 
     def _ctx(self, ctx: Context) -> Context:
-        if self.opponents:
-            return replace(ctx, locals={**ctx.locals, **opponent_locals(self.opponents, ctx.world),
-                                        **self.locals})
-        return replace(ctx, locals={**ctx.locals, **self.locals})
+        if self.opponents:  # cmd02 opponent roles: opp<n> as its current state
+            return _with_locals(ctx, {**ctx.locals,
+                                      **opponent_locals(self.opponents, ctx.world),
+                                      **self.locals})
+        if not self.locals:
+            return ctx  # nothing to add: the same bindings
+        return _with_locals(ctx, {**ctx.locals, **self.locals})
+
+    def _state(self) -> r.State:
+        key = (self.tactic, self.state)
+        st = self._states.get(key)
+        if st is None:
+            st = self._states[key] = self._tactic().state(self.state)
+        return st
 
     def progress(self) -> RoleState:
         """The role's current position (for messages and annotations)."""
@@ -116,7 +155,9 @@ class RoleRunner:
             self.tactic = at.tactic
             self._bind_tactic(ctx)
             if any(s.name == at.state for s in self._tactic().states):
-                self._enter(at.state, ctx, entered_s=at.entered_s)
+                # a takeover continues the state: no second entry, so its emits are
+                # not sent again (docs/semantics.md, "Events")
+                self._enter(at.state, ctx, entered_s=at.entered_s, emit=False)
                 self.done = at.done
                 return
         self.tactic = 0
@@ -141,7 +182,8 @@ class RoleRunner:
         v = self._f(e)(self._ctx(ctx))
         return v
 
-    def _enter(self, name: str, ctx: Context, *, entered_s: float | None = None) -> None:
+    def _enter(self, name: str, ctx: Context, *, entered_s: float | None = None,
+               emit: bool = True) -> None:
         st = self._tactic().state(name)
         self.state = name
         self.entered_s = ctx.now if entered_s is None else entered_s
@@ -155,11 +197,14 @@ class RoleRunner:
                 v = role_decision(v if isinstance(v, int) else None, dict(ctx.roles), self.role)
             self.locals[b.name] = v
         filled = tuple(ctx.roles)
-        for em in st.emits:
+        for em in st.emits if emit else ():
             if em.to is None:
                 self.latch.emit(em.event, filled=filled, broadcast=True)
             else:
                 to = self._value(em.to, ctx)
+                if isinstance(em.to, r.Decision):  # a robot id from the interface -> a role
+                    to = role_decision(to if isinstance(to, int) else None, dict(ctx.roles),
+                                       self.role)
                 self.latch.emit(em.event, to if isinstance(to, int) else None, filled=filled)
         restart_skill(self.robot)
         if st.terminal is not None:
@@ -184,7 +229,7 @@ class RoleRunner:
                 self.locals[k] = f(self._ctx(ctx))
             except EvalError:
                 self.locals[k] = None
-        st = self._tactic().state(self.state)
+        st = self._state()
         status = None
         if st.action is not None:
             status = self._run_skill(st.action, ctx)
