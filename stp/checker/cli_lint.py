@@ -51,6 +51,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="write one simulator set-up file per finding with a witness into "
                              "DIR (run one with `stp sim --setup F --confirm`)")
     parser.add_argument("-o", "--output", default=None, help="write the report to this file")
+    parser.add_argument("--png", default=None, metavar="DIR",
+                        help="draw each finding's witness or region into DIR, one PNG per "
+                        "finding (docs/checker.md, \"Pictures\")")
 
 
 def _files(paths: list[str]) -> tuple[list[str], list[str]]:
@@ -72,13 +75,16 @@ def _files(paths: list[str]) -> tuple[list[str], list[str]]:
 
 def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None = None,
                consensus: Any = None, origins: list[tuple[Any, str, Any]] | None = None,
+               programs: list[Any] | None = None,
                ) -> tuple[list[Any], dict[str, str], dict[str, Any], dict[str, Any]]:
     """Compile and check every file; returns (findings, sources, summary, the spans of
     the plays by name). With ``origins``, appends ``(finding, file, compile result)``
-    for each checker finding: the file checked and its compiled program."""
+    for each checker finding: the file checked and its compiled program. ``programs``,
+    if given, receives each checked program as ``(resolved, vocabulary)`` (for ``--png``)."""
     from stp.lang.loader import compile_file
 
     from .findings import Finding
+    from .locate import to_user_lines
     from .run import check_resolved
     from .solver import DEFAULT_TIMEOUT_MS
 
@@ -115,10 +121,13 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
             continue
         res = check_resolved(cr.resolved, timeout_ms or DEFAULT_TIMEOUT_MS, done=done,
                              consensus=consensus)
+        if programs is not None:
+            programs.append((cr.resolved, cr.vocabulary))
         spans.update({p.name: p.span for p in cr.resolved.plays.values()})
-        findings += list(res.findings)
+        found = to_user_lines(res.findings, cr.modules, cr.resolved)
+        findings += found
         if origins is not None:
-            origins += [(x, f, cr) for x in res.findings]
+            origins += [(x, f, cr) for x in found]
         shares.update(res.shares)
         queries += res.queries
         solver_s += res.solver_s
@@ -159,10 +168,11 @@ def run(args: argparse.Namespace) -> int:
         print("stp lint: error: --timeout-ms must be positive", file=sys.stderr)
         return 2
     origins: list[tuple[Any, str, Any]] = []
+    programs: list[Any] = []
     try:
         findings, sources, summary, spans = lint_paths(
             args.paths, args.dialect, args.timeout_ms or cfg.timeout_ms, cfg.consensus,
-            origins)
+            origins, programs=programs)
         findings = suppress(findings, spans, sources)
         findings = apply_config(findings, cfg)
         findings = sorted(_dedupe(findings), key=_order)
@@ -200,6 +210,17 @@ def run(args: argparse.Namespace) -> int:
             return 2
         for line in lines:
             print(f"stp lint: {line}", file=sys.stderr)
+    if args.png:
+        from .draw import draw_findings
+
+        try:
+            written, blank = draw_findings(findings, programs, Path(args.png))
+        except (OSError, ValueError) as exc:
+            print(f"stp lint: error: cannot write pictures to {args.png}: {exc}", file=sys.stderr)
+            return 2
+        print(f"stp lint: {len(written)} picture{'s' if len(written) != 1 else ''} in "
+              f"{args.png} ({blank} finding{'s' if blank != 1 else ''} without a witness or "
+              "region)", file=sys.stderr)
     if args.output:
         try:
             Path(args.output).write_text(text, encoding="utf-8")
