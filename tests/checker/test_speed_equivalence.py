@@ -45,8 +45,15 @@ BASE = Path(__file__).resolve().parent / "baseline"
 
 
 def _order(d: dict[str, Any]) -> tuple[Any, ...]:
-    return (d.get("file") or "", d.get("line") or 0, d.get("column") or 0, d["code"],
-            d["fingerprint"], d.get("message", ""))
+    return (d.get("file") or "", d["code"], d["fingerprint"], d.get("message", ""),
+            repr(sorted(d.items())))
+
+
+LOCATION_KEYS = ("line", "column", "end_line", "end_column", "related")
+"""Left out of the comparison: the locations work that followed the speed work
+(``docs/checker.md``, "Locations") moved findings inside shipped vocabularies to the
+user's line and conjuncts to their use sites, on purpose; fingerprints do not
+depend on them and are still compared."""
 
 
 def _lint_json(path: Path, out: Path) -> dict[str, Any]:
@@ -63,9 +70,12 @@ OLD_CHECKS = frozenset({
     "unsat-precondition", "unsat-invariant", "precondition-overlap", "shadowed-play",
     "coverage-gap", "invariant-not-implied", "unreachable-done", "role-count", "rare-play",
     "transient-gap", "boundary-only", "dead-transition", "stuck-state", "unreachable-state",
-    "no-exit", "starved-role", "solver-unknown", "unused-suppression"})
-"""The checks the baseline's checker had; checks added since (the consensus checks)
-are left out of the comparison, and so is the severity tally their findings join."""
+    "no-exit", "solver-unknown", "unused-suppression"})
+"""The checks the baseline's checker had; checks added since (the consensus checks,
+the cross-role product's play-deadlock and waits-for-end) are left out of the
+comparison, and so is the severity tally their findings join. ``starved-role`` is
+left out too: it is now found on the product of the filled roles' machines
+(``docs/checker.md``, "Across the roles of a play"), with its own messages."""
 
 
 def _same_as_baseline(doc: dict[str, Any], name: str) -> None:
@@ -76,6 +86,11 @@ def _same_as_baseline(doc: dict[str, Any], name: str) -> None:
     # fixture files added since (for the consensus checks) are not in the baseline
     files = {d.get("file") for d in was["diagnostics"]}
     now["diagnostics"] = [d for d in now["diagnostics"] if d.get("file") in files]
+    was["diagnostics"] = [d for d in was["diagnostics"] if d["check"] in OLD_CHECKS
+                          or d["code"][0] != "C"]
+    for d in now["diagnostics"] + was["diagnostics"]:
+        for k in LOCATION_KEYS:
+            d.pop(k, None)
     for d in (now, was):
         d["summary"].pop("severities", None)
         d["summary"].pop("counts", None)  # the diagnostics are compared one by one
@@ -133,7 +148,7 @@ def test_generated_findings_unchanged_and_witnesses_confirmed(
     cr = compile_file(generated[n])
     res = check_resolved(cr.resolved)
     for f in res.findings:
-        if f.witness is None:
+        if f.witness is None or f.check not in OLD_CHECKS:
             continue
         assert claims(cr.resolved, f), f.check
         assert confirm(cr.resolved, f) == [], f.diagnostic.message
