@@ -40,6 +40,11 @@ class Witness:
     boundary_only: bool = False
     holds: Mapping[r.Pred, bool] | None = None
     """Transient witnesses only: whether each held predicate's timer has run out."""
+    free_robots: frozenset[tuple[str, int]] = frozenset()
+    """Robots (``("own", id)`` / ``("opp", id)``) that stand at their default spots,
+    where the model left their position free (read from the positions, without asking
+    z3 again: evaluating more terms of a model can change what later queries find); a
+    simulator set-up may move them."""
 
     def context(self, settled: bool | None = None) -> Context:
         """The evaluation context of this witness: settled, or, for a transient
@@ -108,9 +113,9 @@ def _val(model: z3.ModelRef, v: Any) -> Any:
         if a is None and b is None:
             return None
         return (a if a is not None else Fraction(0), b if b is not None else Fraction(0))
-    if not _in_model(model, v):
+    x = _model_value(model, v)
+    if x is None:
         return None
-    x = model.eval(v, model_completion=True)
     if z3.is_true(x):
         return True
     if z3.is_false(x):
@@ -125,6 +130,39 @@ def _val(model: z3.ModelRef, v: Any) -> Any:
 
 
 _NAMES: dict[int, tuple[z3.ModelRef, frozenset[str]]] = {}
+_VALUES: dict[int, tuple[z3.ModelRef, dict[str, Any]]] = {}
+_VAR_NAMES: dict[int, tuple[Any, str | None]] = {}
+
+
+def _var_name(v: Any) -> str | None:
+    """The name of a z3 constant (cached by object: the encoding's variables live as
+    long as it does; the entry keeps its object alive, so the id is not reused)."""
+    hit = _VAR_NAMES.get(id(v))
+    if hit is None or hit[0] is not v:
+        try:
+            name: str | None = v.decl().name()
+        except (z3.Z3Exception, AttributeError):
+            name = None
+        hit = (v, name)
+        if len(_VAR_NAMES) > 200_000:
+            _VAR_NAMES.clear()
+        _VAR_NAMES[id(v)] = hit
+    return hit[1]
+
+
+def _model_value(model: z3.ModelRef, v: Any) -> Any:
+    """The model's value of the constant ``v`` (``None``: the model leaves it free);
+    the model's assignments are read once per model."""
+    hit = _VALUES.get(id(model))
+    if hit is None or hit[0] is not model:
+        _VALUES.clear()
+        hit = (model, {d.name(): d for d in model.decls() if d.arity() == 0})
+        _VALUES[id(model)] = hit
+    name = _var_name(v)
+    d = hit[1].get(name) if name is not None else None
+    if d is None:
+        return None
+    return model.get_interp(d)
 
 
 def _in_model(model: z3.ModelRef, v: Any) -> bool:
@@ -194,6 +232,11 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
                 for i, s in enumerate(enc.own))
     opp = tuple(_robot(model, s, _OPP_SPOTS[i % len(_OPP_SPOTS)], i)
                 for i, s in enumerate(enc.opponents))
+    # a robot is free where the model gave its position no value (it stands at its spot)
+    free = frozenset([("own", x.id) for x, spot in zip(own, _OWN_SPOTS * 2, strict=False)
+                      if x.pos == spot]
+                     + [("opp", x.id) for x, spot in zip(opp, _OPP_SPOTS * 2, strict=False)
+                        if x.pos == spot])
     world = WorldState(0.0, BallState((float(ball[0]), float(ball[1])),
                                       (float(vel[0]), float(vel[1]))),
                        own, opp, possession, game)
@@ -231,7 +274,7 @@ def from_model(enc: Encoding, model: z3.ModelRef, boundary_only: bool = False) -
                 decisions[(src.name, ())] = (GeoDisc((float(ball[0]), float(ball[1])), 0.5)
                                              if inside else GeoDisc((1000.0, 1000.0), 0.5))
     return Witness(world, facts, locals_, decisions, boundary_only,
-                   holds if enc.transient else None)
+                   holds if enc.transient else None, free)
 
 
 def _set(obj: Any, path: list[str], v: Any) -> Any:

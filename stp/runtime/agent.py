@@ -26,7 +26,7 @@ transport. Executing the role's tactics is :mod:`stp.runtime.tactics`' job.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from typing import Any
@@ -69,6 +69,7 @@ from stp.semantics import (
     play_robots,
 )
 from stp.semantics.fast import Compiled
+from stp.semantics.opponents import bind_opponent_roles
 from stp.semantics.plays import tick_outcome, timed_out
 from stp.semantics.selection import NO_DEFAULT_FALLBACK
 from stp.world import GameState, WorldState
@@ -150,6 +151,8 @@ class _PlayState:
     ended_cycle: int | None = None
     assignment: Assignment | None = None
     default: bool = False
+    opponents: dict[str, int | None] | None = None
+    """cmd02 opponent roles, bound when the play starts here (``stp.semantics.opponents``)."""
 
 
 class Agent:
@@ -201,6 +204,9 @@ class Agent:
                       if p.body is not None]
         self.holds = HoldTimers()
         self.events = TeamEvents(self.robot_id, epoch)
+        self._progress: dict[int, tuple[int, RoleState]] = {}
+        """The running play's roles as teammates last reported them: role -> (cycle,
+        state)."""
         self.runner: RoleRunner | None = None
         self._outside_play: r.Play | None = None
         for o in res.team.outside:
@@ -260,6 +266,17 @@ class Agent:
         return SelectionSpec(tuple(PlayOption(n, w) for n, w in self.weights.plays),
                              self.pb.selection, self.pb.default_play)
 
+    def prime_holds(self, now_s: float, run_out: Callable[[str], bool] | None = None) -> None:
+        """Start as if the world model had looked as it does now for long enough: the
+        timer of every held predicate whose body holds now (and, with ``run_out``,
+        whose name it accepts) has already run out. For set-ups that begin in a
+        settled state (``stp sim --setup``, ``hold_timers``); call before the first tick."""
+        world = self.robot.world()
+        base = Context(world, holds=self.holds, now_s=now_s, me=self.robot_id)
+        for p, body in self._held:
+            if (run_out is None or run_out(p.name)) and self._safe(body, base):
+                self.holds.update(now_s - float(p.hold_s or 0) - 1.0, {p: True})
+
     # ------------------------------------------------------------------ the tick
     def tick(self, now_s: float | None = None) -> Annotation:
         """One control tick at clock reading ``now_s`` (default: the world model's time)."""
@@ -306,6 +323,7 @@ class Agent:
         for b in beacons:
             if cur is not None and self._peer_play(b) == cur.name:
                 self.events.merge(b)
+                self._note_progress(b)
         tactic, state = self._execute(world, now, robots)
         extra: dict[str, Any] = {}
         cur = self.current
@@ -380,8 +398,12 @@ class Agent:
             self._carry = self._kinds(cur)
             self.current = None
             self.events.clear()
+            self._progress.clear()
         if run is not None and run in self.plays and self.current is None:
-            self.current = _PlayState(run, now, default=adopted is None)
+            play = self.plays[run]
+            opp = bind_opponent_roles(play, lambda f: self._decide(f, ())) \
+                if play.opponent_roles else None
+            self.current = _PlayState(run, now, default=adopted is None, opponents=opp)
 
     def _reassigns(self, applic: frozenset[str], robots: tuple[int, ...]) -> bool:
         """Whether this decision cycle assigns roles: always for a new play, the
@@ -505,7 +527,10 @@ class Agent:
                       decide=self._decide)
         rn = self.runner
         if rn is None or rn.play is not play or rn.role != role:
-            rn = self.runner = RoleRunner(self.res, play, role, self.robot, self.events)
+            opp = self.current.opponents if self.current is not None and \
+                play is not self._outside_play else None
+            rn = self.runner = RoleRunner(self.res, play, role, self.robot, self.events,
+                                          opponents=opp)
             rn.start(ctx, self._takeover(play, role))
         rn.tick(ctx)
         if self.current is not None and not self.current.default and self.current.ended is None \
@@ -514,16 +539,25 @@ class Agent:
         call = play.roles[role].tactics[rn.tactic].tactic if play.roles[role].tactics else None
         return call, rn.state or None
 
+    def _note_progress(self, b: Beacon) -> None:
+        """Remember where a teammate's role of the running play stands (the newest
+        report per role), so that the role's state outlives its holder's next beacon,
+        which may already report another role (``docs/semantics.md``, "Events":
+        tactic state belongs to the role)."""
+        pr = b.progress
+        if pr is None:
+            return
+        seen = self._progress.get(pr.role)
+        if seen is None or b.cycle >= seen[0]:
+            self._progress[pr.role] = (b.cycle, RoleState(pr.tactic, pr.state, 0.0))
+
     def _takeover(self, play: r.Play, role: int) -> RoleState | None:
         """The role's current state as its previous holder last reported it."""
-        best: Beacon | None = None
-        for b in self.node.peers.values():
-            if (b.play == play.name and b.progress is not None and b.progress.role == role
-                    and (best is None or b.cycle > best.cycle)):
-                best = b
-        if best is None or best.progress is None:
+        cur = self.current
+        if cur is None or cur.name != play.name:
             return None
-        return RoleState(best.progress.tactic, best.progress.state, 0.0)
+        seen = self._progress.get(role)
+        return seen[1] if seen is not None else None
 
     def _roles_done(self, play: r.Play, roles: Mapping[int, int]) -> bool:
         """Every filled role finished its tactic sequence (own runner, or the

@@ -19,10 +19,17 @@ no role (:func:`stp.semantics.events.role_decision`). A role passed to a skill
 becomes the id of the robot holding it; a skill given none fails without being
 called. Tactic arguments are evaluated when the tactic starts, except those the
 resolved IR marks ``tick`` (cmd02 ``dynamic(...)``), evaluated every tick.
+
+cmd02 opponent roles (:mod:`stp.semantics.opponents`): the play's ``OROLE`` s are
+bound when the role starts, unless the agent passes the binding it made when the
+play started (``opponents``); an ``opponent`` argument (``mark 0``) becomes what the
+``mark`` skill takes, the index in the world model's opponents of the robot ``opp0``
+names, and ``opp<n>`` in a condition is that opponent's current state.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -32,6 +39,7 @@ from stp.robot import Robot, SkillStatus, restart_skill
 from stp.semantics import Context, EvalError, compile_expr
 from stp.semantics.events import role_decision
 from stp.semantics.fast import Compiled
+from stp.semantics.opponents import bind_opponent_roles, opponent_argument, opponent_locals
 
 __all__ = ["RoleState", "RoleRunner"]
 
@@ -95,6 +103,8 @@ class RoleRunner:
     failed: bool = False
     status: SkillStatus | None = None
     locals: dict[str, Any] = field(default_factory=dict)
+    opponents: Mapping[str, int | None] | None = None
+    """The play's opponent roles, ``opp<n>`` -> opponent id (bound at the start if None)."""
     _tick_args: dict[str, Compiled] = field(default_factory=dict)
     _cache: dict[int, Compiled] = field(default_factory=dict)
     _states: dict[tuple[int, str], r.State] = field(default_factory=dict)
@@ -113,6 +123,10 @@ class RoleRunner:
         return self.res.tactics[self._calls()[self.tactic].tactic]
 
     def _ctx(self, ctx: Context) -> Context:
+        if self.opponents:  # cmd02 opponent roles: opp<n> as its current state
+            return _with_locals(ctx, {**ctx.locals,
+                                      **opponent_locals(self.opponents, ctx.world),
+                                      **self.locals})
         if not self.locals:
             return ctx  # nothing to add: the same bindings
         return _with_locals(ctx, {**ctx.locals, **self.locals})
@@ -134,11 +148,16 @@ class RoleRunner:
         if not self._calls():
             self.done = True
             return
+        if self.opponents is None:
+            robot = self.robot
+            self.opponents = bind_opponent_roles(self.play, lambda f: robot.decide(f, {}))
         if at is not None and 0 <= at.tactic < len(self._calls()):
             self.tactic = at.tactic
             self._bind_tactic(ctx)
             if any(s.name == at.state for s in self._tactic().states):
-                self._enter(at.state, ctx, entered_s=at.entered_s)
+                # a takeover continues the state: no second entry, so its emits are
+                # not sent again (docs/semantics.md, "Events")
+                self._enter(at.state, ctx, entered_s=at.entered_s, emit=False)
                 self.done = at.done
                 return
         self.tactic = 0
@@ -151,7 +170,9 @@ class RoleRunner:
             if a.when is r.EvalTime.TICK:
                 self._tick_args[a.param] = self._f(a.value)
             else:
-                self.locals[a.param] = self._value(a.value, ctx)
+                v = self._value(a.value, ctx)
+                self.locals[a.param] = opponent_argument(self.play, a.param, v,
+                                                         self.opponents or {}, ctx.world)
 
     def _start_tactic(self, ctx: Context) -> None:
         self._bind_tactic(ctx)
@@ -161,7 +182,8 @@ class RoleRunner:
         v = self._f(e)(self._ctx(ctx))
         return v
 
-    def _enter(self, name: str, ctx: Context, *, entered_s: float | None = None) -> None:
+    def _enter(self, name: str, ctx: Context, *, entered_s: float | None = None,
+               emit: bool = True) -> None:
         st = self._tactic().state(name)
         self.state = name
         self.entered_s = ctx.now if entered_s is None else entered_s
@@ -175,11 +197,14 @@ class RoleRunner:
                 v = role_decision(v if isinstance(v, int) else None, dict(ctx.roles), self.role)
             self.locals[b.name] = v
         filled = tuple(ctx.roles)
-        for em in st.emits:
+        for em in st.emits if emit else ():
             if em.to is None:
                 self.latch.emit(em.event, filled=filled, broadcast=True)
             else:
                 to = self._value(em.to, ctx)
+                if isinstance(em.to, r.Decision):  # a robot id from the interface -> a role
+                    to = role_decision(to if isinstance(to, int) else None, dict(ctx.roles),
+                                       self.role)
                 self.latch.emit(em.event, to if isinstance(to, int) else None, filled=filled)
         restart_skill(self.robot)
         if st.terminal is not None:

@@ -11,7 +11,14 @@ hysteresis carries across a play change, a play kept by its invariant alone keep
 its assignment). Those fixes changed z2-a40 on purpose (was: lost, 0 passes,
 2.29 s, ed71f07a8cede3dd); the other four are as first recorded. The speed-up left
 the fixed runtime's trajectories equal: all 240 attacks of seed 0's 60 x 2 x 2 run
-have the same attacks.csv, digests included, before and after the merge."""
+have the same attacks.csv, digests included, before and after the merge.
+
+Updated again at the merge with the cross-role work of issue 8 (its conformance
+test found that a robot taking over a role restarted it and sent the state's emits
+again, ``docs/semantics.md``, "Events"; fixed in the runtime). That fix changed
+z1-a55-stp (was: 4.1 s, 496f0c0c6220a941), z2-a40-stp (was: e3aa27221c409160) and
+z2-a1-stp (was: 4fc15594ced47330) on purpose; outcomes other than z1-a55's
+duration are unchanged. The default arm's pins did not move."""
 
 from __future__ import annotations
 
@@ -23,10 +30,10 @@ from stp.experiments.runner import simulate
 PINS = [
     # zone, attack, arm, outcome, passes, duration_s, plays, digest
     (1, 23, "stp", "lost", 0, 2.86, "MSLDefault+AttackWithThree", "5eb7ae14e64ed1ec"),
-    (1, 55, "stp", "lost", 1, 4.1, "MSLDefault+AttackWithThree", "496f0c0c6220a941"),
+    (1, 55, "stp", "lost", 1, 3.63, "MSLDefault+AttackWithThree", "07f4e42952ac5d08"),
     (1, 55, "default", "lost", 1, 2.89, "MSLDefault", "992cdecd759bca20"),
-    (2, 40, "stp", "possession", 0, 5.24, "MSLDefault+AttackFromZone2", "e3aa27221c409160"),
-    (2, 1, "stp", "goal", 1, 5.26, "MSLDefault+AttackFromZone2", "4fc15594ced47330"),
+    (2, 40, "stp", "possession", 0, 5.24, "MSLDefault+AttackFromZone2", "09a814eedbfdfa5d"),
+    (2, 1, "stp", "goal", 1, 5.26, "MSLDefault+AttackFromZone2", "b888f318ea7e8834"),
 ]
 
 
