@@ -552,9 +552,11 @@ class Agent:
             self._progress[pr.role] = (b.cycle, RoleState(pr.tactic, pr.state, 0.0))
 
     def _takeover(self, play: r.Play, role: int) -> RoleState | None:
-        """The role's current state as its previous holder last reported it."""
+        """The role's current state as its previous holder last reported it; none
+        under the default play, whose roles are taken afresh (``docs/semantics.md``,
+        "Events": the default play is regular game play, not a selected plan)."""
         cur = self.current
-        if cur is None or cur.name != play.name:
+        if cur is None or cur.name != play.name or cur.default:
             return None
         seen = self._progress.get(role)
         return seen[1] if seen is not None else None

@@ -18,7 +18,10 @@ test found that a robot taking over a role restarted it and sent the state's emi
 again, ``docs/semantics.md``, "Events"; fixed in the runtime). That fix changed
 z1-a55-stp (was: 4.1 s, 496f0c0c6220a941), z2-a40-stp (was: e3aa27221c409160) and
 z2-a1-stp (was: 4fc15594ced47330) on purpose; outcomes other than z1-a55's
-duration are unchanged. The default arm's pins did not move."""
+duration are unchanged. The default arm's pins did not move. Then the rule that
+the default play is regular game play, whose roles are taken afresh (no takeover;
+``docs/semantics.md``, "Events"), moved z1-a55-stp once more (was: 3.63 s,
+07f4e42952ac5d08): that attack runs the default play before its zone play."""
 
 from __future__ import annotations
 
@@ -30,7 +33,7 @@ from stp.experiments.runner import simulate
 PINS = [
     # zone, attack, arm, outcome, passes, duration_s, plays, digest
     (1, 23, "stp", "lost", 0, 2.86, "MSLDefault+AttackWithThree", "5eb7ae14e64ed1ec"),
-    (1, 55, "stp", "lost", 1, 3.63, "MSLDefault+AttackWithThree", "07f4e42952ac5d08"),
+    (1, 55, "stp", "lost", 1, 3.32, "MSLDefault+AttackWithThree", "4e4e239b55d731fa"),
     (1, 55, "default", "lost", 1, 2.89, "MSLDefault", "992cdecd759bca20"),
     (2, 40, "stp", "possession", 0, 5.24, "MSLDefault+AttackFromZone2", "09a814eedbfdfa5d"),
     (2, 1, "stp", "goal", 1, 5.26, "MSLDefault+AttackFromZone2", "b888f318ea7e8834"),

@@ -68,10 +68,15 @@ def episodes(log: Sequence[dict[int, Any]]) -> list[tuple[str, int, list[list[tu
 
 
 def _check(team: AgentTeam) -> int:
-    """Every run of a play in the log is a path of its product; returns the number of
-    role transitions followed."""
+    """Every run of a selected play in the log is a path of its product; returns the
+    number of role transitions followed. The default play is left out: it is regular
+    game play, whose roles are taken afresh at each reassignment (``docs/semantics.md``,
+    "Events"), which the product of one holder per role does not describe."""
     moves = 0
+    default = COMP.resolved.playbook("section5").default_play
     for play, n, rows in episodes(team.log):
+        if play == default:
+            continue
         model: Model = build_model(AN, COMP.resolved.plays[play], n)
         ticks = []
         for row in rows:
@@ -92,7 +97,7 @@ def _check(team: AgentTeam) -> int:
 
 def test_recorded_runs_are_paths_of_the_product() -> None:
     moves = 0
-    for zone, seed in ((1, 1), (1, 2), (2, 1)):
+    for zone, seed in ((1, 1), (1, 2), (2, 1), (2, 2), (1, 3), (2, 3), (1, 4)):
         moves += _check(_attack(zone, seed))
     assert moves > 5  # the roles really moved (the pass of Algorithm 2 among them)
 

@@ -145,3 +145,20 @@ def test_a_play_kept_by_its_invariant_alone_keeps_its_assignment() -> None:
     moved = run(1.2, 1.8, (-4.0, -4.0), (-4.0, -4.3))
     assert {a.play for a in moved[-1]} == {"AttackWithThree"}
     assert moved[-1][3].role == 1 and len({a.assignment for a in moved[-1]}) == 1
+
+
+def test_a_default_play_role_is_taken_afresh_a_selected_plays_continues() -> None:
+    # docs/semantics.md, "Events": the default play is regular game play, whose roles
+    # a robot takes from their first tactic; a selected play's roles carry their state
+    from stp.runtime.tactics import RoleState
+
+    agents, robots, net = _team()
+    _run(agents, robots, net, 0.0, 0.6, Possession.NONE)
+    a = agents[0]
+    assert a.current is not None and a.current.default
+    a._progress[1] = (a.node.cycle or 0, RoleState(0, "wait_to_end_play", 0.0))
+    assert a._takeover(a.plays[a.current.name], 1) is None
+    _run(agents, robots, net, 0.6, 1.2, Possession.OURS)
+    assert a.current is not None and not a.current.default
+    a._progress[1] = (a.node.cycle or 0, RoleState(0, "wait_to_end_play", 0.0))
+    assert a._takeover(a.plays[a.current.name], 1) == RoleState(0, "wait_to_end_play", 0.0)
