@@ -62,13 +62,13 @@ from stp.semantics import (
     Context,
     EvalError,
     HoldTimers,
-    compile_expr,
     filled_roles,
     held_predicates,
     outside_robots,
     play_robots,
 )
 from stp.semantics.fast import Compiled
+from stp.semantics.fast import compile_expr_cached as _compiled
 from stp.semantics.opponents import bind_opponent_roles
 from stp.semantics.plays import tick_outcome, timed_out
 from stp.semantics.selection import NO_DEFAULT_FALLBACK
@@ -599,7 +599,6 @@ def _kind(role: r.Role) -> Any:
     return role.role_type if role.role_type is not None else tuple(c.tactic for c in role.tactics)
 
 
-_COMPILED: dict[int, tuple[Any, Compiled]] = {}
 _PURE: dict[int, tuple[r.Play, bool]] = {}
 
 
@@ -626,20 +625,6 @@ def _calls_decision(node: Any) -> bool:
         return False
     return any(_calls_decision(getattr(node, s, None)) for s in slots if s != "span")
 _HASHES: dict[tuple[int, int], tuple[Resolved, r.Playbook, str]] = {}
-
-
-def _compiled(e: Any) -> Compiled:
-    """:func:`compile_expr`, once per resolved node and process (a compiled
-    expression is a pure closure; the node is kept alive so its id stays its own).
-    Every attack of an experiment makes new agents for the same playbook."""
-    hit = _COMPILED.get(id(e))
-    if hit is not None and hit[0] is e:
-        return hit[1]
-    if len(_COMPILED) >= 4096:
-        _COMPILED.clear()
-    f = compile_expr(e)
-    _COMPILED[id(e)] = (e, f)
-    return f
 
 
 _HELD: dict[tuple[int, int], tuple[Resolved, r.Playbook, tuple[r.Pred, ...]]] = {}

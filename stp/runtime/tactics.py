@@ -36,9 +36,10 @@ from typing import Any
 from stp.lang import ir
 from stp.lang.ir import resolved as r
 from stp.robot import Robot, SkillStatus, restart_skill
-from stp.semantics import Context, EvalError, compile_expr
+from stp.semantics import Context, EvalError
 from stp.semantics.events import role_decision
 from stp.semantics.fast import Compiled
+from stp.semantics.fast import compile_expr_cached as _compiled
 from stp.semantics.opponents import bind_opponent_roles, opponent_argument, opponent_locals
 
 __all__ = ["RoleState", "RoleRunner"]
@@ -48,21 +49,8 @@ _OUTCOME = {ir.SkillOutcome.SUCCEEDED: SkillStatus.SUCCEEDED,
 
 
 _CONTEXT_SLOTS = Context.__slots__
-_COMPILED: dict[int, tuple[Any, Compiled]] = {}
 
 
-def _compiled(e: Any) -> Compiled:
-    """:func:`compile_expr`, once per resolved node and process (compiled
-    expressions are pure closures; the node is kept so that its id stays its own):
-    every play start makes new runners for the same tactics."""
-    hit = _COMPILED.get(id(e))
-    if hit is not None and hit[0] is e:
-        return hit[1]
-    if len(_COMPILED) >= 4096:
-        _COMPILED.clear()
-    f = compile_expr(e)
-    _COMPILED[id(e)] = (e, f)
-    return f
 
 
 def _with_locals(ctx: Context, local: dict[str, Any]) -> Context:

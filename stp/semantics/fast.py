@@ -28,7 +28,7 @@ from stp.lang import ir
 from stp.lang.ir import resolved as r
 from stp.semantics.context import Context, EvalError
 
-__all__ = ["compile_expr", "compile_zone", "Compiled", "BOUNDARY_TOLERANCE"]
+__all__ = ["compile_expr", "compile_expr_cached", "compile_zone", "Compiled", "BOUNDARY_TOLERANCE"]
 
 BOUNDARY_TOLERANCE = 1e-9
 """Within this margin of a boundary (metres, or the comparison's own unit; squared
@@ -405,3 +405,20 @@ def compile_expr(e: r.Expr) -> Compiled:
     every tick."""
     return _Compiler().expr(e)
 
+
+_CACHE: dict[int, tuple[Any, Compiled]] = {}
+
+
+def compile_expr_cached(e: Any) -> Compiled:
+    """:func:`compile_expr`, once per resolved node and process. A compiled
+    expression is a pure closure, so it can be shared; the node is kept alive with
+    it so that its id stays its own. The runtime makes new agents and role runners
+    for the same playbook at every attack and play start."""
+    hit = _CACHE.get(id(e))
+    if hit is not None and hit[0] is e:
+        return hit[1]
+    if len(_CACHE) >= 4096:
+        _CACHE.clear()
+    f = compile_expr(e)
+    _CACHE[id(e)] = (e, f)
+    return f

@@ -4,34 +4,15 @@ recording carries each robot's play, vote, role, tactic and state."""
 
 from __future__ import annotations
 
-import os
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
-from stp.cli import main
 from stp.sim.recording import load_recording
+from tests._cli import run_stp as _stp
 
 ROOT = Path(__file__).resolve().parents[2]
 SECTION5 = str(ROOT / "playbooks" / "paper" / "section5.stp")
-
-
-def _stp(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-@pytest.fixture
-def in_tmp(tmp_path: Path) -> Iterator[Path]:
-    old = Path.cwd()
-    os.chdir(tmp_path)
-    yield tmp_path
-    os.chdir(old)
 
 
 def test_section5_runs_its_agents_in_the_attack(in_tmp: Path,

@@ -6,36 +6,17 @@ from __future__ import annotations
 
 import gzip
 import json
-import os
 import re
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
-from stp.cli import main
 from stp.errors import RecordingError
 from stp.sim.recording import FORMAT_VERSION, Recording, load_recording, save_recording
 from stp.sim.replay_html import replay_data, write_replay_html
+from tests._cli import run_stp as _stp
 from tests.sim._chromium import chromium_path, dump_dom
 from tests.sim._recording_fixtures import make_events, make_frames, make_header
-
-
-def _stp(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-@pytest.fixture
-def in_tmp(tmp_path: Path) -> Iterator[Path]:
-    old = Path.cwd()
-    os.chdir(tmp_path)
-    yield tmp_path
-    os.chdir(old)
 
 
 def _lines(p: Path) -> list[dict[str, object]]:

@@ -12,22 +12,13 @@ from pathlib import Path
 
 import pytest
 
-from stp.cli import main
 from stp.errors import RecordingError
 from stp.sim.recording import load_recording, save_recording, scan_recording
+from tests._cli import run_stp as _stp
 from tests.sim._big_recording import write_big_recording
 from tests.sim._recording_fixtures import make_events, make_frames, make_header
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-def _stp(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.fixture
