@@ -21,7 +21,15 @@ from stp.checker.context import Analysis
 from stp.checker.fsm import check_tactics
 from stp.checker.product import check_cross_roles
 from stp.lang.loader import compile_text
-from stp.testing.tactic_strategies import GUARDS, SKILLS, PlaySpec, StateSpec, play_specs, render
+from stp.testing.tactic_strategies import (
+    GUARDS,
+    SKILLS,
+    PlaySpec,
+    StateSpec,
+    TacticSpec,
+    play_specs,
+    render,
+)
 
 CROSS = ("starved-role", "play-deadlock", "waits-for-end")
 TACTIC = ("dead-transition", "stuck-state", "unreachable-state", "no-exit")
@@ -174,7 +182,13 @@ def _explore(spec: PlaySpec, n: int) -> _Product:
                 rest = flags - {(ev, i)} if ev is not None else flags
                 nxt: PState = ((*pos[:i], p, *pos[i + 1:]), rest | fl)
                 sent |= fl
-                g.add_edge(cur, nxt, step=(i, trig))
+                # one edge per pair of states, with every (role, trigger) that takes it
+                # (two transitions of one state, `on e` and `on e to me`, may lead to
+                # the same state)
+                if g.has_edge(cur, nxt):
+                    g.edges[cur, nxt]["steps"].add((i, trig))
+                else:
+                    g.add_edge(cur, nxt, steps={(i, trig)})
                 if nxt not in depth:
                     depth[nxt] = depth[cur] + 1
                     todo.append(nxt)
@@ -248,10 +262,11 @@ def _replay(prod: _Product, trace: Iterable[dict[str, object]]) -> bool:
         nxt = []
         for s in cur:
             for t in prod.graph.successors(s):
-                i, trig = prod.graph.edges[s, t]["step"]
                 p = t[0][role]
-                same = trig == mv["event"] or (mv["event"] == "when ..." and trig.startswith("when "))
-                if i == role and same and \
+                same = any(i == role and (trig == mv["event"] or (
+                    mv["event"] == "when ..." and trig.startswith("when ")))
+                    for i, trig in prod.graph.edges[s, t]["steps"])
+                if same and \
                         f"{prod.spec.roles[role][p[0]][0]}.{p[1]}" == f"{mv['tactic']}.{mv['state']}":
                     nxt.append(t)
         cur = nxt
@@ -328,3 +343,17 @@ def test_larger_plays_agree(seed: int) -> None:
     want, _depth, _prods = _cross_oracle(spec)
     _tac, cross = _checker(spec, True)
     assert _cross_set(cross) == want
+
+
+def test_a_trace_through_one_of_two_parallel_transitions_replays() -> None:
+    # found by Hypothesis in a fresh clone: `on e0` and `on e0 to me` both lead from
+    # s0 to s1; the oracle kept only one of the two triggers per pair of states
+    spec = PlaySpec(
+        tactics=(TacticSpec(name="T0", states=(
+            StateSpec(name="s0", terminal=None, skill="stop()", emits=(("e0", None),),
+                      transitions=(("on e0", "s1"), ("on e0 to me", "s1"),
+                                   ("on succeeded", "s0"))),
+            StateSpec(name="s1", terminal=None, skill="stop()", emits=(("e0", "decide"),),
+                      transitions=(("on e0", "s0"),)))),),
+        roles=((("T0", 0),),), robots=(1, 1), invariant="ourBall", timeout=20)
+    test_partial_order_reduction_keeps_every_verdict.hypothesis.inner_test(spec)  # type: ignore[attr-defined]
