@@ -102,7 +102,7 @@ def test_a_failing_run_leaves_no_process(tmp_path: Path) -> None:
     from stp.runtime.launcher import run_agents
 
     with pytest.raises(ConfigError, match="did not finish"):
-        run_agents(str(ROOT / "playbooks/paper/section5.stp"), robots=3, duration_s=30.0,
+        run_agents(str(ROOT / "playbooks/paper/section5.stp"), robots=3, duration_s=3600.0,
                    wall_timeout_s=4.0, workdir=str(tmp_path))
     assert _leftovers(str(tmp_path)) == []
     assert list(tmp_path.iterdir()) == []  # the run's directory (keys included) is removed
