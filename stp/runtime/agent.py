@@ -287,7 +287,8 @@ class Agent:
             self.holds.reset()
         else:
             base = Context(world, holds=self.holds, now_s=now, me=self.robot_id)
-            self.holds.update(now, {p: self._safe(body, base) for p, body in self._held})
+            safe = self._safe
+            self.holds.update_items(now, [(p, safe(body, base)) for p, body in self._held])
         ctx = self._ctx(world, now)
         robots = play_robots(self.res, world)
         n = len(robots)
@@ -548,8 +549,13 @@ class Agent:
         if pr is None:
             return
         seen = self._progress.get(pr.role)
-        if seen is None or b.cycle >= seen[0]:
+        if seen is None:
             self._progress[pr.role] = (b.cycle, RoleState(pr.tactic, pr.state, 0.0))
+        elif b.cycle >= seen[0]:
+            st = seen[1]
+            if st.tactic != pr.tactic or st.state != pr.state:
+                st = RoleState(pr.tactic, pr.state, 0.0)  # else: the same value, kept
+            self._progress[pr.role] = (b.cycle, st)
 
     def _takeover(self, play: r.Play, role: int) -> RoleState | None:
         """The role's current state as its previous holder last reported it; none

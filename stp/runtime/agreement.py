@@ -30,7 +30,6 @@ the cycle it starts in (it cannot know what it voted before it crashed).
 from __future__ import annotations
 
 import enum
-from collections import Counter
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -82,10 +81,17 @@ class Tally:
         return self.base // 2 + 1
 
 
+def _rank(kv: tuple[str, int]) -> tuple[int, str]:
+    return -kv[1], kv[0]
+
+
 def tally(cycle: int, votes: Mapping[int, str | None], mode: QuorumMode, roster_size: int) -> Tally:
     """Count ``votes`` (sender -> play or ``None``) for ``cycle`` under ``mode``."""
-    counter: Counter[str] = Counter(v for v in votes.values() if v is not None)
-    ranked = tuple(sorted(counter.items(), key=lambda kv: (-kv[1], kv[0])))
+    counter: dict[str, int] = {}
+    for v in votes.values():
+        if v is not None:
+            counter[v] = counter.get(v, 0) + 1
+    ranked = tuple(sorted(counter.items(), key=_rank))
     heard = len(votes)
     base = heard if mode is QuorumMode.HEARD else roster_size
     adopted = None

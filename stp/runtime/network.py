@@ -165,6 +165,10 @@ class SimulatedNetwork:
             self.counts["dropped_crashed"] += 1
             return
         f = self.faults
+        if (not f.loss and not f.duplicate and not f.reorder and f.delay_s[1] <= 0.0
+                and not self._queue):
+            self._send_now(src, data)
+            return
         rng = self.rng
         for dst in self.robot_ids:
             if dst == src:
@@ -182,6 +186,34 @@ class SimulatedNetwork:
                 self.counts["duplicated"] += 1
                 self._enqueue(dst, data)
         self.set_time(self.now_s)
+
+    def _send_now(self, src: int, data: bytes) -> None:
+        """:meth:`send` without random faults and with nothing in flight: every copy
+        has delay 0, so it is delivered at once, in the order :meth:`send` would
+        queue and :meth:`set_time` deliver it (the same inboxes and counts, without
+        the heap)."""
+        counts = self.counts
+        group = self._group
+        g = group.get(src, -1) if group else -1
+        blocked, crashed, inbox = self._blocked, self._crashed, self._inbox
+        copies = cut = sent = 0
+        for dst in self.robot_ids:
+            if dst == src:
+                continue
+            copies += 1
+            if ((group and group.get(dst, -1) != g) or (blocked and (src, dst) in blocked)
+                    or dst in crashed):
+                cut += 1
+                continue
+            inbox[dst].append(data)
+            sent += 1
+        self._order += sent
+        if copies:
+            counts["copies"] += copies
+        if cut:
+            counts["partitioned"] += cut
+        if sent:
+            counts["delivered"] += sent
 
     def take(self, robot_id: int) -> list[bytes]:
         """Drain robot ``robot_id``'s inbox (what :meth:`SimEndpoint.receive` does)."""

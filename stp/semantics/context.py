@@ -84,8 +84,13 @@ class HoldTimers:
     def update(self, now: float, bodies: Mapping[r.Pred, bool]) -> None:
         """Record this tick's body values: a true body starts (or keeps) its timer,
         a false one clears it."""
+        self.update_items(now, bodies.items())
+
+    def update_items(self, now: float, bodies: Iterable[tuple[r.Pred, bool]]) -> None:
+        """:meth:`update` from ``(predicate, body value)`` pairs, each predicate once
+        (no mapping to build: a dict keyed by nodes hashes every node deeply)."""
         since = self._since
-        for pred, value in bodies.items():
+        for pred, value in bodies:
             key = self._key(pred)
             if value:
                 if key not in since:
