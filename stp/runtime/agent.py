@@ -191,6 +191,10 @@ class Agent:
         if playbook.default_play and playbook.default_play in res.plays:
             self.plays.setdefault(playbook.default_play, res.plays[playbook.default_play])
         self._pre = {n: _compiled(p.precondition) for n, p in self.plays.items()}
+        self._pre_list = tuple((n, p.min_robots, p.max_robots, self._pre[n])
+                               for n, p in self.plays.items() if n != playbook.default_play)
+        """The plays that can be applicable, in playbook order, with their robot range
+        and compiled precondition (evaluated in this order every tick)."""
         self._inv = {n: _compiled(p.invariant) for n, p in self.plays.items()}
         self._done = {n: tuple((o.value, _compiled(e)) for o, e in p.done)
                       for n, p in self.plays.items()}
@@ -292,10 +296,9 @@ class Agent:
         ctx = self._ctx(world, now)
         robots = play_robots(self.res, world)
         n = len(robots)
-        applic = frozenset(name for name, play in self.plays.items()
-                           if name != self.pb.default_play
-                           and play.min_robots <= n <= play.max_robots
-                           and self._safe(self._pre[name], ctx))
+        safe = self._safe
+        applic = frozenset(name for name, lo, hi, pre in self._pre_list
+                           if lo <= n <= hi and safe(pre, ctx))
         cur = self.current
         invariant: frozenset[str] = frozenset()
         if cur is not None and cur.ended is None and not cur.default:
@@ -342,7 +345,7 @@ class Agent:
         preds = tuple((label, p in applic) for label, p in self._pred_labels)
         if cur is not None:
             preds += (("invariant", bool(invariant)),)
-        return Annotation(now, cycle, self.node.vote, self.node.reason.value,
+        return Annotation(now, cycle, self.node.vote, self.node.reason._value_,
                           cur.name if cur is not None and cur.ended is None else None,
                           role, extra.get("assignment", ()), tactic, state, t, preds, stale)
 

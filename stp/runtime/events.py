@@ -26,7 +26,7 @@ Key = tuple[int, int, int]
 class TeamEvents:
     """The latched events of one running play, as one robot knows them."""
 
-    __slots__ = ("me", "epoch", "_next", "pending_flags", "consumed", "own")
+    __slots__ = ("me", "epoch", "_next", "pending_flags", "consumed", "own", "_fields")
 
     def __init__(self, me: int, epoch: int) -> None:
         self.me = me
@@ -36,6 +36,9 @@ class TeamEvents:
         self.consumed: set[Key] = set()
         self.own: dict[int, tuple[str, int]] = {}
         """This robot's pending emissions by id (what it re-sends)."""
+        self._fields: tuple[int, dict[str, object]] | None = None
+        """The last :meth:`beacon_fields` and its cycle, until ``own`` or ``consumed``
+        changes (every change goes through this class's methods)."""
 
     def emit(self, event: str, to: int | None = None, *, filled: Iterable[int],
              broadcast: bool = False) -> bool:
@@ -43,6 +46,8 @@ class TeamEvents:
         an event to none or to an unfilled role is dropped."""
         filled = tuple(filled)
         targets = list(filled) if broadcast else ([to] if to is not None and to in filled else [])
+        if targets:
+            self._fields = None
         for role in targets:
             self._next += 1
             key = (self.me, self.epoch, self._next)
@@ -57,6 +62,8 @@ class TeamEvents:
     def consume(self, event: str, role: int) -> bool:
         """``role`` takes ``event``: every matching flag is consumed."""
         keys = [k for k, (e, rl) in self.pending_flags.items() if e == event and rl == role]
+        if keys:
+            self._fields = None
         for k in keys:
             del self.pending_flags[k]
             self.consumed.add(k)
@@ -67,10 +74,12 @@ class TeamEvents:
     def merge(self, b: Beacon) -> None:
         """Take in a teammate's re-sent flags and consumptions."""
         for k in b.consumed:
-            self.consumed.add(k)
+            if k not in self.consumed:
+                self.consumed.add(k)
+                self._fields = None
             self.pending_flags.pop(k, None)
-            if k[0] == self.me and k[1] == self.epoch:
-                self.own.pop(k[2], None)
+            if k[0] == self.me and k[1] == self.epoch and self.own.pop(k[2], None) is not None:
+                self._fields = None
         for ev in b.events:
             key = (b.sender, b.epoch, ev.event_id)
             if key not in self.consumed and ev.role is not None:
@@ -79,12 +88,18 @@ class TeamEvents:
     def beacon_fields(self, cycle: int) -> dict[str, object]:
         """The ``events`` and ``consumed`` fields of this robot's beacon (bounded
         by the message schema's limits: the newest ones)."""
+        hit = self._fields
+        if hit is not None and hit[0] == cycle:
+            return dict(hit[1])
         events = tuple(LatchedEvent(i, e, rl, cycle) for i, (e, rl) in sorted(self.own.items()))[-32:]
         consumed = tuple(sorted(self.consumed))[-32:]
-        return {"events": events, "consumed": consumed}
+        out: dict[str, object] = {"events": events, "consumed": consumed}
+        self._fields = (cycle, out)
+        return dict(out)
 
     def clear(self) -> None:
         """The play ended: every flag is dropped."""
         self.pending_flags.clear()
         self.own.clear()
         self.consumed.clear()
+        self._fields = None

@@ -253,7 +253,12 @@ def decode(data: bytes, key: bytes) -> Beacon:
 
     Decoding is a pure function of the bytes and the key, so results are memoised
     (:data:`DECODE_CACHE` frames): in one process, the agents of a simulated team
-    receive the same frame and check it once. Failures are not cached."""
+    receive the same frame and check it once. Failures are not cached.
+
+    A frame not seen before whose tag is right and whose body differs from an
+    accepted one only in the digits of its sequence number and cycle (a robot's
+    next beacon, as a rule) is not parsed again: :func:`_decode_like` proves it
+    equal to what :func:`_decode` returns (tested against it)."""
     if type(data) is not bytes:
         if not isinstance(data, bytes | bytearray | memoryview):
             raise MessageError(DropKind.MALFORMED, f"expected bytes, got {type(data).__name__}")
@@ -261,7 +266,14 @@ def decode(data: bytes, key: bytes) -> Beacon:
     hit = _cache.get((data, key))
     if hit is not None:
         return hit
-    msg = _decode(data, key)
+    msg = _decode_like(data, key)
+    if msg is None:
+        msg = _decode(data, key)
+        shape = _shape(data)
+        if shape is not None:
+            if len(_shapes) >= DECODE_CACHE:
+                _shapes.clear()
+            _shapes[(shape[0], key)] = msg
     if len(_cache) >= DECODE_CACHE:
         _cache.clear()
     _cache[(data, key)] = msg
@@ -269,8 +281,66 @@ def decode(data: bytes, key: bytes) -> Beacon:
 
 
 DECODE_CACHE = 256
-"""Frames whose decoded beacons are kept (a few control ticks of an 11-robot team)."""
+"""Frames whose decoded beacons are kept (a few control ticks of an 11-robot team);
+as many body shapes (:func:`_shape`)."""
 _cache: dict[tuple[bytes, bytes], Beacon] = {}
+_shapes: dict[tuple[bytes, bytes], Beacon] = {}
+"""(body shape, key) -> the beacon decoded from a frame of that shape."""
+_JSON_INT = re.compile(rb"-?(?:0|[1-9][0-9]{0,15})(?=[,}])")
+"""A JSON integer of at most 16 digits (below 2**53) ending a member of the object."""
+_SEQ, _CYC = b'"q":', b'"c":'
+
+
+def _shape(data: bytes) -> tuple[bytes, int, int] | None:
+    """The frame's body with the digits of its ``q`` (sequence number) and ``c``
+    (cycle) members cut out, and those two integers; ``None`` unless the body is
+    UTF-8 JSON text that starts with ``{"``, names each of the two keys exactly
+    once and gives each a plain JSON integer ended by ``,`` or ``}``.
+
+    Inside a JSON string a quote is escaped, so ``"q":`` in the body can only be
+    the key itself; the body is therefore the shape with the two integers put
+    back after the two keys, and two bodies of one shape differ only in them."""
+    body = data[len(MAGIC) + TAG_BYTES:]
+    if not body.startswith(b'{"'):
+        return None
+    qi = body.find(_SEQ)
+    ci = body.find(_CYC)
+    if qi < 0 or ci < 0 or body.find(_SEQ, qi + 1) >= 0 or body.find(_CYC, ci + 1) >= 0:
+        return None
+    mq = _JSON_INT.match(body, qi + 4)
+    mc = _JSON_INT.match(body, ci + 4)
+    if mq is None or mc is None:
+        return None
+    (a0, a1), (b0, b1) = sorted((mq.span(), mc.span()))
+    return body[:a0] + body[a1:b0] + body[b1:], int(mq.group()), int(mc.group())
+
+
+def _decode_like(data: bytes, key: bytes) -> Beacon | None:
+    """What :func:`_decode` returns for ``data``, if ``data`` has the tag of ``key``
+    and the shape of a body decoded before (:data:`_shapes`); ``None``: decode it.
+
+    Why it is equal: that earlier body parsed to an object that :func:`_validate`
+    accepted. This body is the same text but for the two integers, so it parses to
+    the same object but for ``q`` and ``c``, and every check of ``_validate`` but
+    their ranges, checked here, passes as before. The frame is checked as any
+    other: its own tag, its own bytes; nothing is taken on trust from the sender."""
+    if not _shapes or len(data) > MAX_MESSAGE_BYTES or not data.startswith(MAGIC):
+        return None
+    shape = _shape(data)
+    if shape is None:
+        return None
+    like = _shapes.get((shape[0], key))
+    if like is None:
+        return None
+    seq, cycle = shape[1], shape[2]
+    if not (0 <= seq <= _INT_MAX and -_INT_MAX <= cycle <= _INT_MAX):
+        return None
+    tag = data[len(MAGIC):len(MAGIC) + TAG_BYTES]
+    if not hmac.compare_digest(tag, _tag(key, data[len(MAGIC) + TAG_BYTES:])):
+        return None  # forged: _decode says so
+    return Beacon(like.team, like.sender, like.epoch, seq, cycle, like.playbook, like.vote,
+                  like.play, like.assignment, like.cost_robots, like.costs, like.events,
+                  like.consumed, like.progress)
 
 
 def _decode(data: bytes, key: bytes) -> Beacon:

@@ -219,18 +219,21 @@ class RoleRunner:
                 self.locals[k] = None
         st = self._state()
         status = None
+        # the tactic's bindings do not change until a transition fires: one context
+        # with them serves the skill's arguments and every condition of this tick
+        c = self._ctx(ctx)
         if st.action is not None:
-            status = self._run_skill(st.action, ctx)
+            status = self._run_skill(st.action, ctx, c)
         self.status = status
         for tr in st.transitions:
-            if self._fires(tr, status, ctx):
+            if self._fires(tr, status, ctx, c):
                 self._enter(tr.target, ctx)
                 break
         return status
 
-    def _run_skill(self, action: r.SkillAction, ctx: Context) -> SkillStatus:
+    def _run_skill(self, action: r.SkillAction, ctx: Context, c: Context) -> SkillStatus:
+        """Run the state's skill: ``c`` is ``ctx`` with the tactic's bindings."""
         args: dict[str, Any] = {}
-        c = self._ctx(ctx)
         for a in action.args:
             try:
                 v = self._f(a.value)(c)
@@ -243,7 +246,8 @@ class RoleRunner:
             args[a.param] = v
         return self.robot.run_skill(action.skill, args)
 
-    def _fires(self, tr: r.Transition, status: SkillStatus | None, ctx: Context) -> bool:
+    def _fires(self, tr: r.Transition, status: SkillStatus | None, ctx: Context,
+               c: Context) -> bool:
         t = tr.trigger
         if isinstance(t, ir.OnSkill):
             return status is _OUTCOME[t.outcome]
@@ -251,7 +255,7 @@ class RoleRunner:
             if tr.condition is None:
                 return False
             try:
-                return bool(self._f(tr.condition)(self._ctx(ctx)))
+                return bool(self._f(tr.condition)(c))
             except EvalError:
                 return False
         if isinstance(t, ir.OnEvent):

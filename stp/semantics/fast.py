@@ -54,10 +54,10 @@ def _getter(binding: str) -> Compiled:  # noqa: C901
         return lambda c: c.world.ball.pos
     if binding == "ball.vel":
         return lambda c: c.world.ball.vel
-    if binding == "possession":
-        return lambda c: c.world.possession.value
+    if binding == "possession":  # an enum's ``_value_`` is its ``value`` without the
+        return lambda c: c.world.possession._value_  # property's descriptor call
     if binding == "game":
-        return lambda c: c.world.game.value
+        return lambda c: c.world.game._value_
     if binding == "t_s":
         return lambda c: c.world.t_s
     parts = binding.split(".")

@@ -67,3 +67,64 @@ def test_decision_calls_are_found_in_targets_and_tactics() -> None:
     assert not all(_calls_decision(t) for t in res.tactics.values())
     sec5 = compile_file("playbooks/paper/section5.stp").resolved
     assert all(_pure_targets(p) for p in sec5.plays.values())
+
+
+def _outcome(fn, data: bytes, key: bytes):  # type: ignore[no-untyped-def]
+    from stp.runtime.messages import MessageError
+
+    try:
+        return fn(data, key)
+    except MessageError as exc:
+        return exc.kind
+
+
+def _signed(body: bytes, key: bytes) -> bytes:
+    return MAGIC + _tag(key, body) + body
+
+
+@settings(max_examples=300, deadline=None)
+@given(beacons, st.lists(st.tuples(st.integers(-2**54, 2**54), st.integers(-2**54, 2**54)),
+                         min_size=1, max_size=4),
+       st.lists(st.tuples(st.integers(0, 400), st.binary(min_size=1, max_size=3), st.booleans()),
+                max_size=4))
+def test_decoding_a_frame_like_one_seen_equals_decoding_it(
+        b: Beacon, numbers: list[tuple[int, int]], edits: list[tuple[int, bytes, bool]]) -> None:
+    """A frame whose body differs from an accepted one only in its sequence number and
+    cycle skips parsing (``messages._decode_like``): whatever the numbers, and for
+    bodies edited anywhere (signed again or not, so forged and malformed ones too),
+    ``decode`` says what the uncached ``_decode`` says."""
+    from stp.runtime import messages as m
+
+    key = b"property key"
+    m._cache.clear()
+    m._shapes.clear()
+    frames = [encode(b, key)]
+    for seq, cycle in numbers:
+        frames.append(_signed(_body_json(Beacon(
+            b.team, b.sender, b.epoch, seq, cycle, b.playbook, b.vote, b.play, b.assignment,
+            b.cost_robots, b.costs, b.events, b.consumed, b.progress)), key))
+        frames.append(_signed(_body(b).replace(f'"q":{b.seq}', f'"q":0{seq}')
+                              .replace(f'"c":{b.cycle}', f'"c":{cycle}.0').encode(), key))
+    for at, text, resign in edits:
+        body = frames[0][len(MAGIC) + 32:]
+        at %= len(body) + 1
+        body = body[:at] + text + body[at:]
+        frames.append(_signed(body, key) if resign else frames[0][:len(MAGIC) + 32] + body)
+    frames.append(_signed(_body(b).encode(), b"another key!"))
+    for f in frames + frames:
+        assert _outcome(m.decode, f, key) == _outcome(m._decode, f, key)
+
+
+def test_a_like_frame_is_not_parsed_again() -> None:
+    """The next beacon of a robot (a new sequence number and cycle) takes the fast path."""
+    from stp.runtime import messages as m
+
+    key = b"property key"
+    b = Beacon(0, 2, 1, 10, 4, PB, "A", "A", (0, 1, 2), events=(LatchedEvent(1, "go", 1, 4),))
+    m._cache.clear()
+    m._shapes.clear()
+    assert m.decode(encode(b, key), key) == b
+    nxt = Beacon(0, 2, 1, 11, 5, PB, "A", "A", (0, 1, 2), events=(LatchedEvent(1, "go", 1, 4),))
+    assert m._decode_like(encode(nxt, key), key) == nxt == m.decode(encode(nxt, key), key)
+    forged = encode(nxt, b"another key!")
+    assert m._decode_like(forged, key) is None
