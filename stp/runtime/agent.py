@@ -159,6 +159,8 @@ class Agent:
     """One robot's agent for the playbook ``playbook`` of ``res``."""
 
     _own_costs: tuple[tuple[int, ...], tuple[tuple[int, ...], ...]] | None = None
+    _tick_ctx: tuple[Context, tuple[tuple[int, int], ...] | None] | None = None
+    """This tick's condition context and the assignment's roles it was built on."""
 
     def __init__(self, res: Resolved, playbook: r.Playbook, robot: Robot, transport: Transport,
                  config: AgentConfig, *, roster: tuple[int, ...] | None = None,
@@ -241,6 +243,18 @@ class Agent:
         return Context(world, holds=self.holds, me=self.robot_id, roles=roles, now_s=now,
                        decide=self._decide)
 
+    def _play_ctx(self, world: WorldState, now: float, roles: tuple[tuple[int, int], ...],
+                  ) -> Context:
+        """The context of the running play's filled ``roles``: this tick's condition
+        context (:meth:`tick`) when it was built on the same assignment (an equal
+        context: nothing between them changes the timers or the world model)."""
+        made = self._tick_ctx
+        if made is not None and made[1] is roles and made[0].world is world \
+                and made[0].now_s == now:
+            return made[0]
+        return Context(world, holds=self.holds, me=self.robot_id, roles=dict(roles), now_s=now,
+                       decide=self._decide)
+
     def _decide(self, name: str, args: tuple[Any, ...]) -> Any:
         names = self.decision_params.get(name)
         if names is None or len(names) < len(args):
@@ -294,6 +308,9 @@ class Agent:
             safe = self._safe
             self.holds.update_items(now, [(p, safe(body, base)) for p, body in self._held])
         ctx = self._ctx(world, now)
+        cur = self.current
+        self._tick_ctx = (ctx, cur.assignment.roles if cur is not None and
+                          cur.assignment is not None else None)
         robots = play_robots(self.res, world)
         n = len(robots)
         safe = self._safe
@@ -527,8 +544,9 @@ class Agent:
                 self.runner = None
                 return None, None
             role, roles = mine, dict(cur.assignment.roles)
-        ctx = Context(world, holds=self.holds, me=self.robot_id, roles=roles, now_s=now,
-                      decide=self._decide)
+        ctx = (Context(world, holds=self.holds, me=self.robot_id, roles=roles, now_s=now,
+                       decide=self._decide) if play is self._outside_play
+               else self._play_ctx(world, now, self.current.assignment.roles))  # type: ignore[union-attr]
         rn = self.runner
         if rn is None or rn.play is not play or rn.role != role:
             opp = self.current.opponents if self.current is not None and \
