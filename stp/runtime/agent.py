@@ -519,7 +519,9 @@ class Agent:
                 return None, None
             play = self.plays[cur.name]
             mine = cur.assignment.role_of(self.robot_id)
-            if mine is None:
+            if mine is None:  # beyond the last role: no role, stand still (semantics)
+                if self.runner is not None:
+                    self.robot.run_skill(NO_DEFAULT_FALLBACK, {})
                 self.runner = None
                 return None, None
             role, roles = mine, dict(cur.assignment.roles)

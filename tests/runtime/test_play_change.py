@@ -162,3 +162,28 @@ def test_a_default_play_role_is_taken_afresh_a_selected_plays_continues() -> Non
     assert a.current is not None and not a.current.default
     a._progress[1] = (a.node.cycle or 0, RoleState(0, "wait_to_end_play", 0.0))
     assert a._takeover(a.plays[a.current.name], 1) == RoleState(0, "wait_to_end_play", 0.0)
+
+
+def test_a_robot_that_loses_its_role_stands_still() -> None:
+    """``docs/semantics.md`` ("Play robots and applicability"): a robot beyond the filled roles holds no role
+    and stands still. Robot 3 holds a role of MSLDefault; then robot 0 (the lowest
+    id, whose assignment the team follows) sees it inactive and assigns without it:
+    robot 3 is told to stop once, instead of keeping its last skill's command."""
+    agents, robots, net = _team()
+    ticks0 = _run(agents, robots, net, 0.0, 0.6, Possession.NONE)
+    assert ticks0[-1][3].role is not None
+    t = 0.6
+    for _ in range(12):
+        net.set_time(t)
+        anns = []
+        for a, rb in zip(agents, robots, strict=True):
+            w = _world(t, Possession.NONE)
+            if rb.robot_id != 3:  # the others see robot 3 inactive
+                own = tuple(RobotState(x.id, x.pos, x.heading, active=x.id != 3) for x in w.own)
+                w = WorldState(w.t_s, w.ball, own, (), w.possession)
+            rb.w = w
+            anns.append(a.tick(t))
+        t = round(t + 0.05, 6)
+    assert anns[3].role is None
+    after = [skill for tt, skill in robots[3].skills if tt >= 0.6]
+    assert after.count("stop") == 1 and after[-1] == "stop", after
