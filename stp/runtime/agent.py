@@ -159,6 +159,8 @@ class Agent:
     """One robot's agent for the playbook ``playbook`` of ``res``."""
 
     _own_costs: tuple[tuple[int, ...], tuple[tuple[int, ...], ...]] | None = None
+    _progress_sent: RoleProgress | None = None
+    """The role progress of the last beacon (reused while it is the same)."""
     _tick_ctx: tuple[Context, tuple[tuple[int, int], ...] | None] | None = None
     """This tick's condition context and the assignment's roles it was built on."""
 
@@ -353,9 +355,13 @@ class Agent:
             extra["assignment"] = cur.assignment.as_list(n_roles)
             if self._own_costs is not None:
                 extra["cost_robots"], extra["costs"] = self._own_costs
-        if self.runner is not None and self.runner.play is not self._outside_play:
-            extra["progress"] = RoleProgress(self.runner.role, self.runner.tactic,
-                                             self.runner.state or "start")
+        rn = self.runner
+        if rn is not None and rn.play is not self._outside_play:
+            pg = self._progress_sent
+            st = rn.state or "start"
+            if pg is None or pg.role != rn.role or pg.tactic != rn.tactic or pg.state != st:
+                pg = self._progress_sent = RoleProgress(rn.role, rn.tactic, st)
+            extra["progress"] = pg
         extra.update(self.events.beacon_fields(cycle))
         self.transport.send(self.node.frame(**extra))
         role = cur.assignment.role_of(self.robot_id) if cur and cur.assignment else None

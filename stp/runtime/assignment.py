@@ -191,12 +191,14 @@ def assign(robots: Sequence[int], roles: Sequence[RoleSpec], cost: Sequence[Sequ
     if len(cost) != len(robots) or any(len(row) < n for row in cost):
         raise ConfigError(f"cost matrix must be {len(robots)} x {len(roles)}")
     # plain lists while the matrix is small and edited (numpy only for the solver)
-    m = [[int(x) for x in row[:n]] for row in cost]
+    m = [list(map(int, row[:n])) for row in cost]
     if switch_cost:
         pairs_held = set(previous.roles if previous is not None else ()) | set(held)
+        row_of = {rob: i for i, rob in enumerate(robots)}
         for prole, rob in sorted(pairs_held):
-            if rob in robots and prole < n:
-                m[robots.index(rob)][prole] -= switch_cost
+            i = row_of.get(rob)
+            if i is not None and prole < n:
+                m[i][prole] -= switch_cost
     # pinned roles whose robot plays: fixed; the rest solved
     fixed_pairs: list[tuple[int, int]] = []
     free_rows = list(range(len(robots)))

@@ -311,7 +311,10 @@ def _shape(data: bytes) -> tuple[bytes, int, int] | None:
     mc = _JSON_INT.match(body, ci + 4)
     if mq is None or mc is None:
         return None
-    (a0, a1), (b0, b1) = sorted((mq.span(), mc.span()))
+    if ci < qi:  # the encoder's sorted keys put `c` first
+        a0, a1, b0, b1 = ci + 4, mc.end(), qi + 4, mq.end()
+    else:
+        a0, a1, b0, b1 = qi + 4, mq.end(), ci + 4, mc.end()
     return body[:a0] + body[a1:b0] + body[b1:], int(mq.group()), int(mc.group())
 
 
