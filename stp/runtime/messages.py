@@ -289,19 +289,24 @@ _shapes: dict[tuple[bytes, bytes], Beacon] = {}
 _JSON_INT = re.compile(rb"-?(?:0|[1-9][0-9]{0,15})(?=[,}])")
 """A JSON integer of at most 16 digits (below 2**53) ending a member of the object."""
 _SEQ, _CYC = b'"q":', b'"c":'
+_NOT_PLAIN = re.compile(rb"[\\ \t\n\r]")
+"""A backslash or JSON white space."""
 
 
 def _shape(data: bytes) -> tuple[bytes, int, int] | None:
     """The frame's body with the digits of its ``q`` (sequence number) and ``c``
     (cycle) members cut out, and those two integers; ``None`` unless the body is
-    UTF-8 JSON text that starts with ``{"``, names each of the two keys exactly
-    once and gives each a plain JSON integer ended by ``,`` or ``}``.
+    UTF-8 JSON text that starts with ``{"``, has no backslash and no white space
+    (the encoder writes neither), names each of the two keys exactly once and gives
+    each a plain JSON integer ended by ``,`` or ``}``.
 
-    Inside a JSON string a quote is escaped, so ``"q":`` in the body can only be
-    the key itself; the body is therefore the shape with the two integers put
-    back after the two keys, and two bodies of one shape differ only in them."""
+    Without backslashes no string holds a quote or an escaped key (``"\\u0071"`` is
+    ``"q"`` too), and without white space every key is followed at once by its
+    colon; so ``"q":`` in the body is the key ``q`` and nothing else, the body is
+    the shape with the two integers put back after the two keys, and two bodies of
+    one shape differ only in them."""
     body = data[len(MAGIC) + TAG_BYTES:]
-    if not body.startswith(b'{"'):
+    if not body.startswith(b'{"') or _NOT_PLAIN.search(body) is not None:
         return None
     qi = body.find(_SEQ)
     ci = body.find(_CYC)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import hashlib
 import hmac
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -128,3 +129,21 @@ def test_a_like_frame_is_not_parsed_again() -> None:
     assert m._decode_like(encode(nxt, key), key) == nxt == m.decode(encode(nxt, key), key)
     forged = encode(nxt, b"another key!")
     assert m._decode_like(forged, key) is None
+
+
+@pytest.mark.parametrize("second", [b'"\\u0071":9', b'"q" :9', b'"q": 9', b'"\\u0063":9',
+                                    b'"c"\n:9'])
+def test_a_key_written_twice_in_another_spelling_is_parsed(second: bytes) -> None:
+    """JSON keeps the last of two equal keys, and ``"\\u0071"`` and ``"q" :`` are the key
+    ``q`` too: a body with such a second key never takes the fast path."""
+    from stp.runtime import messages as m
+
+    key = b"property key"
+    m._cache.clear()
+    m._shapes.clear()
+    b = Beacon(0, 2, 1, 10, 4, PB, "A")
+    for seq in (10, 11):
+        body = _body(Beacon(0, 2, 1, seq, 4, PB, "A")).encode()[:-1] + b"," + second + b"}"
+        f = _signed(body, key)
+        assert _outcome(m.decode, f, key) == _outcome(m._decode, f, key)
+    assert b.seq == 10
