@@ -334,7 +334,8 @@ class Agent:
                 extra["cost_robots"], extra["costs"] = self._own_costs
         if self.runner is not None and self.runner.play is not self._outside_play:
             extra["progress"] = RoleProgress(self.runner.role, self.runner.tactic,
-                                             self.runner.state or "start")
+                                             self.runner.state or "start",
+                                             round(self.runner.entered_s * 1000))
         extra.update(self.events.beacon_fields(cycle))
         self.transport.send(self.node.frame(**extra))
         role = cur.assignment.role_of(self.robot_id) if cur and cur.assignment else None
@@ -551,7 +552,10 @@ class Agent:
             return
         seen = self._progress.get(pr.role)
         if seen is None or b.cycle >= seen[0]:
-            self._progress[pr.role] = (b.cycle, RoleState(pr.tactic, pr.state, 0.0))
+            # the time the role entered the state (the team's clock): a takeover
+            # continues the state, so its `after` timers count from then
+            self._progress[pr.role] = (b.cycle, RoleState(pr.tactic, pr.state,
+                                                          pr.entered_ms / 1000))
 
     def _takeover(self, play: r.Play, role: int) -> RoleState | None:
         """The role's current state as its previous holder last reported it; none

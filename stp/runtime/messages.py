@@ -85,12 +85,15 @@ class LatchedEvent:
 
 @dataclass(frozen=True, slots=True)
 class RoleProgress:
-    """Where the sender's role stands: tactic index in the role's sequence and the
-    state name, so that a robot taking the role over continues from there."""
+    """Where the sender's role stands: tactic index in the role's sequence, the
+    state name, and when the role entered that state (``entered_ms``, milliseconds
+    on the team's clock), so that a robot taking the role over continues from there,
+    its ``after`` timers included (``docs/semantics.md``, "Events")."""
 
     role: int
     tactic: int
     state: str
+    entered_ms: int
 
 
 @dataclass(frozen=True, slots=True)
@@ -192,7 +195,8 @@ def _body(msg: Beacon) -> str:
     p.append('"e":' + _jint(msg.epoch))
     g = msg.progress
     if g is not None:
-        p.append(f'"g":[{_jint(g.role)},{_jint(g.tactic)},{_jstr(g.state)}]')
+        p.append(f'"g":[{_jint(g.role)},{_jint(g.tactic)},{_jstr(g.state)},'
+                 f'{_jint(g.entered_ms)}]')
     p.append('"h":' + _jstr(msg.playbook))
     if msg.consumed:
         p.append('"k":[' + ",".join(map(_ints_json, msg.consumed)) + "]")
@@ -242,7 +246,8 @@ def _body_json(msg: Beacon) -> bytes:
     if msg.consumed:
         d["k"] = [list(c) for c in msg.consumed]
     if msg.progress is not None:
-        d["g"] = [msg.progress.role, msg.progress.tactic, msg.progress.state]
+        d["g"] = [msg.progress.role, msg.progress.tactic, msg.progress.state,
+                  msg.progress.entered_ms]
     return json.dumps(d, separators=(",", ":"), sort_keys=True).encode()
 
 
@@ -410,12 +415,14 @@ def _validate(d: object) -> Beacon:
     progress = None
     if "g" in d:
         g = d["g"]
-        if not isinstance(g, list) or len(g) != 3:
-            raise _bad("g", "[role, tactic, state]", g)
-        r, tac, st = g
+        if not isinstance(g, list) or len(g) != 4:
+            raise _bad("g", "[role, tactic, state, entered ms]", g)
+        r, tac, st, ent = g
         if type(r) is not int or not 0 <= r < MAX_ROBOTS or type(tac) is not int or not 0 <= tac < 256:
             raise _bad("g", "role and tactic indices", g)
-        progress = RoleProgress(r, tac, _name(st, "g"))
+        if type(ent) is not int or abs(ent) > _INT_MAX:
+            raise _bad("g", "the state's entry time in milliseconds", g)
+        progress = RoleProgress(r, tac, _name(st, "g"), ent)
     return Beacon(team, sender, epoch, seq, cycle, h, vote, play, assignment, cost_robots, costs,
                   tuple(events), tuple(consumed), progress)
 

@@ -21,7 +21,14 @@ z2-a1-stp (was: 4fc15594ced47330) on purpose; outcomes other than z1-a55's
 duration are unchanged. The default arm's pins did not move. Then the rule that
 the default play is regular game play, whose roles are taken afresh (no takeover;
 ``docs/semantics.md``, "Events"), moved z1-a55-stp once more (was: 3.63 s,
-07f4e42952ac5d08): that attack runs the default play before its zone play."""
+07f4e42952ac5d08): that attack runs the default play before its zone play.
+
+Updated again when a takeover began to continue the state's `after` timers from
+the role's entry into the state (``docs/semantics.md``, "Events"; the beacons did
+not carry the entry time, so the new holder measured the timers from 0 s and they
+fired at once): z2-a40-stp moved on purpose (was: 09a814eedbfdfa5d; outcome,
+passes and duration unchanged). In seed 0's 120 STP attacks that change
+moved 49 trajectories and no outcome."""
 
 from __future__ import annotations
 
@@ -35,7 +42,7 @@ PINS = [
     (1, 23, "stp", "lost", 0, 2.86, "MSLDefault+AttackWithThree", "5eb7ae14e64ed1ec"),
     (1, 55, "stp", "lost", 1, 3.32, "MSLDefault+AttackWithThree", "4e4e239b55d731fa"),
     (1, 55, "default", "lost", 1, 2.89, "MSLDefault", "992cdecd759bca20"),
-    (2, 40, "stp", "possession", 0, 5.24, "MSLDefault+AttackFromZone2", "09a814eedbfdfa5d"),
+    (2, 40, "stp", "possession", 0, 5.24, "MSLDefault+AttackFromZone2", "2bbf12a17480423b"),
     (2, 1, "stp", "goal", 1, 5.26, "MSLDefault+AttackFromZone2", "b888f318ea7e8834"),
 ]
 

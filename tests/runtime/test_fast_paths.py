@@ -34,7 +34,8 @@ beacons = st.builds(
                               st.none() | st.integers(0, 31), st.integers(-10**6, 10**6)),
                     max_size=4).map(tuple),
     consumed=st.lists(st.tuples(ints, ints, ints), max_size=4).map(tuple),
-    progress=st.none() | st.builds(RoleProgress, st.integers(0, 31), st.integers(0, 255), names))
+    progress=st.none() | st.builds(RoleProgress, st.integers(0, 31), st.integers(0, 255), names,
+                                   st.integers(-2**53 + 1, 2**53 - 1)))
 
 
 @settings(max_examples=400, deadline=None)

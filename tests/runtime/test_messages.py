@@ -44,7 +44,7 @@ def test_round_trip_of_every_field() -> None:
     b = _beacon(vote="AttackWithThree", play="Default", assignment=(3, -1, 2),
                 cost_robots=(2, 3), costs=((1, 2, 3), (4, 5, 6)),
                 events=(LatchedEvent(9, "pass", 2, 41), LatchedEvent(10, "go", None, 42)),
-                consumed=((3, 1, 4),), progress=RoleProgress(1, 0, "give_pass"))
+                consumed=((3, 1, 4),), progress=RoleProgress(1, 0, "give_pass", 12_350))
     data = encode(b, KEY)
     assert data.startswith(MAGIC)
     assert decode(data, KEY) == b
@@ -82,6 +82,9 @@ def _frame(body: bytes) -> bytes:
     _frame(b'{"t":1,"s":2,"e":5,"q":7,"c":42,"h":"' + PB.encode() + b'","c":NaN}'),
     _frame(b'{"t":1,"s":2,"e":5,"q":7,"c":42,"h":"' + PB.encode() + b'","r":[1]}'),
     _frame(b'{"t":1,"s":2,"e":5,"q":7,"c":42,"h":"' + PB.encode() + b'","x":[[1,"p",99,0]]}'),
+    _frame(b'{"g":[1,0,"give_pass"],"t":1,"s":2,"e":5,"q":7,"c":42,"h":"' + PB.encode() + b'"}'),
+    _frame(b'{"g":[1,0,"give_pass",1.5],"t":1,"s":2,"e":5,"q":7,"c":42,"h":"' + PB.encode()
+           + b'"}'),
     _frame(b"[" * 100000),
     b"\xff" * (MAX_MESSAGE_BYTES + 1),
 ])

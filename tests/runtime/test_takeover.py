@@ -60,3 +60,66 @@ def test_an_emit_to_a_decision_addresses_the_role_the_robot_holds() -> None:
     rn = RoleRunner(cr.resolved, cr.resolved.plays["P"], 0, WorldRobot(5, _world(0.0)), latch)
     rn.start(ctx)
     assert latch.pending(2) == ("pass",) and not latch.pending(7)
+
+
+def test_a_takeover_continues_the_state_from_when_the_role_entered_it() -> None:
+    # docs/semantics.md, "Events": tactic state belongs to the role, and continuing is
+    # not entering the state again; so an `after d` of the state counts from the
+    # role's entry into it (docs/language.md: "d s since entering the state"), not
+    # from the takeover, and not from any other time. The clock starts at 100 s so
+    # that a timer measured from any earlier reference would already have run out.
+    import numpy as np
+
+    from stp.runtime.agent import Agent, AgentConfig, decision_params
+    from stp.runtime.network import SimulatedNetwork
+    from stp.world import BallState, Possession, RobotState, WorldState
+
+    from .test_agent import ScriptedRobot
+
+    res = COMP.resolved
+    pb = res.playbook("section5")
+    pos = {0: (0.0, -10.5), 1: (0.5, -5.5), 2: (-4.0, 1.0), 3: (4.0, 1.0)}
+
+    def world(t: float) -> WorldState:
+        own = tuple(RobotState(i, pos[i], 1.57) for i in range(4))
+        return WorldState(t, BallState((0.0, -5.0)), own, (), Possession.OURS)
+
+    net = SimulatedNetwork((0, 1, 2, 3), np.random.default_rng(0))
+    cfg = AgentConfig(key=b"section5 team key")
+    robots = [ScriptedRobot(i, world(100.0)) for i in range(4)]
+    agents = [Agent(res, pb, rb, net.endpoint(rb.robot_id), cfg, roster=(0, 1, 2, 3),
+                    decision_params=decision_params(COMP.program)) for rb in robots]
+
+    def run(t0: float, t1: float) -> None:
+        t = t0
+        while t < t1 - 1e-9:
+            net.set_time(t)
+            for a, rb in zip(agents, robots, strict=True):
+                rb.w = world(t)
+                a.tick(t)
+            t = round(t + 0.05, 6)
+
+    run(100.0, 101.5)
+    main, assist = agents[1].runner, agents[2].runner
+    assert main is not None and (main.role, main.state) == (1, "wait_to_end_play")
+    assert assist is not None and (assist.role, assist.state) == (2, "receive")
+    main_entered, assist_entered = main.entered_s, assist.entered_s
+    assert 100.0 < main_entered < 101.5 and 100.0 < assist_entered < 101.5
+    # robots 1 and 2 trade places: the zone play's precondition holds, so the roles
+    # are reassigned (Algorithm 1, lines 2-5) and each robot takes over the other's
+    pos[1], pos[2] = (-4.0, 1.0), (0.3, -5.2)
+    run(101.5, 101.8)
+    took_main, took_assist = agents[2].runner, agents[1].runner
+    assert took_main is not None and took_assist is not None
+    assert (took_main.role, took_main.state) == (1, "wait_to_end_play")
+    # `after 2 -> wait_to_end_play` has not run out since the role entered the state
+    assert abs(took_main.entered_s - main_entered) < 1e-3
+    # `after 4 -> position` neither: robot 1 continues to wait for the ball in receive
+    assert (took_assist.role, took_assist.state) == (2, "receive")
+    assert abs(took_assist.entered_s - assist_entered) < 1e-3
+    # and the timers run on from the role's entry: 2 s after it the AttackerMain
+    # re-enters its state, 4 s after it the assist gives up waiting
+    run(101.8, main_entered + 2.1)
+    assert agents[2].runner is took_main and abs(took_main.entered_s - main_entered - 2) < 0.06
+    run(round(main_entered + 2.1, 6), assist_entered + 4.1)
+    assert agents[1].runner is took_assist and took_assist.state == "position"
