@@ -71,3 +71,22 @@ def test_a_bad_history_file_is_a_clear_error(tmp_path: Path, data: str, message:
 
 def test_the_history_file_is_plain_json() -> None:
     assert "runs" in json.loads(HISTORY_FILE.read_text())
+
+
+def test_the_docs_table_shows_every_shipped_run_as_recorded() -> None:
+    # docs/experiments.md, "What it found here": one row per run of fix_history.json
+    import re
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "experiments.md").read_text()
+    rows = {}
+    for m in re.finditer(r"^\| (\d) \| ([0-9a-f]{7}) \(([^)]*)\) \| (.*) \|$", text, flags=re.M):
+        rows[(int(m.group(1)), m.group(2))] = [c.strip() for c in m.group(4).split("|")]
+    for r in load_history():
+        cells = rows.get((r.seed, r.commit[:7]))
+        assert cells is not None, (r.seed, r.commit)
+        want = []
+        for _, z in r.zones:
+            ga = [z.count(a, "goal") + z.count(a, "attempt") for a in ("stp", "default")]
+            want += [f"{ga[0]} / {ga[1]}", f"{z.count('stp', 'lost')} / {z.count('default', 'lost')}"]
+        got = [cells[0].split(" (")[0], cells[1], cells[2].split(" (")[0], cells[3]]
+        assert got == want, (r.seed, r.commit, got, want)

@@ -1,7 +1,9 @@
 """Taking over a role continues its state (``docs/semantics.md``, "Events"): the new
 holder does not enter the state again, so its emits are not sent a second time;
 and a role's state outlives its old holder's next beacon, which may already report
-another role. Both were found by the conformance test (``test_conformance.py``)."""
+another role. Both were found by the conformance test (``test_conformance.py``).
+The state's ``after`` timers run on from the role's entry into the state (found while
+tracing the experiment's takeovers, ``docs/experiments.md``)."""
 
 from __future__ import annotations
 
@@ -65,9 +67,9 @@ def test_an_emit_to_a_decision_addresses_the_role_the_robot_holds() -> None:
 def test_a_takeover_continues_the_state_from_when_the_role_entered_it() -> None:
     # docs/semantics.md, "Events": tactic state belongs to the role, and continuing is
     # not entering the state again; so an `after d` of the state counts from the
-    # role's entry into it (docs/language.md: "d s since entering the state"), not
-    # from the takeover, and not from any other time. The clock starts at 100 s so
-    # that a timer measured from any earlier reference would already have run out.
+    # role's entry into it (docs/language.md: `after 3.5` is "3.5 s since entering the
+    # state"), not from the takeover, and not from any other time. The clock starts at
+    # 100 s so that a timer measured from any earlier reference would have run out.
     import numpy as np
 
     from stp.runtime.agent import Agent, AgentConfig, decision_params
