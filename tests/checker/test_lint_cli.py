@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from stp.cli import main
+from stp.lang.loader import compile_file
 from tests.lang._schema import errors
 
 from .conftest import FIXTURES, ROOT
@@ -27,6 +28,24 @@ def test_shipped_playbooks_lint_clean(capsys: pytest.CaptureFixture[str]) -> Non
     doc = json.loads(out)
     assert errors(doc, SCHEMA, SCHEMA) == []
     assert doc["summary"]["severities"]["error"] == 0
+    assert any(f.endswith("playbooks/msl11_match.stp") for f in doc["summary"]["files"])
+
+
+def test_the_11_a_side_playbook_has_nothing_above_note(capsys: pytest.CaptureFixture[str]) -> None:
+    # playbooks/msl11_match.stp (eleven robots a side, docs/runtime.md "Speed"):
+    # it compiles, and the checker finds no error and no warning in it
+    rc, out, _ = _lint(capsys, str(ROOT / "playbooks/msl11_match.stp"), "--format", "json",
+                       "--fail-level", "warning")
+    doc = json.loads(out)
+    assert rc == 0, [d["message"] for d in doc["diagnostics"] if d["severity"] != "note"]
+    assert doc["summary"]["severities"]["error"] == doc["summary"]["severities"]["warning"] == 0
+    cr = compile_file(ROOT / "playbooks/msl11_match.stp")
+    assert cr.ok and cr.resolved.team.own == 11
+    pb = cr.resolved.playbook("msl11_match")
+    assert len(pb.plays) == 7 and pb.default_play == "Shape11"
+    for name in [n for n, _ in pb.plays] + ["Shape11"]:
+        play = cr.resolved.plays[name]
+        assert len(play.roles) == 11 and play.roles[0].pinned_robot == 1, name
 
 
 def test_table2_nothing_above_note(capsys: pytest.CaptureFixture[str]) -> None:
