@@ -359,8 +359,10 @@ class Agent:
         if rn is not None and rn.play is not self._outside_play:
             pg = self._progress_sent
             st = rn.state or "start"
-            if pg is None or pg.role != rn.role or pg.tactic != rn.tactic or pg.state != st:
-                pg = self._progress_sent = RoleProgress(rn.role, rn.tactic, st)
+            ms = round(rn.entered_s * 1000)
+            if (pg is None or pg.role != rn.role or pg.tactic != rn.tactic or pg.state != st
+                    or pg.entered_ms != ms):
+                pg = self._progress_sent = RoleProgress(rn.role, rn.tactic, st, ms)
             extra["progress"] = pg
         extra.update(self.events.beacon_fields(cycle))
         self.transport.send(self.node.frame(**extra))
@@ -578,12 +580,14 @@ class Agent:
         if pr is None:
             return
         seen = self._progress.get(pr.role)
-        if seen is None:
-            self._progress[pr.role] = (b.cycle, RoleState(pr.tactic, pr.state, 0.0))
-        elif b.cycle >= seen[0]:
-            st = seen[1]
-            if st.tactic != pr.tactic or st.state != pr.state:
-                st = RoleState(pr.tactic, pr.state, 0.0)  # else: the same value, kept
+        if seen is None or b.cycle >= seen[0]:
+            # the time the role entered the state (the team's clock): a takeover
+            # continues the state, so its `after` timers count from then
+            entered = pr.entered_ms / 1000
+            st = seen[1] if seen is not None else None
+            if (st is None or st.tactic != pr.tactic or st.state != pr.state
+                    or st.entered_s != entered):
+                st = RoleState(pr.tactic, pr.state, entered)  # else: the same value, kept
             self._progress[pr.role] = (b.cycle, st)
 
     def _takeover(self, play: r.Play, role: int) -> RoleState | None:
