@@ -1,6 +1,6 @@
 """Tactic state machines and the roles of a play (``docs/checker.md``, "Tactics").
 
-Graphs are networkx ``DiGraph``s of one tactic's states over its *live*
+Graphs (:class:`~stp.checker.digraph.DiGraph`) are of one tactic's states over its *live*
 transitions. A transition is dead when its guard is unsatisfiable under the domain
 constraints (and, per play, under the play's invariant), when it waits for a skill
 outcome the state's skill never reports, or when it waits for an event no tactic
@@ -17,7 +17,6 @@ import functools
 from dataclasses import dataclass
 from typing import Any
 
-import networkx as nx
 import z3
 
 from stp.diagnostics import Related
@@ -26,6 +25,7 @@ from stp.lang.ir import resolved as r
 from stp.lang.loader import PRELUDE_DISPLAY
 
 from .context import Analysis
+from .digraph import DiGraph, descendants, shortest_path
 from .findings import Finding, make
 
 __all__ = ["check_tactics", "tactic_graph", "dead_transitions", "is_hold", "emitted_events",
@@ -87,15 +87,15 @@ def dead_transitions(an: Analysis, t: r.Tactic, invariant: r.Expr | None = None,
     return out
 
 
-def tactic_graph(t: r.Tactic, dead: dict[tuple[str, int], Dead]) -> nx.DiGraph:
-    """The tactic's states and live transitions (edge attribute ``trigger``)."""
-    g = nx.DiGraph()
+def tactic_graph(t: r.Tactic, dead: dict[tuple[str, int], Dead]) -> DiGraph[str]:
+    """The tactic's states and live transitions."""
+    g: DiGraph[str] = DiGraph()
     for st in t.states:
         g.add_node(st.name)
     for st in t.states:
         for i, tr in enumerate(st.transitions):
-            if (st.name, i) not in dead and not g.has_edge(st.name, tr.target):
-                g.add_edge(st.name, tr.target, trigger=trigger_text(tr.trigger))
+            if (st.name, i) not in dead:
+                g.add_edge(st.name, tr.target)
     return g
 
 
@@ -146,7 +146,7 @@ def _tactic_findings(t: r.Tactic, dead: dict[tuple[str, int], Dead],
             out.append(make("stuck-state", st.span,
                             f"`{t.name}.{st.name}` is stuck{where}: all its transitions are dead",
                             plays=plays, key=f"{t.name}.{st.name}"))
-    reach = nx.descendants(g, t.initial) | {t.initial}
+    reach = descendants(g, t.initial) | {t.initial}
     for st in t.states:
         if st.name not in reach:
             out.append(make("unreachable-state", st.span,
@@ -159,8 +159,8 @@ def _tactic_findings(t: r.Tactic, dead: dict[tuple[str, int], Dead],
         for st in t.states:
             if st.name not in reach or st.name in ends or st.name in stuck:
                 continue
-            if not (nx.descendants(g, st.name) & ends):
-                path = nx.shortest_path(g, t.initial, st.name)
+            if not (descendants(g, st.name) & ends):
+                path = shortest_path(g, t.initial, st.name)
                 out.append(make(
                     "no-exit", st.span,
                     f"from `{t.name}.{st.name}` no terminal state can be reached{where} "

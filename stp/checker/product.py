@@ -56,7 +56,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-import networkx as nx
 import z3
 
 from stp.lang import ir
@@ -64,6 +63,7 @@ from stp.lang.ir import resolved as r
 from stp.semantics import filled_roles
 
 from .context import Analysis
+from .digraph import DiGraph, strongly_connected_components
 from .findings import Finding, make
 from .fsm import Dead, dead_transitions, emitted_events, size_witness, team_sizes, trigger_text
 
@@ -371,11 +371,11 @@ def quotient(model: Model) -> Model:
     position is always a class of its own (it leaves only on events)."""
     roles = []
     for rm in model.roles:
-        g = nx.DiGraph()
+        g: DiGraph[int] = DiGraph()
         g.add_nodes_from(range(len(rm.positions)))
         g.add_edges_from((p, m.target) for p, ms in enumerate(rm.moves) for m in ms
                          if m.quiet and m.target != p)
-        comps = sorted((sorted(c) for c in nx.strongly_connected_components(g)),
+        comps = sorted((sorted(c) for c in strongly_connected_components(g)),
                        key=lambda c: c[0])
         cls = {p: k for k, c in enumerate(comps) for p in c}
         moves: list[tuple[Move, ...]] = []
