@@ -16,6 +16,7 @@ from fractions import Fraction
 from typing import Any
 
 import z3
+from z3 import z3core as _C
 
 from stp.geometry import Disc as GeoDisc
 from stp.lang.ir import resolved as r
@@ -113,9 +114,50 @@ def _val(model: z3.ModelRef, v: Any) -> Any:
         if a is None and b is None:
             return None
         return (a if a is not None else Fraction(0), b if b is not None else Fraction(0))
-    x = _model_value(model, v)
-    if x is None:
+    # The last model read stays alive until another is read, as it did when the
+    # model's values were cached per model: what z3 frees, and when, decides the ids
+    # of the terms it makes next and so the models of later queries, and witnesses
+    # are compared byte for byte with the checker before this fast path.
+    _LAST_MODEL[0] = model
+    d = _const_decl(v)
+    if d is None:
         return None
+    # read through z3's C interface: a witness reads a few hundred values, and the
+    # Python wrappers (an object per value, per test and per numerator) were most of
+    # the time of a consensus finding's witness pair
+    ctx = model.ctx.ref()
+    a = _C.Z3_model_get_const_interp(ctx, model.model, d.ast)
+    if a.value is None:
+        return None
+    if _C.Z3_is_numeral_ast(ctx, a):
+        kind = _C.Z3_get_sort_kind(ctx, _C.Z3_get_sort(ctx, a))
+        if kind == z3.Z3_INT_SORT:
+            return Fraction(int(_C.Z3_get_numeral_string(ctx, a)))
+        if kind == z3.Z3_REAL_SORT:
+            return Fraction(_part(ctx, _C.Z3_get_numerator(ctx, a)),
+                            _part(ctx, _C.Z3_get_denominator(ctx, a)))
+    b = _C.Z3_get_bool_value(ctx, a)
+    if b == z3.Z3_L_TRUE:
+        return True
+    if b == z3.Z3_L_FALSE:
+        return False
+    return _slow_val(z3.z3._to_expr_ref(a, model.ctx))
+
+
+def _part(ctx: Any, n: Any) -> int:
+    """A numerator or denominator z3 has just made, read and released as z3's
+    ``RatNumRef.numerator_as_long`` does (making and releasing the same terms in the
+    same order keeps z3's term ids as they were; see :func:`_val`)."""
+    _C.Z3_inc_ref(ctx, n)
+    try:
+        return int(_C.Z3_get_numeral_string(ctx, n))
+    finally:
+        _C.Z3_dec_ref(ctx, n)
+
+
+def _slow_val(x: Any) -> Any:
+    """A model value through z3's Python interface (what :func:`_val` does not read
+    directly: algebraic numbers, other sorts)."""
     if z3.is_true(x):
         return True
     if z3.is_false(x):
@@ -129,52 +171,27 @@ def _val(model: z3.ModelRef, v: Any) -> Any:
     return None
 
 
-_NAMES: dict[int, tuple[z3.ModelRef, frozenset[str]]] = {}
-_VALUES: dict[int, tuple[z3.ModelRef, dict[str, Any]]] = {}
-_VAR_NAMES: dict[int, tuple[Any, str | None]] = {}
+_DECLS: dict[int, tuple[Any, Any]] = {}
+_LAST_MODEL: list[Any] = [None]
 
 
-def _var_name(v: Any) -> str | None:
-    """The name of a z3 constant (cached by object: the encoding's variables live as
-    long as it does; the entry keeps its object alive, so the id is not reused)."""
-    hit = _VAR_NAMES.get(id(v))
+def _const_decl(v: Any) -> Any:
+    """The declaration of ``v`` if it is an uninterpreted constant (a variable), else
+    ``None`` (cached by object: the encoding's variables live as long as it does;
+    the entry keeps its object alive, so the id is not reused)."""
+    hit = _DECLS.get(id(v))
     if hit is None or hit[0] is not v:
+        d = None
         try:
-            name: str | None = v.decl().name()
+            if z3.is_const(v) and v.decl().kind() == z3.Z3_OP_UNINTERPRETED:
+                d = v.decl()
         except (z3.Z3Exception, AttributeError):
-            name = None
-        hit = (v, name)
-        if len(_VAR_NAMES) > 200_000:
-            _VAR_NAMES.clear()
-        _VAR_NAMES[id(v)] = hit
+            d = None
+        hit = (v, d)
+        if len(_DECLS) > 200_000:
+            _DECLS.clear()
+        _DECLS[id(v)] = hit
     return hit[1]
-
-
-def _model_value(model: z3.ModelRef, v: Any) -> Any:
-    """The model's value of the constant ``v`` (``None``: the model leaves it free);
-    the model's assignments are read once per model."""
-    hit = _VALUES.get(id(model))
-    if hit is None or hit[0] is not model:
-        _VALUES.clear()
-        hit = (model, {d.name(): d for d in model.decls() if d.arity() == 0})
-        _VALUES[id(model)] = hit
-    name = _var_name(v)
-    d = hit[1].get(name) if name is not None else None
-    if d is None:
-        return None
-    return model.get_interp(d)
-
-
-def _in_model(model: z3.ModelRef, v: Any) -> bool:
-    hit = _NAMES.get(id(model))
-    if hit is None or hit[0] is not model:
-        _NAMES.clear()
-        hit = (model, frozenset(d.name() for d in model.decls()))
-        _NAMES[id(model)] = hit
-    try:
-        return v.decl().name() in hit[1]
-    except z3.Z3Exception:
-        return False
 
 
 # Default spots for robots the finding says nothing about: spread over each half,
