@@ -435,31 +435,46 @@ def _may_emit(moves: tuple[tuple[Move, ...], ...]) -> tuple[int, ...]:
     return tuple(out)
 
 
+def _others(keeps: list[int]) -> list[int]:
+    """Per role, the OR of the other roles' entries of ``keeps``."""
+    n = len(keeps)
+    before = [0] * (n + 1)
+    for i in range(n):
+        before[i + 1] = before[i] | keeps[i]
+    after = 0
+    out = [0] * n
+    for i in range(n - 1, -1, -1):
+        out[i] = before[i] | after
+        after |= keeps[i]
+    return out
+
+
 def _ample(model: Model, emit_future: list[tuple[int, ...]], pos: tuple[int, ...], fl: int,
-           index: dict[State, int]) -> list[tuple[int, Move, int, State]] | None:
+           index: dict[State, int], keep_other: list[int]) -> list[tuple[int, Move, int, State]] | None:
     """The moves of one role that commute with everything the other roles can still
     do (it consumes no flag another role may set, and sets no flag another role may
-    still consume), if they all lead to new states (the cycle proviso)."""
+    still consume), if they all lead to new states (the cycle proviso).
+    ``keep_other``: per role, the other roles' kept flags at ``pos``."""
     roles = model.roles
+    emit_other = _others([emit_future[rj][pos[rj]] for rj in range(len(roles))])
     for ri, rm in enumerate(roles):
         moves = rm.moves[pos[ri]]
         if not moves:
             continue
-        keep = emit = 0
-        for rj, other in enumerate(roles):
-            if rj != ri:
-                keep |= other.keep[pos[rj]]
-                emit |= emit_future[rj][pos[rj]]
+        keep = keep_other[ri]
+        emit = emit_other[ri]
         if any(m.need & emit or any(e & keep for e in m.emits) for m in moves):
             continue
         out = []
+        rkeep = rm.keep
         for m in moves:
             if m.need and not fl & m.need:
                 continue
             base = fl & ~m.need
             p2 = (*pos[:ri], m.target, *pos[ri + 1:])
+            mask = keep | rkeep[m.target]  # _norm(model, p2, .)
             for k, em in enumerate(m.emits):
-                out.append((ri, m, k, (p2, _norm(model, p2, base | em))))
+                out.append((ri, m, k, (p2, (base | em) & mask)))
         if out and all(x[3] not in index for x in out):
             return out
     return None
@@ -496,22 +511,25 @@ def _search(model: Model, reduce: bool, limit: int | None) -> Product | None:
         if limit is not None and len(states) > limit:
             return None
         pos, fl = states[i]
+        keep_other = _others([rm.keep[p] for rm, p in zip(roles, pos, strict=True)])
         cand: list[tuple[int, Move, int, State]] | None = None
         if reduce:
-            cand = _ample(model, emit_future, pos, fl, index)
+            cand = _ample(model, emit_future, pos, fl, index, keep_other)
             if cand is not None:
                 for _ri, m, k, _s in cand:
                     pairs.update(m.sent[k])
         if cand is None:
             cand = []
             for ri, rm in enumerate(roles):
+                keep, rkeep = keep_other[ri], rm.keep
                 for m in rm.moves[pos[ri]]:
                     if m.need and not fl & m.need:
                         continue
                     base = fl & ~m.need
                     p2 = (*pos[:ri], m.target, *pos[ri + 1:])
+                    mask = keep | rkeep[m.target]  # _norm(model, p2, .)
                     for k, em in enumerate(m.emits):
-                        cand.append((ri, m, k, (p2, _norm(model, p2, base | em))))
+                        cand.append((ri, m, k, (p2, (base | em) & mask)))
                         pairs.update(m.sent[k])
         out = succ[i]
         for ri, m, k, nxt in cand:
