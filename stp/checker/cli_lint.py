@@ -81,7 +81,7 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
     the plays by name). With ``origins``, appends ``(finding, file, compile result)``
     for each checker finding: the file checked and its compiled program. ``programs``,
     if given, receives each checked program as ``(resolved, vocabulary)`` (for ``--png``)."""
-    from stp.lang.loader import compile_file
+    from stp.lang.loader import ModuleStore, compile_file
 
     from .findings import Finding
     from .locate import to_user_lines
@@ -95,10 +95,11 @@ def lint_paths(paths: list[str], dialect: str = "auto", timeout_ms: int | None =
     files = sorted(dict.fromkeys(files), key=lambda f: (rank.get(os.path.splitext(f)[1], 5), f))
     results = {}
     imported: set[str] = set()
+    store: ModuleStore = {}  # the files share what they parse (the vocabularies, imports)
     for f in files:
         if os.path.normpath(f) in imported and len(files) > 1:
             continue
-        cr = compile_file(f, dialect=dialect)
+        cr = compile_file(f, dialect=dialect, store=store)
         results[f] = cr
         root = os.path.normpath(f)
         for src in cr.sources:

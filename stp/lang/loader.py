@@ -12,6 +12,9 @@ What is derived from shipped files (the parsed preludes) is cached as JSON keyed
 by the SHA-256 of their text and of the parser's own sources, in
 ``$STP_CACHE_DIR`` (else ``$XDG_CACHE_HOME/stp``, else ``~/.cache/stp``). An
 unwritable or corrupt cache is ignored; ``STP_NO_CACHE=1`` turns it off.
+Compilations can also share the modules they parse through a :class:`ModuleStore`
+(``stp lint`` passes one to every file it compiles): the IR is immutable, so a
+vocabulary or a file imported by several playbooks is parsed once per run.
 Nothing heavy is imported here: no numpy, z3, scipy or matplotlib.
 """
 
@@ -41,7 +44,7 @@ if TYPE_CHECKING:
     from stp.lang.ir.resolve import Resolved
 
 __all__ = ["CompileResult", "compile_file", "compile_text", "parse_source", "PRELUDES", "PRELUDE_DIR",
-           "prelude_path", "cache_dir"]
+           "prelude_path", "cache_dir", "ModuleStore"]
 
 PRELUDE_DIR = Path(__file__).resolve().parent / "prelude"
 """Where the shipped vocabularies live (package data)."""
@@ -58,6 +61,12 @@ PRELUDE_DISPLAY = _PRELUDE_DISPLAY
 _HUGE_EXPONENT = re.compile(
     r"(?<![\w.])[0-9]+(?:\.[0-9]*)?(?:\([0-9]+\))?[eE][+-]?0*[1-9][0-9]{4,}|[0-9]{401,}")
 _MAX_DIGITS = 400  # stp.lang.frontends.native.MAX_NUMBER_DIGITS (not imported here: it loads lark)
+
+
+ModuleStore = dict[tuple[str, str, str], tuple[ir.Module, tuple[Diagnostic, ...]]]
+"""Parsed modules shared between compilations: (display name, dialect, text) -> the
+module and its parse diagnostics. A parse is a function of those three (a cmd02
+``.plb``, which reads its ``.ply`` files, is never stored)."""
 
 
 def prelude_path(name: str) -> Path:
@@ -158,8 +167,9 @@ def _diag(code: str, span: Span | None, message: str, *notes: str) -> Diagnostic
 
 
 class _Loader:
-    def __init__(self, use_cache: bool) -> None:
+    def __init__(self, use_cache: bool, store: ModuleStore | None = None) -> None:
         self.use_cache = use_cache and os.environ.get("STP_NO_CACHE", "") in ("", "0")
+        self.store = store
         self.diags: list[Diagnostic] = []
         self.sources: dict[str, str] = {}
         self.done: dict[str, ir.Module | None] = {}
@@ -240,15 +250,33 @@ class _Loader:
             _write_cache(file, module, self.diags[before:])
         return module
 
+    def shared_parse(self, text: str, display: str, real: str | None, dialect: str,
+                     prelude: bool) -> ir.Module | None:
+        """The module of one file, from the store when an earlier compilation parsed
+        the same text under the same name (its diagnostics repeated)."""
+        key = (display, dialect, text)
+        store = self.store
+        if store is not None and dialect == "cmd02" and is_playbook_file(display, text):
+            store = None
+        hit = store.get(key) if store is not None else None
+        if hit is not None:
+            self.diags.extend(hit[1])
+            return hit[0]
+        before = len(self.diags)
+        if prelude and real is not None:
+            module = self.cached_parse(text, display, real, dialect)
+        else:
+            module = self.parse(text, display, real, dialect)
+        if store is not None and module is not None:
+            store[key] = (module, tuple(self.diags[before:]))
+        return module
+
     # -- imports -----------------------------------------------------------------------
     def load(self, text: str, display: str, real: str | None, dialect: str, prelude: bool) -> None:
         key = real or display
         self.stack.append((key, display))
         self.sources[display] = text
-        if prelude and real is not None:
-            module = self.cached_parse(text, display, real, dialect)
-        else:
-            module = self.parse(text, display, real, dialect)
+        module = self.shared_parse(text, display, real, dialect, prelude)
         self.done[key] = module
         if module is not None:
             for imp in module.of_type(ir.Import):
@@ -413,17 +441,19 @@ def _no_gc() -> Iterator[None]:
 
 
 def compile_text(text: str, path: str = "<input>", dialect: str = "auto", *,
-                 use_cache: bool = True) -> CompileResult:
+                 use_cache: bool = True, store: ModuleStore | None = None) -> CompileResult:
     """Compile ``text`` as if read from ``path`` (used for spans, dialect detection
-    and relative imports). Never raises on bad input; see ``diagnostics``."""
+    and relative imports). Never raises on bad input; see ``diagnostics``.
+    ``store``: modules parsed by earlier compilations, reused and added to."""
     with _no_gc():
-        return _compile_text(text, path, dialect, use_cache)
+        return _compile_text(text, path, dialect, use_cache, store)
 
 
-def _compile_text(text: str, path: str, dialect: str, use_cache: bool) -> CompileResult:
+def _compile_text(text: str, path: str, dialect: str, use_cache: bool,
+                  store: ModuleStore | None = None) -> CompileResult:
     _check_dialect(dialect)
     d = detect(path, text) if dialect == "auto" else dialect
-    ld = _Loader(use_cache)
+    ld = _Loader(use_cache, store)
     real = None if path.startswith("<") else os.path.realpath(path)
     ld.load(text, path, real, d, prelude=False)
     root = ld.order[-1] if ld.order and ld.done.get(real or path) is ld.order[-1] else None
@@ -431,9 +461,10 @@ def _compile_text(text: str, path: str, dialect: str, use_cache: bool) -> Compil
 
 
 def compile_file(path: str | os.PathLike[str], dialect: str = "auto", *,
-                 use_cache: bool = True) -> CompileResult:
+                 use_cache: bool = True, store: ModuleStore | None = None) -> CompileResult:
     """Read and compile the file at ``path``; missing, unreadable and non-UTF-8
-    files become diagnostics (``E002``, ``E001``), never exceptions."""
+    files become diagnostics (``E002``, ``E001``), never exceptions. ``store``: as
+    for :func:`compile_text`."""
     _check_dialect(dialect)
     p = os.fspath(path)
     src, diags = read_source(p)
@@ -447,5 +478,5 @@ def compile_file(path: str | os.PathLike[str], dialect: str = "auto", *,
             except OSError:
                 pass
         return CompileResult(p, dialect, Program(), diagnostics=list(diags), sources=sources)
-    return compile_text(src.text, p, dialect, use_cache=use_cache)
+    return compile_text(src.text, p, dialect, use_cache=use_cache, store=store)
 
