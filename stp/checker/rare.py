@@ -108,14 +108,19 @@ def _draw(res: Resolved, box: tuple[float, float, float, float], names: Any, fre
         games = [g for g in GameState if g.value in names]
     poss = list(Possession)
     out = []
+    # rng.uniform(a, b) is a + (b - a) * rng.random(): written out, the same numbers
+    # without a call each (2,000 samples of up to 23 positions)
+    rnd = rng.random
+    dx, dy = x1 - x0, y1 - y0
+    n_own, n_opp = res.team.own, res.team.opponents
     for _ in range(n):
-        k = rng.randint(1, max(1, res.team.own))
-        active = set(rng.sample(range(res.team.own), k)) if res.team.own else set()
-        own = tuple(RobotState(i, (rng.uniform(x0, x1), rng.uniform(y0, y1)), 0.0,
-                               active=i in active) for i in range(res.team.own))
-        opp = tuple(RobotState(i, (rng.uniform(x0, x1), rng.uniform(y0, y1)), 0.0,
-                               active=rng.random() < 0.5) for i in range(res.team.opponents))
-        world = WorldState(0.0, BallState((rng.uniform(x0, x1), rng.uniform(y0, y1))), own, opp,
+        k = rng.randint(1, max(1, n_own))
+        active = set(rng.sample(range(n_own), k)) if n_own else set()
+        own = tuple(RobotState(i, (x0 + dx * rnd(), y0 + dy * rnd()), 0.0, active=i in active)
+                    for i in range(n_own))
+        opp = tuple(RobotState(i, (x0 + dx * rnd(), y0 + dy * rnd()), 0.0, active=rnd() < 0.5)
+                    for i in range(n_opp))
+        world = WorldState(0.0, BallState((x0 + dx * rnd(), y0 + dy * rnd())), own, opp,
                            rng.choice(poss), rng.choice(games))
         out.append(Context(world, settled=True, facts={f: rng.random() < 0.5 for f in free}))
     return out
