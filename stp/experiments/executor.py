@@ -9,16 +9,27 @@
   (:class:`WorkerMismatch` otherwise, not retried); other failures are retried up
   to ``RAY_RETRIES`` times.
 
+Garbage collection while attacks run (``local``): what the process holds before
+the first attack (modules, the compiled arms) is moved out of the collector's
+reach (``gc.freeze``), and the youngest generation is collected every
+:data:`GC_THRESHOLD` allocations instead of Python's 700. An attack makes many
+short-lived objects and few cycles; with Python's defaults the collector took
+about 4 % of an attack's CPU, 0.4 % with these (``docs/experiments.md``,
+"Speed"). Collection never changes a result: nothing in an attack depends on
+when objects are freed.
+
 A task is ``(zone, attack, arm)``; its result depends on nothing but the task and
 the configuration, so any executor and any ``--jobs`` give the same results.
 """
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import hashlib
 import multiprocessing as mp
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
@@ -27,11 +38,13 @@ from stp.errors import ConfigError
 from stp.experiments.runner import preload, run_attack
 
 __all__ = ["Task", "run_tasks", "default_jobs", "code_digest", "WorkerMismatch", "BACKENDS",
-           "RAY_RETRIES"]
+           "RAY_RETRIES", "GC_THRESHOLD"]
 
 Task = tuple[int, int, str]
 BACKENDS = ("local", "ray")
 RAY_RETRIES = 3
+GC_THRESHOLD = (10_000, 10, 10)
+"""``gc.set_threshold`` while attacks run (Python's default is ``(700, 10, 10)``)."""
 
 
 class WorkerMismatch(Exception):
@@ -71,10 +84,32 @@ def run_tasks(cfg_json: dict[str, Any], tasks: Sequence[Task], *, jobs: int, bac
     if backend == "ray":
         _run_ray(cfg_json, tasks, jobs, on_result)
     elif jobs == 1 or len(tasks) == 1:
-        for z, a, arm in tasks:
-            on_result(run_attack(cfg_json, z, a, arm))
+        with _lean_gc():
+            for z, a, arm in tasks:
+                on_result(run_attack(cfg_json, z, a, arm))
     else:
         _run_pool(cfg_json, tasks, jobs, on_result)
+
+
+@contextlib.contextmanager
+def _lean_gc() -> Iterator[None]:
+    """Attacks' garbage collection in this process (see the module's docstring),
+    Python's settings restored afterwards."""
+    old = gc.get_threshold()
+    gc.freeze()
+    gc.set_threshold(*GC_THRESHOLD)
+    try:
+        yield
+    finally:
+        gc.set_threshold(*old)
+        gc.unfreeze()
+
+
+def _worker_init() -> None:
+    """A pool worker's start: the attacks' garbage collection for its whole life
+    (it inherits the driver's modules and compiled arms, which are never garbage)."""
+    gc.freeze()
+    gc.set_threshold(*GC_THRESHOLD)
 
 
 def _context() -> Any:
@@ -87,7 +122,7 @@ def _run_pool(cfg_json: dict[str, Any], tasks: Sequence[Task], jobs: int,
     ctx = _context()
     if ctx.get_start_method() == "fork":
         preload(cfg_json, tasks)  # the workers inherit the imports and compiled arms
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx, initializer=_worker_init)
     pending: set[Future[dict[str, Any]]] = set()
     it = iter(tasks)
     try:

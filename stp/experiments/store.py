@@ -6,6 +6,15 @@ one row per finished attack and arm, keyed by ``(zone, attack, arm)``. Each row 
 committed as it arrives, so an interrupted run loses at most the attacks in
 flight; starting again with the same configuration runs only what is missing. A
 folder whose identity differs is refused (:class:`StoreMismatch`).
+
+The file is in SQLite's write-ahead-log mode with ``synchronous=NORMAL``: a commit
+is written to the operating system at once (a killed run keeps every row it
+committed, which the next open reads back) but not forced to the disk, which cost
+about 11 ms per attack here (2.7 s of the driver's wall time per 240 attacks,
+against 0.1 s now). A power cut may lose the last rows, never the file; the run
+then simply does them again. While a run is open (or after it was killed) the
+log is the ``results.sqlite-wal`` file next to the store; closing the store folds
+it back in.
 """
 
 from __future__ import annotations
@@ -49,6 +58,8 @@ class Store:
             raise ConfigError(f"{self.path}: no results store here")
         try:
             self.db = sqlite3.connect(self.path)
+            self.db.execute("PRAGMA journal_mode=WAL")
+            self.db.execute("PRAGMA synchronous=NORMAL")
             self.db.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT)")
             cols = ", ".join(f"{k} {t}" for k, t in _COLS.items())
             self.db.execute(f"CREATE TABLE IF NOT EXISTS attacks ({cols}, "
