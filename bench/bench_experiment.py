@@ -5,9 +5,11 @@ Prints:
 
 (a) the paper's full experiment (2 zones x 2 arms x 60 attacks) with ``--jobs 2``
     and the local backend, attacks only (no figures or replays), into a fresh
-    folder: wall seconds, target < 45 s; simulated seconds per wall second, target
-    >= 165 (plus at most 8 s fixed cost, measured as the wall time of one attack);
-    the CPU seconds of the workers, which do not depend on other load;
+    folder: wall seconds, target < 45 s; the rate target, "at least 165 simulated
+    seconds per wall second plus at most 8 s of fixed cost", i.e. an allowed wall
+    time of ``8 s + simulated s / 165``, printed with whether the run met it; the
+    fixed cost of the first attack in the process (imports and compilation), for
+    reference; the CPU seconds of the workers, which do not depend on other load;
 (b) attacks per second per core (from the workers' CPU time) and the mean
     simulated length of an attack per outcome;
 (c) with ``--large`` (or ``STP_BENCH_LARGE=1``): 1,000 attacks per zone and arm
@@ -39,6 +41,13 @@ WALL_TARGET_S = 45.0
 SIM_RATE_TARGET = 165.0
 FIXED_COST_S = 8.0
 LARGE_TARGET_S = 600.0
+
+
+def allowed_wall(sim_s: float) -> float:
+    """The wall time the rate target allows for ``sim_s`` simulated seconds: at least
+    ``SIM_RATE_TARGET`` simulated seconds per wall second plus at most
+    ``FIXED_COST_S`` of fixed cost."""
+    return FIXED_COST_S + sim_s / SIM_RATE_TARGET
 
 
 def _children_cpu() -> float:
@@ -77,13 +86,16 @@ def main(argv: list[str] | None = None) -> int:
     n = len(rows)
     rate = sim / wall
     ok_wall = wall < WALL_TARGET_S
-    ok_rate = rate >= SIM_RATE_TARGET or wall <= sim / SIM_RATE_TARGET + FIXED_COST_S
+    allowed = allowed_wall(sim)
+    ok_rate = wall <= allowed
     print(f"(a) 2 zones x 2 arms x 60 attacks: {wall:.1f} s wall "
           f"[{'meets' if ok_wall else 'misses'} < {WALL_TARGET_S:.0f} s"
           f"{'' if ok_wall else f' by {wall - WALL_TARGET_S:.1f} s'}]; {sim:.0f} simulated s, "
-          f"{rate:.0f} simulated s per wall s [{'meets' if ok_rate else 'misses'} >= "
-          f"{SIM_RATE_TARGET:.0f} or <= 8 s fixed cost]; fixed cost (one attack, "
-          f"one process, with compilation) {fixed:.1f} s")
+          f"{rate:.0f} simulated s per wall s")
+    print(f"    rate target: allowed wall {FIXED_COST_S:.0f} s + {sim:.0f} / "
+          f"{SIM_RATE_TARGET:.0f} = {allowed:.1f} s [{'meets' if ok_rate else 'misses'}"
+          f"{f' by {wall - allowed:.1f} s' if not ok_rate else ''}]; fixed cost of the first "
+          f"attack in this process (imports, compilation) {fixed:.1f} s")
     print(f"    workers' CPU: {cpu:.1f} s, so {sim / cpu:.0f} simulated s per CPU s; on an idle "
           f"machine with {args.jobs} cores about {cpu / args.jobs + fixed:.0f} s wall")
     print(f"(b) {n / cpu:.2f} attacks per CPU second (per core); mean simulated length:")
