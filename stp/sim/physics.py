@@ -166,6 +166,12 @@ class Physics:
         self._read: tuple[float, tuple[tuple[float, ...], ...]] = (-1.0, ())
         """(physics time, robot states) of the last batch read (valid until a step)."""
         self._pivot_ptr = [j._constraint for j in self._pivots]
+        hs = cfg.handler
+        self._hold_d = [f + cfg.ball.radius_m + hs.hold_gap_m for f in self._front]
+        """Per robot, the distance from its centre to a held ball's centre."""
+        self._release_d = hs.release_distance_m
+        self._carry_limit = hs.carry_limit_m
+        self._dt, self._travel = cfg.dt_s, cfg.max_ball_travel_m
         self._gear_ptr = [j._constraint for j in self._gears]
 
     def _raw_batch_reader(self) -> tuple[Any, Any, Any, Any] | None:
@@ -419,15 +425,24 @@ class Physics:
         lost; the 3 m carry limit; the sub-step count for the ball's speed."""
         if self.holder >= 0:
             i = self.holder
-            body = self.bodies[i]
-            d = self._front[i] + self.config.ball.radius_m + self.config.handler.hold_gap_m
-            mx, my = body.local_to_world((d, 0.0))
-            bx, by = self.ball.position
-            if math.hypot(bx - mx, by - my) > self.config.handler.release_distance_m:
+            d = self._hold_d[i]
+            if _cp is not None:  # the calls pymunk's properties make, without the wrappers
+                bp = self._body_ptr[i]
+                m = _cp.cpBodyLocalToWorld(bp, (d, 0.0))
+                b = _cp.cpBodyGetPosition(self._ball_ptr)
+                mx, my, bx, by = m.x, m.y, b.x, b.y
+            else:  # pragma: no cover
+                mx, my = self.bodies[i].local_to_world((d, 0.0))
+                bx, by = self.ball.position
+            if math.hypot(bx - mx, by - my) > self._release_d:
                 self._release("lost")
             elif not self.carry_flagged:
-                dist = self.carry_distance_m()
-                if dist > self.config.handler.carry_limit_m:
+                if _cp is not None:
+                    p = _cp.cpBodyGetPosition(bp)
+                    dist = math.hypot(p.x - self.carry_start[0], p.y - self.carry_start[1])
+                else:  # pragma: no cover
+                    dist = self.carry_distance_m()
+                if dist > self._carry_limit:
                     self.carry_flagged = True
                     self.events.append(PhysicsEvent("carry_limit", i, dist))
         self._update_substeps()
@@ -439,7 +454,7 @@ class Physics:
         else:  # pragma: no cover
             vx, vy = self.ball.velocity
         rel = math.hypot(vx, vy) + 2.5
-        n = max(1, math.ceil(rel * self.config.dt_s / self.config.max_ball_travel_m - 1e-9))
+        n = max(1, math.ceil(rel * self._dt / self._travel - 1e-9))
         # Fewer sub-steps only once the ball has been slow for a whole control period:
         # Chipmunk warm-starts a contact with its cached impulse scaled by the ratio
         # of the new and old time steps, so lengthening the step right after a bounce

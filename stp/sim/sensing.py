@@ -260,8 +260,9 @@ class Sensing:
         if self.robots[: self._n_ours] != tuple(r for r in self.robots if r[0] is Team.OURS):
             raise ValueError("robots must list our team first")
         self._block = np.empty((n, _BLOCK, self._k))
-        self._rows: list[list[list[float]]] = []
-        """The block as Python floats (converted once per block, not once per tick)."""
+        self._rows: list[list[float]] = []
+        """This tick's row of the block as Python floats, per robot (converted per
+        tick: a whole block at once cost more, and a run mostly ends mid-block)."""
         self._row = _BLOCK
         self._ublock = np.empty((n, _BLOCK))
         self._urows: list[list[float]] = []
@@ -311,7 +312,6 @@ class Sensing:
             if self._noisy:
                 for i, g in enumerate(self.rngs):
                     g.standard_normal(out=self._block[i])
-                self._rows = self._block.tolist()  # [robot][tick] -> list of floats
             if self._miss:
                 assert self.detect_rngs is not None
                 for i, g in enumerate(self.detect_rngs):
@@ -319,13 +319,15 @@ class Sensing:
                 self._urows = self._ublock.tolist()
             r = 0
         self._row = r + 1
+        if self._noisy:
+            self._rows = self._block[:, r].tolist()  # [robot] -> this tick's floats
         n = len(self.robots)
         self._views = [None] * n
         h = cur.holder
         self._has = [j == h for j in range(n)]
         if self._hides:
             self._detect(cur, r)
-        self._balls(cur, r)
+        self._balls(cur)
 
     def _detect(self, snap: Snapshot, r: int) -> None:
         """Which robots see the ball at this tick (true positions)."""
@@ -361,7 +363,7 @@ class Sensing:
             seen.append(ok)
         self._seen = seen
 
-    def _balls(self, snap: Snapshot, r: int) -> None:
+    def _balls(self, snap: Snapshot) -> None:
         """Every robot's ball estimate and its age at this tick (kept whether or not
         anyone looks, so that a robot's memory does not depend on who observed it)."""
         c = self.config
@@ -380,7 +382,7 @@ class Sensing:
             bx, by, bvx, bvy = m * bx, m * by, m * bvx, m * bvy
             if seen[i]:
                 if rows is not None:
-                    z = rows[i][r]
+                    z = rows[i]
                     d = _hypot(bx - m * robots[i][0], by - m * robots[i][1])
                     e_p, e_v = sbp + kbp * d, sbv + kbv * d
                     b = (bx + e_p * z[qb], by + e_p * z[qb + 1], bvx + e_v * z[qb + 2],
@@ -439,7 +441,6 @@ class Sensing:
         assert snap is not None
         c = self.config
         n, k = len(self.robots), self._n_ours
-        r = self._row - 1
         ids, has, robots = self._ids, self._has, snap.robots
         mirror = team is Team.THEIRS
         m, hoff = (-1.0, _PI) if mirror else (1.0, 0.0)
@@ -447,7 +448,7 @@ class Sensing:
         oa, ob = (0, k) if mirror else (k, n)
         noisy = self._noisy
         zero = [0.0] * self._k
-        noises = [self._rows[i][r] for i in range(off, end)] if noisy else [zero] * (end - off)
+        noises = self._rows[off:end] if noisy else [zero] * (end - off)
         sp, sh, sv = c.pos_noise_m, c.heading_noise_rad, c.vel_noise_mps
         srp, krp = c.robot_pos_noise_m, c.robot_noise_per_m
         rs = robot_state
