@@ -95,14 +95,15 @@ def run_tasks(cfg_json: dict[str, Any], tasks: Sequence[Task], *, jobs: int, bac
 def _lean_gc() -> Iterator[None]:
     """Attacks' garbage collection in this process (see the module's docstring),
     Python's settings restored afterwards."""
-    old = gc.get_threshold()
+    old, was_frozen = gc.get_threshold(), gc.get_freeze_count()
     gc.freeze()
     gc.set_threshold(*GC_THRESHOLD)
     try:
         yield
     finally:
         gc.set_threshold(*old)
-        gc.unfreeze()
+        if not was_frozen:  # someone else's frozen objects stay frozen
+            gc.unfreeze()
 
 
 def _worker_init() -> None:
