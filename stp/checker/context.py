@@ -30,6 +30,8 @@ class Analysis:
     solver: Solver = field(init=False)
     unknown: list[Finding] = field(default_factory=list)
     _terms: dict[Any, Any] = field(default_factory=dict)
+    products: dict[Any, Any] = field(default_factory=dict)
+    """Cross-role products by the shape of their model (``stp.checker.product``)."""
 
     def __post_init__(self) -> None:
         self.enc = Encoding(self.res)

@@ -726,8 +726,7 @@ def check_cross_roles(an: Analysis, play: r.Play, reduce: bool | None = None) ->
         model = build_model(an, play, n, cache)
         if not any(rm.waiting for rm in model.roles):
             continue
-        prod = explore(model, reduce)
-        fs = faults(prod)
+        prod, fs = _explored(an, model, reduce)
         if not fs:
             continue
         if ends is None:
@@ -754,6 +753,28 @@ def check_cross_roles(an: Analysis, play: r.Play, reduce: bool | None = None) ->
     for (check, name), e in sorted(found.items()):
         out.append(_finding(an, play, check, name, e, ends or ()))
     return out
+
+
+def _shape(model: Model) -> tuple[Any, ...]:
+    """Everything of a model the search and its faults depend on: all but the play's
+    name (plays of one shape, such as a generated playbook's, share one product)."""
+    return (model.n, model.flags, tuple(
+        (rm.index, rm.name, rm.positions, rm.tactics, rm.moves, rm.start, rm.start_emits,
+         rm.start_sent, tuple(sorted(rm.waiting.items())), rm.keep, rm.members)
+        for rm in model.roles))
+
+
+def _explored(an: Analysis, model: Model, reduce: bool | None
+              ) -> tuple[Product, list[Fault]]:
+    """The product of ``model`` and its faults, searched once per shape and kept in
+    ``an`` (the search is a pure function of the shape; the product's ``model.play``
+    then names the first play of that shape, which no finding reads)."""
+    key = (_shape(model), reduce)
+    hit = an.products.get(key)
+    if hit is None:
+        prod = explore(model, reduce)
+        hit = an.products[key] = (prod, faults(prod))
+    return hit
 
 
 def _finding(an: Analysis, play: r.Play, check: str, key: str, e: Mapping[str, Any],
