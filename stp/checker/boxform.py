@@ -35,7 +35,7 @@ from stp.lang.typecheck._types import INT, REAL
 from .encode import DEFAULT_MARGIN_M
 
 __all__ = ["Form", "Domain", "Near", "domain_form", "play_form", "overlap", "edge_margin",
-           "applies_at"]
+           "applies_at", "applies_with"]
 
 Rect = tuple[Fraction, Fraction, Fraction, Fraction]
 
@@ -219,6 +219,16 @@ def _nonempty(boxes: list[Rect | None], shrink: Fraction) -> bool:
         return True
     assert hi_x is not None and lo_y is not None and hi_y is not None
     return lo_x + shrink <= hi_x - shrink and lo_y + shrink <= hi_y - shrink
+
+
+def applies_with(dom: Domain, a: Form, counts: frozenset[int] | None = None) -> bool:
+    """Whether the play applies in some settled state (with a number of play robots
+    in ``counts``, if given): every factor of its box form is non-empty."""
+    if not (a.counts if counts is None else a.counts & counts):
+        return False
+    if any(not v for _k, v in a.enums):
+        return False
+    return _nonempty([dom.box, a.box], Fraction(0))
 
 
 def overlap(dom: Domain, a: Form, b: Form, margin: Fraction = DEFAULT_MARGIN_M

@@ -13,6 +13,7 @@ from stp.diagnostics import Span
 from stp.lang.ir import resolved as r
 from stp.lang.ir.resolve import Resolved
 
+from . import boxform
 from .encode import Encoding
 from .findings import Finding, make
 from .solver import DEFAULT_TIMEOUT_MS, Solver, SolverUnknown
@@ -36,6 +37,22 @@ class Analysis:
     def __post_init__(self) -> None:
         self.enc = Encoding(self.res)
         self.solver = Solver(self.enc, self.timeout_ms)
+
+    def box_domain(self) -> boxform.Domain | None:
+        """The domain in box form (``None``: it is not), computed once."""
+        if "box_domain" not in self._terms:
+            self._terms["box_domain"] = boxform.domain_form(self.res)
+        out: boxform.Domain | None = self._terms["box_domain"]
+        return out
+
+    def form(self, play: r.Play) -> boxform.Form | None:
+        """The play in box form over :meth:`box_domain` (``None``: it is not)."""
+        key = ("form", play.name)
+        if key not in self._terms:
+            dom = self.box_domain()
+            self._terms[key] = boxform.play_form(dom, play) if dom is not None else None
+        out: boxform.Form | None = self._terms[key]
+        return out
 
     def play_count(self, play: r.Play) -> z3.BoolRef:
         """The play's robot range, on the number of play robots."""

@@ -25,6 +25,7 @@ from stp.lang import ir
 from stp.lang.ir import resolved as r
 from stp.lang.loader import PRELUDE_DISPLAY
 
+from . import boxform
 from .context import Analysis
 from .findings import Finding, make
 
@@ -208,7 +209,12 @@ def team_sizes(res: Any, play: r.Play) -> list[int]:
 
 def size_witness(an: Analysis, play: r.Play, n: int) -> Any:
     """A state in which ``play`` applies with ``n`` play robots (``None``: none found)."""
-    cond = z3.And(an.applies(play), an.enc.n_play_robots() == n)
+    app, size = an.applies(play), an.enc.n_play_robots() == n
+    dom, form = an.box_domain(), an.form(play)
+    if dom is not None and form is not None:
+        # decided exactly off the box form (stp.checker.boxform), without a z3 search
+        an.solver.remember((app, size), boxform.applies_with(dom, form, frozenset({n})))
+    cond = z3.And(app, size)
     ans = an.guarded("a team-size witness", play.span, (play.name,),
                      lambda: an.solver.find(cond, z3.And(an.applies_robust(play),
                                                          an.enc.n_play_robots() == n)))
