@@ -23,6 +23,7 @@ test checks them against z3 on every pair of generated playbooks.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
@@ -35,7 +36,7 @@ from stp.lang.typecheck._types import INT, REAL
 from .encode import DEFAULT_MARGIN_M
 
 __all__ = ["Form", "Domain", "Near", "domain_form", "play_form", "overlap", "edge_margin",
-           "applies_at", "applies_with"]
+           "applies_at", "applies_with", "covered"]
 
 Rect = tuple[Fraction, Fraction, Fraction, Fraction]
 
@@ -229,6 +230,49 @@ def applies_with(dom: Domain, a: Form, counts: frozenset[int] | None = None) -> 
     if any(not v for _k, v in a.enums):
         return False
     return _nonempty([dom.box, a.box], Fraction(0))
+
+
+def covered(dom: Domain, b: Form, others: list[Form]) -> bool | None:
+    """Whether some play of ``others`` applies in every settled state where ``b``
+    applies (``b`` is shadowed by them), decided exactly off the box forms; ``None``
+    when ``b``'s ball box (within the domain's) is unbounded or of zero area (then
+    z3 decides).
+
+    For each number of play robots and each choice of the enum values ``b`` allows,
+    the plays that allow them must cover ``b``'s closed box with their closed boxes.
+    The box is cut into slabs at every edge of theirs: a box covers a slab's interior
+    across, or not at all, and the slab is covered when the y intervals of the boxes
+    across it leave no gap. Covering every open slab covers the closed box (a finite
+    union of closed boxes is closed)."""
+    eff = _meet(dom.box, b.box)
+    if eff is None or eff[0] >= eff[1] or eff[2] >= eff[3]:
+        return None
+    keys = sorted({k for k, _v in b.enums} | {k for o in others for k, _v in o.enums})
+    mine = dict(b.enums)
+    theirs = [(o, dict(o.enums), o.box if o.box is not None else eff) for o in others]
+    values = [sorted(mine.get(k, frozenset(dom.enums[k]))) for k in keys]
+    for n in sorted(b.counts):
+        for combo in itertools.product(*values):
+            boxes = [box for o, en, box in theirs if n in o.counts and all(
+                v in en.get(k, (v,)) for k, v in zip(keys, combo, strict=True))]
+            if not _covers(eff, boxes):
+                return False
+    return True
+
+
+def _covers(eff: Rect, boxes: list[Rect]) -> bool:
+    xs = sorted({eff[0], eff[1]} | {c for bx in boxes for c in bx[:2] if eff[0] < c < eff[1]})
+    for xa, xb in zip(xs, xs[1:], strict=False):
+        reach = eff[2]
+        for lo, hi in sorted((bx[2], bx[3]) for bx in boxes if bx[0] <= xa and bx[1] >= xb):
+            if lo > reach:
+                break
+            reach = max(reach, hi)
+            if reach >= eff[3]:
+                break
+        if reach < eff[3]:
+            return False
+    return True
 
 
 def overlap(dom: Domain, a: Form, b: Form, margin: Fraction = DEFAULT_MARGIN_M

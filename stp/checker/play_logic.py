@@ -373,6 +373,19 @@ def _overlap(an: Analysis, a: r.Play, b: r.Play, have: bool,
     return True, ("real" if real else "edge")
 
 
+def _free_box(an: Analysis, b: r.Play, higher: list[r.Play]) -> bool | None:
+    """Whether ``b`` applies somewhere none of ``higher`` does, decided exactly off the
+    box forms (:func:`stp.checker.boxform.covered`); ``None`` when a play or the domain
+    is not in box form."""
+    dom = an.box_domain()
+    fb = an.form(b)
+    fs = [an.form(a) for a in higher]
+    if dom is None or fb is None or any(f is None for f in fs):
+        return None
+    cov = boxform.covered(dom, fb, [f for f in fs if f is not None])
+    return None if cov is None else not cov
+
+
 def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
               overlapping: dict[str, list[str]],
               weights: dict[str, Fraction] | None = None) -> list[Finding]:
@@ -387,9 +400,11 @@ def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
                   and (weights is None or weights.get(a.name, Fraction(1)) > 0)]
         if not higher:
             continue
-        free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
-        ok = an.guarded(f"whether `{b.name}` is shadowed", b.span, (b.name,),
-                        functools.partial(an.solver.sat, free))
+        ok = _free_box(an, b, higher)
+        if ok is None:  # not all in box form: z3 decides
+            free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
+            ok = an.guarded(f"whether `{b.name}` is shadowed", b.span, (b.name,),
+                            functools.partial(an.solver.sat, free))
         if ok is None or ok:
             continue
         from stp.semantics.plays import applicable_plays  # noqa: F401  (documented link)
