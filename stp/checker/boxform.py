@@ -28,6 +28,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
+import numpy as np
+
 from stp.lang import ir
 from stp.lang.ir import resolved as r
 from stp.lang.ir.resolve import Resolved
@@ -240,38 +242,49 @@ def covered(dom: Domain, b: Form, others: list[Form]) -> bool | None:
 
     For each number of play robots and each choice of the enum values ``b`` allows,
     the plays that allow them must cover ``b``'s closed box with their closed boxes.
-    The box is cut into slabs at every edge of theirs: a box covers a slab's interior
-    across, or not at all, and the slab is covered when the y intervals of the boxes
-    across it leave no gap. Covering every open slab covers the closed box (a finite
-    union of closed boxes is closed)."""
+    The box is cut into cells at every edge of theirs (exact rationals, ranked): a
+    box covers a cell's interior whole or not at all, and covering every open cell
+    covers the closed box (a finite union of closed boxes is closed)."""
     eff = _meet(dom.box, b.box)
     if eff is None or eff[0] >= eff[1] or eff[2] >= eff[3]:
         return None
     keys = sorted({k for k, _v in b.enums} | {k for o in others for k, _v in o.enums})
     mine = dict(b.enums)
-    theirs = [(o, dict(o.enums), o.box if o.box is not None else eff) for o in others]
+    theirs = []
+    for o in others:
+        bx = o.box if o.box is not None else eff
+        if bx[0] <= eff[1] and bx[1] >= eff[0] and bx[2] <= eff[3] and bx[3] >= eff[2]:
+            theirs.append((o, dict(o.enums), bx))
+    xs = sorted({eff[0], eff[1]} | {c for _o, _e, bx in theirs for c in bx[:2]
+                                    if eff[0] < c < eff[1]})
+    ys = sorted({eff[2], eff[3]} | {c for _o, _e, bx in theirs for c in bx[2:]
+                                    if eff[2] < c < eff[3]})
+    rank_x = {c: i for i, c in enumerate(xs)}
+    rank_y = {c: i for i, c in enumerate(ys)}
+
+    def cells(bx: Rect) -> tuple[int, int, int, int]:
+        # the cells a closed box spans: cut ranks, clipped to ``eff``
+        return (rank_x[bx[0]] if bx[0] > eff[0] else 0,
+                rank_x[bx[1]] if bx[1] < eff[1] else len(xs) - 1,
+                rank_y[bx[2]] if bx[2] > eff[2] else 0,
+                rank_y[bx[3]] if bx[3] < eff[3] else len(ys) - 1)
+
+    spans = [cells(bx) for _o, _e, bx in theirs]
     values = [sorted(mine.get(k, frozenset(dom.enums[k]))) for k in keys]
+    seen: dict[tuple[int, ...], bool] = {}
     for n in sorted(b.counts):
         for combo in itertools.product(*values):
-            boxes = [box for o, en, box in theirs if n in o.counts and all(
-                v in en.get(k, (v,)) for k, v in zip(keys, combo, strict=True))]
-            if not _covers(eff, boxes):
+            which = tuple(i for i, (o, en, _bx) in enumerate(theirs) if n in o.counts and all(
+                v in en.get(k, (v,)) for k, v in zip(keys, combo, strict=True)))
+            hit = seen.get(which)
+            if hit is None:
+                grid = np.zeros((len(xs) - 1, len(ys) - 1), dtype=bool)
+                for i in which:
+                    x0, x1, y0, y1 = spans[i]
+                    grid[x0:x1, y0:y1] = True
+                hit = seen[which] = bool(grid.all())
+            if not hit:
                 return False
-    return True
-
-
-def _covers(eff: Rect, boxes: list[Rect]) -> bool:
-    xs = sorted({eff[0], eff[1]} | {c for bx in boxes for c in bx[:2] if eff[0] < c < eff[1]})
-    for xa, xb in zip(xs, xs[1:], strict=False):
-        reach = eff[2]
-        for lo, hi in sorted((bx[2], bx[3]) for bx in boxes if bx[0] <= xa and bx[1] >= xb):
-            if lo > reach:
-                break
-            reach = max(reach, hi)
-            if reach >= eff[3]:
-                break
-        if reach < eff[3]:
-            return False
     return True
 
 

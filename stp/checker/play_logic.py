@@ -400,7 +400,7 @@ def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
                   and (weights is None or weights.get(a.name, Fraction(1)) > 0)]
         if not higher:
             continue
-        ok = _free_box(an, b, higher)
+        ok = boxed = _free_box(an, b, higher)
         if ok is None:  # not all in box form: z3 decides
             free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
             ok = an.guarded(f"whether `{b.name}` is shadowed", b.span, (b.name,),
@@ -409,7 +409,10 @@ def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
             continue
         from stp.semantics.plays import applicable_plays  # noqa: F401  (documented link)
 
-        takers = [a.name for a in higher if an.solver.sat(an.applies(a), an.applies(b))]
+        # in box form, every earlier play listed as overlapping does (exactly, by
+        # ``_overlaps``); otherwise the remembered answers say which
+        takers = [a.name for a in higher if boxed is not None
+                  or an.solver.sat(an.applies(a), an.applies(b))]
         # the witness shows the play applying and the first play that takes it (it
         # is taken everywhere, so some taker applies at any witness; the finding
         # names the first)

@@ -300,3 +300,83 @@ def test_box_form_applicability_agrees_with_the_reference_evaluator(
             assert boxform.applies_at(f, c.world, n) == want, (p.name, c.world.ball.pos)
             hits += want
     assert hits > 50
+
+
+def _z3_free(an: Analysis, b: Any, higher: list[Any]) -> bool:
+    return an.solver.sat(z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher]))
+
+
+def test_box_form_shadowing_agrees_with_z3(generated: dict[int, Path]) -> None:
+    """``boxform.covered`` (shadowed plays decided off the box forms) gives z3's answer,
+    for every play of a generated playbook against every earlier play, and against
+    the earlier plays it overlaps."""
+    cr = compile_file(generated[60])
+    res = cr.resolved
+    an = Analysis(res)
+    dom = boxform.domain_form(res)
+    assert dom is not None
+    plays = [p for p in res.plays.values() if p.name.startswith("Gen")]
+    forms = [boxform.play_form(dom, p) for p in plays]
+    seen = set()
+    for j in range(1, len(plays)):
+        near = [i for i in range(j) if boxform.overlap(dom, forms[i], forms[j])[0]]  # type: ignore[arg-type]
+        for idx in (list(range(j)), near):
+            got = boxform.covered(dom, forms[j], [forms[i] for i in idx])  # type: ignore[arg-type,misc]
+            assert got is not None
+            assert (not got) == _z3_free(an, plays[j], [plays[i] for i in idx]), (j, idx)
+            seen.add(got)
+    assert seen == {True, False}
+
+
+def test_box_form_shadowing_edge_cases_agree_with_z3() -> None:
+    """Closed boxes that meet on an edge cover what they span together; a gap of any
+    width, one robot count or one possession left out is not covered."""
+    cases = {
+        "Left": "ourBall && BALL_POS in L", "Right": "ourBall && BALL_POS in R",
+        "Lower": "ourBall && BALL_POS in D", "Far": "ourBall && BALL_POS in F",
+        "Many": "ourBall && BALL_POS in W && n_own_active >= 2",
+        "Theirs": "theirBall && BALL_POS in W", "Target": "ourBall && BALL_POS in T",
+        "Loose": "looseBall && BALL_POS in T",
+    }
+    text = "\n".join([
+        'import "tu"',
+        "zone T = rect({0, 0}, {4, 2})", "zone L = rect({-1, -1}, {2, 3})",
+        "zone R = rect({2, -1}, {5, 3})", "zone F = rect({2.01, -1}, {5, 3})",
+        "zone D = rect({-1, -1}, {5, 1})", "zone W = rect({-7, -11}, {7, 11})",
+        *(f"play {n} {{\n  pre {pre}\n  robots 1..5\n  {_ROLES}\n}}" for n, pre in cases.items()),
+        "",
+    ])
+    cr = compile_text(text, "<shadow>")
+    assert cr.ok, cr.render_diagnostics()
+    res = cr.resolved
+    an = Analysis(res)
+    dom = boxform.domain_form(res)
+    assert dom is not None
+    p = res.plays
+    f = {n: boxform.play_form(dom, p[n]) for n in cases}
+    for higher, want in ((["Left", "Right"], True), (["Left", "Far"], False),
+                         (["Lower", "Left", "Far"], False), (["Many"], False),
+                         (["Many", "Left", "Right"], True), (["Theirs"], False),
+                         (["Left", "Right", "Theirs"], True)):
+        got = boxform.covered(dom, f["Target"], [f[n] for n in higher])  # type: ignore[arg-type,misc]
+        assert got is want, higher
+        assert (not got) == _z3_free(an, p["Target"], [p[n] for n in higher]), higher
+    assert boxform.covered(dom, f["Loose"], [f["Left"], f["Right"]]) is False  # type: ignore[arg-type]
+
+
+def test_box_form_team_size_answers_agree_with_z3(generated: dict[int, Path]) -> None:
+    """``boxform.applies_with`` (the team-size witnesses' question) gives z3's answer."""
+    cr = compile_file(generated[20])
+    res = cr.resolved
+    an = Analysis(res)
+    dom = boxform.domain_form(res)
+    assert dom is not None
+    seen = set()
+    for p in [p for p in res.plays.values() if p.name.startswith("Gen")]:
+        form = boxform.play_form(dom, p)
+        assert form is not None
+        for n in range(0, res.team.own + 2):
+            got = boxform.applies_with(dom, form, frozenset({n}))
+            assert got == an.solver.sat(an.applies(p), an.enc.n_play_robots() == n), (p.name, n)
+            seen.add(got)
+    assert seen == {True, False}
