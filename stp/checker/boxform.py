@@ -38,7 +38,7 @@ from stp.lang.typecheck._types import INT, REAL
 from .encode import DEFAULT_MARGIN_M
 
 __all__ = ["Form", "Domain", "Near", "domain_form", "play_form", "overlap", "edge_margin",
-           "applies_at", "applies_with", "covered"]
+           "applies_at", "applies_with", "covered", "expr_form", "within"]
 
 Rect = tuple[Fraction, Fraction, Fraction, Fraction]
 
@@ -165,10 +165,17 @@ def _holds(op: ir.CmpOp, a: Any, b: Any) -> bool:
 
 def play_form(dom: Domain, play: r.Play) -> Form | None:
     """The play in box form over ``dom``, or ``None``."""
+    return expr_form(dom, play.precondition, frozenset(
+        n for n in dom.counts if play.min_robots <= n <= play.max_robots))
+
+
+def expr_form(dom: Domain, e: r.Expr, counts: frozenset[int] | None = None) -> Form | None:
+    """A condition in box form over ``dom`` (the numbers of play robots within
+    ``counts``, by default any), or ``None``."""
     box: Rect | None = None
     enums: dict[str, frozenset[str]] = {}
-    counts = frozenset(n for n in dom.counts if play.min_robots <= n <= play.max_robots)
-    stack: list[Any] = [play.precondition]
+    counts = dom.counts if counts is None else counts
+    stack: list[Any] = [e]
     while stack:
         c = stack.pop()
         if isinstance(c, r.Pred):
@@ -286,6 +293,26 @@ def covered(dom: Domain, b: Form, others: list[Form]) -> bool | None:
             if not hit:
                 return False
     return True
+
+
+def within(dom: Domain, a: Form, b: Form) -> bool:
+    """Whether every settled state where ``a`` holds satisfies ``b`` (exact: the
+    states are products of independent factors, so ``a``'s set lies in ``b``'s when
+    it is empty or each of its factors lies in ``b``'s)."""
+    if not applies_with(dom, a):
+        return True
+    if not a.counts <= b.counts:
+        return False
+    mine = dict(a.enums)
+    for k, allowed in b.enums:
+        if not mine.get(k, frozenset(dom.enums[k])) <= allowed:
+            return False
+    if b.box is None:
+        return True
+    eff = _meet(dom.box, a.box)
+    if eff is None:
+        return False
+    return b.box[0] <= eff[0] and eff[1] <= b.box[1] and b.box[2] <= eff[2] and eff[3] <= b.box[3]
 
 
 def overlap(dom: Domain, a: Form, b: Form, margin: Fraction = DEFAULT_MARGIN_M

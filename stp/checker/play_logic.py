@@ -83,7 +83,8 @@ def check_plays(an: Analysis, plays: list[r.Play]) -> list[Finding]:
 def _per_play(an: Analysis, play: r.Play) -> list[Finding]:
     enc, s = an.enc, an.solver
     out: list[Finding] = []
-    m = s.model(an.applies(play))
+    boxed = _box_answers(an, play)
+    m = None if boxed else s.model(an.applies(play))
     if m is not None:
         # one model of the play's applicability answers the satisfiable questions
         # below (precondition, range, invariant) exactly, without a search each
@@ -130,6 +131,29 @@ def _per_play(an: Analysis, play: r.Play) -> list[Finding]:
                     "never hold while its invariant holds",
                     plays=(play.name,), key=f"done{i}"))
     return out
+
+
+def _box_answers(an: Analysis, play: r.Play) -> bool:
+    """When the play, its invariant and the domain are in box form, the questions
+    :func:`_per_play` asks are answered off the forms (exactly, as z3 would) and
+    remembered by the solver; ``False`` when they are not (z3 answers)."""
+    dom, form = an.box_domain(), an.form(play)
+    if dom is None or form is None:
+        return False
+    pre_f = boxform.expr_form(dom, play.precondition)
+    inv_f = boxform.expr_form(dom, play.invariant)
+    if pre_f is None or inv_f is None or play.done:
+        return False
+    enc, s = an.enc, an.solver
+    n = enc.n_play_robots()
+    app, pre, inv = an.applies(play), enc.expr(play.precondition), enc.expr(play.invariant)
+    s.remember((app,), boxform.applies_with(dom, form))
+    s.remember((pre,), boxform.applies_with(dom, pre_f))
+    s.remember((pre, n >= play.min_robots, n <= play.max_robots), boxform.applies_with(dom, form))
+    s.remember((inv,), boxform.applies_with(dom, inv_f))
+    s.remember((app, inv), boxform.overlap(dom, form, inv_f)[0])
+    s.remember((app, z3.Not(inv)), not boxform.within(dom, form, inv_f))
+    return True
 
 
 def _role_count(an: Analysis, play: r.Play) -> list[Finding]:
@@ -200,6 +224,9 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
 
 def _applies_at_all(an: Analysis, play: r.Play) -> bool:
     """Whether the play applies somewhere (its model is kept for certificates)."""
+    dom, form = an.box_domain(), an.form(play)
+    if dom is not None and form is not None:
+        return boxform.applies_with(dom, form)
     return an.solver.model(an.applies(play)) is not None
 
 

@@ -380,3 +380,28 @@ def test_box_form_team_size_answers_agree_with_z3(generated: dict[int, Path]) ->
             assert got == an.solver.sat(an.applies(p), an.enc.n_play_robots() == n), (p.name, n)
             seen.add(got)
     assert seen == {True, False}
+
+
+def test_box_form_containment_agrees_with_z3(generated: dict[int, Path]) -> None:
+    """``boxform.within`` (the per-play questions, invariant-not-implied among them,
+    answered off the box forms) gives z3's answer: for every play against its
+    invariant, and for every pair of plays."""
+    cr = compile_file(generated[20])
+    res = cr.resolved
+    an = Analysis(res)
+    dom = boxform.domain_form(res)
+    assert dom is not None
+    plays = [p for p in res.plays.values() if p.name.startswith("Gen")]
+    forms = [boxform.play_form(dom, p) for p in plays]
+    seen = set()
+    for p, f in zip(plays, forms, strict=True):
+        inv = boxform.expr_form(dom, p.invariant)
+        assert f is not None and inv is not None
+        assert boxform.within(dom, f, inv) == (not an.solver.sat(
+            an.applies(p), z3.Not(an.enc.expr(p.invariant))))
+        for q, g in zip(plays, forms, strict=True):
+            assert g is not None
+            got = boxform.within(dom, f, g)
+            assert got == (not an.solver.sat(an.applies(p), z3.Not(an.applies(q)))), (p.name, q.name)
+            seen.add(got)
+    assert seen == {True, False}
