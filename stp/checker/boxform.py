@@ -23,9 +23,12 @@ test checks them against z3 on every pair of generated playbooks.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
+
+import numpy as np
 
 from stp.lang import ir
 from stp.lang.ir import resolved as r
@@ -35,7 +38,7 @@ from stp.lang.typecheck._types import INT, REAL
 from .encode import DEFAULT_MARGIN_M
 
 __all__ = ["Form", "Domain", "Near", "domain_form", "play_form", "overlap", "edge_margin",
-           "applies_at"]
+           "applies_at", "applies_with", "covered", "expr_form", "within"]
 
 Rect = tuple[Fraction, Fraction, Fraction, Fraction]
 
@@ -162,10 +165,17 @@ def _holds(op: ir.CmpOp, a: Any, b: Any) -> bool:
 
 def play_form(dom: Domain, play: r.Play) -> Form | None:
     """The play in box form over ``dom``, or ``None``."""
+    return expr_form(dom, play.precondition, frozenset(
+        n for n in dom.counts if play.min_robots <= n <= play.max_robots))
+
+
+def expr_form(dom: Domain, e: r.Expr, counts: frozenset[int] | None = None) -> Form | None:
+    """A condition in box form over ``dom`` (the numbers of play robots within
+    ``counts``, by default any), or ``None``."""
     box: Rect | None = None
     enums: dict[str, frozenset[str]] = {}
-    counts = frozenset(n for n in dom.counts if play.min_robots <= n <= play.max_robots)
-    stack: list[Any] = [play.precondition]
+    counts = dom.counts if counts is None else counts
+    stack: list[Any] = [e]
     while stack:
         c = stack.pop()
         if isinstance(c, r.Pred):
@@ -219,6 +229,90 @@ def _nonempty(boxes: list[Rect | None], shrink: Fraction) -> bool:
         return True
     assert hi_x is not None and lo_y is not None and hi_y is not None
     return lo_x + shrink <= hi_x - shrink and lo_y + shrink <= hi_y - shrink
+
+
+def applies_with(dom: Domain, a: Form, counts: frozenset[int] | None = None) -> bool:
+    """Whether the play applies in some settled state (with a number of play robots
+    in ``counts``, if given): every factor of its box form is non-empty."""
+    if not (a.counts if counts is None else a.counts & counts):
+        return False
+    if any(not v for _k, v in a.enums):
+        return False
+    return _nonempty([dom.box, a.box], Fraction(0))
+
+
+def covered(dom: Domain, b: Form, others: list[Form]) -> bool | None:
+    """Whether some play of ``others`` applies in every settled state where ``b``
+    applies (``b`` is shadowed by them), decided exactly off the box forms; ``None``
+    when ``b``'s ball box (within the domain's) is unbounded or of zero area (then
+    z3 decides).
+
+    For each number of play robots and each choice of the enum values ``b`` allows,
+    the plays that allow them must cover ``b``'s closed box with their closed boxes.
+    The box is cut into cells at every edge of theirs (exact rationals, ranked): a
+    box covers a cell's interior whole or not at all, and covering every open cell
+    covers the closed box (a finite union of closed boxes is closed)."""
+    eff = _meet(dom.box, b.box)
+    if eff is None or eff[0] >= eff[1] or eff[2] >= eff[3]:
+        return None
+    keys = sorted({k for k, _v in b.enums} | {k for o in others for k, _v in o.enums})
+    mine = dict(b.enums)
+    theirs = []
+    for o in others:
+        bx = o.box if o.box is not None else eff
+        if bx[0] <= eff[1] and bx[1] >= eff[0] and bx[2] <= eff[3] and bx[3] >= eff[2]:
+            theirs.append((o, dict(o.enums), bx))
+    xs = sorted({eff[0], eff[1]} | {c for _o, _e, bx in theirs for c in bx[:2]
+                                    if eff[0] < c < eff[1]})
+    ys = sorted({eff[2], eff[3]} | {c for _o, _e, bx in theirs for c in bx[2:]
+                                    if eff[2] < c < eff[3]})
+    rank_x = {c: i for i, c in enumerate(xs)}
+    rank_y = {c: i for i, c in enumerate(ys)}
+
+    def cells(bx: Rect) -> tuple[int, int, int, int]:
+        # the cells a closed box spans: cut ranks, clipped to ``eff``
+        return (rank_x[bx[0]] if bx[0] > eff[0] else 0,
+                rank_x[bx[1]] if bx[1] < eff[1] else len(xs) - 1,
+                rank_y[bx[2]] if bx[2] > eff[2] else 0,
+                rank_y[bx[3]] if bx[3] < eff[3] else len(ys) - 1)
+
+    spans = [cells(bx) for _o, _e, bx in theirs]
+    values = [sorted(mine.get(k, frozenset(dom.enums[k]))) for k in keys]
+    seen: dict[tuple[int, ...], bool] = {}
+    for n in sorted(b.counts):
+        for combo in itertools.product(*values):
+            which = tuple(i for i, (o, en, _bx) in enumerate(theirs) if n in o.counts and all(
+                v in en.get(k, (v,)) for k, v in zip(keys, combo, strict=True)))
+            hit = seen.get(which)
+            if hit is None:
+                grid = np.zeros((len(xs) - 1, len(ys) - 1), dtype=bool)
+                for i in which:
+                    x0, x1, y0, y1 = spans[i]
+                    grid[x0:x1, y0:y1] = True
+                hit = seen[which] = bool(grid.all())
+            if not hit:
+                return False
+    return True
+
+
+def within(dom: Domain, a: Form, b: Form) -> bool:
+    """Whether every settled state where ``a`` holds satisfies ``b`` (exact: the
+    states are products of independent factors, so ``a``'s set lies in ``b``'s when
+    it is empty or each of its factors lies in ``b``'s)."""
+    if not applies_with(dom, a):
+        return True
+    if not a.counts <= b.counts:
+        return False
+    mine = dict(a.enums)
+    for k, allowed in b.enums:
+        if not mine.get(k, frozenset(dom.enums[k])) <= allowed:
+            return False
+    if b.box is None:
+        return True
+    eff = _meet(dom.box, a.box)
+    if eff is None:
+        return False
+    return b.box[0] <= eff[0] and eff[1] <= b.box[1] and b.box[2] <= eff[2] and eff[3] <= b.box[3]
 
 
 def overlap(dom: Domain, a: Form, b: Form, margin: Fraction = DEFAULT_MARGIN_M

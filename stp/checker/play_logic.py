@@ -83,7 +83,8 @@ def check_plays(an: Analysis, plays: list[r.Play]) -> list[Finding]:
 def _per_play(an: Analysis, play: r.Play) -> list[Finding]:
     enc, s = an.enc, an.solver
     out: list[Finding] = []
-    m = s.model(an.applies(play))
+    boxed = _box_answers(an, play)
+    m = None if boxed else s.model(an.applies(play))
     if m is not None:
         # one model of the play's applicability answers the satisfiable questions
         # below (precondition, range, invariant) exactly, without a search each
@@ -130,6 +131,29 @@ def _per_play(an: Analysis, play: r.Play) -> list[Finding]:
                     "never hold while its invariant holds",
                     plays=(play.name,), key=f"done{i}"))
     return out
+
+
+def _box_answers(an: Analysis, play: r.Play) -> bool:
+    """When the play, its invariant and the domain are in box form, the questions
+    :func:`_per_play` asks are answered off the forms (exactly, as z3 would) and
+    remembered by the solver; ``False`` when they are not (z3 answers)."""
+    dom, form = an.box_domain(), an.form(play)
+    if dom is None or form is None:
+        return False
+    pre_f = boxform.expr_form(dom, play.precondition)
+    inv_f = boxform.expr_form(dom, play.invariant)
+    if pre_f is None or inv_f is None or play.done:
+        return False
+    enc, s = an.enc, an.solver
+    n = enc.n_play_robots()
+    app, pre, inv = an.applies(play), enc.expr(play.precondition), enc.expr(play.invariant)
+    s.remember((app,), boxform.applies_with(dom, form))
+    s.remember((pre,), boxform.applies_with(dom, pre_f))
+    s.remember((pre, n >= play.min_robots, n <= play.max_robots), boxform.applies_with(dom, form))
+    s.remember((inv,), boxform.applies_with(dom, inv_f))
+    s.remember((app, inv), boxform.overlap(dom, form, inv_f)[0])
+    s.remember((app, z3.Not(inv)), not boxform.within(dom, form, inv_f))
+    return True
 
 
 def _role_count(an: Analysis, play: r.Play) -> list[Finding]:
@@ -200,6 +224,9 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
 
 def _applies_at_all(an: Analysis, play: r.Play) -> bool:
     """Whether the play applies somewhere (its model is kept for certificates)."""
+    dom, form = an.box_domain(), an.form(play)
+    if dom is not None and form is not None:
+        return boxform.applies_with(dom, form)
     return an.solver.model(an.applies(play)) is not None
 
 
@@ -373,6 +400,19 @@ def _overlap(an: Analysis, a: r.Play, b: r.Play, have: bool,
     return True, ("real" if real else "edge")
 
 
+def _free_box(an: Analysis, b: r.Play, higher: list[r.Play]) -> bool | None:
+    """Whether ``b`` applies somewhere none of ``higher`` does, decided exactly off the
+    box forms (:func:`stp.checker.boxform.covered`); ``None`` when a play or the domain
+    is not in box form."""
+    dom = an.box_domain()
+    fb = an.form(b)
+    fs = [an.form(a) for a in higher]
+    if dom is None or fb is None or any(f is None for f in fs):
+        return None
+    cov = boxform.covered(dom, fb, [f for f in fs if f is not None])
+    return None if cov is None else not cov
+
+
 def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
               overlapping: dict[str, list[str]],
               weights: dict[str, Fraction] | None = None) -> list[Finding]:
@@ -387,14 +427,19 @@ def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
                   and (weights is None or weights.get(a.name, Fraction(1)) > 0)]
         if not higher:
             continue
-        free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
-        ok = an.guarded(f"whether `{b.name}` is shadowed", b.span, (b.name,),
-                        functools.partial(an.solver.sat, free))
+        ok = boxed = _free_box(an, b, higher)
+        if ok is None:  # not all in box form: z3 decides
+            free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
+            ok = an.guarded(f"whether `{b.name}` is shadowed", b.span, (b.name,),
+                            functools.partial(an.solver.sat, free))
         if ok is None or ok:
             continue
         from stp.semantics.plays import applicable_plays  # noqa: F401  (documented link)
 
-        takers = [a.name for a in higher if an.solver.sat(an.applies(a), an.applies(b))]
+        # in box form, every earlier play listed as overlapping does (exactly, by
+        # ``_overlaps``); otherwise the remembered answers say which
+        takers = [a.name for a in higher if boxed is not None
+                  or an.solver.sat(an.applies(a), an.applies(b))]
         # the witness shows the play applying and the first play that takes it (it
         # is taken everywhere, so some taker applies at any witness; the finding
         # names the first)
