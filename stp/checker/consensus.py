@@ -255,6 +255,37 @@ class _Run:
             if conds:
                 v.s.pop()
 
+    def witness_model(self, need: z3.BoolRef) -> z3.ModelRef | None:
+        """A model of ``need`` for a witness pair, asking for as much as it can get of
+        (in this order of giving up): the robots the pair does not need at their
+        default spots (:meth:`Views.spots`), the other sensed values equal in both
+        views (:meth:`Views.calm`), two active robots (:meth:`Views.two_voters`) and a
+        placement a set-up can show (:meth:`Views.placeable`). What z3's unsat core
+        blames is given up, a group at a time; ``None`` when ``need`` alone is unsat
+        (or unknown). Witness choice only: the finding is the same either way."""
+        v = self.views
+        groups = [v.spots(), [v.lit("calm", v.calm())], [v.two_voters()], [v.placeable()]]
+        for _ in range(len(groups) + 8):
+            lits = [need] + [x for g in groups for x in g]
+            v.finish()
+            v.queries += 1
+            res = v.s.check(*lits)
+            if res == z3.sat:
+                return v.s.model()
+            if res == z3.unknown:
+                self.unknown.append(v.s.reason_unknown())
+                return None
+            core = {str(c) for c in v.s.unsat_core()}
+            hit = next((k for k, g in enumerate(groups) if any(str(x) in core for x in g)), None)
+            if hit is None:
+                return None  # ``need`` alone is unsat
+            if hit == 0:
+                # the spots z3 blames go; the others stay asked for
+                groups[0] = [x for x in groups[0] if str(x) not in core]
+            else:
+                groups[hit] = []
+        return None
+
     def _num(self, name: str | None) -> int:
         return 0 if name is None else self.sel.names.index(name) + 1
 
@@ -430,9 +461,10 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
                                               run._num(pm[0].b) or 10 ** 6)):
         near, around = run.near(m)
         robust = views.lit(("robust", pb.name, p), z3.And(run.robust(p, near), *around))
-        calm = views.lit("calm", views.calm())
-        rm = run._model(lits=(robust, calm)) or run._model(lits=(robust,))
+        rm = run.witness_model(robust)
         boundary = rm is None
+        if rm is None:
+            rm = run.witness_model(views.lit(("pair", pb.name, p), run.cond(p)))
         mm = m if rm is None else rm
         w1, w2 = views.witnesses(mm, boundary)
         share, ncells = run.share(p, field)
@@ -447,8 +479,7 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
                     f"holds) while another's fails and it votes for {_vote(p.b)}")
         where = ("" if share is None else
                  f"; it can happen with the ball in at most {num(share * 100)} % of the field")
-        notes = [f"witness pair: {describe_pair(w1, w2)}"
-                 + (" (on a boundary)" if boundary else ""),
+        notes = [f"witness pair: {describe_pair(w1, w2)}",
                  f"robot 1 votes for {_vote(p.orient[0])}, robot 2 for {_vote(p.orient[1])}",
                  f"assumed: {how}"]
         if share is not None:

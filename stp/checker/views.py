@@ -296,6 +296,70 @@ class Views:
             out += [s1.x == s2.x, s1.y == s2.y]
         return z3.And(out) if out else z3.BoolVal(True)
 
+    # -- witnesses that a simulator set-up can show --------------------------------
+    def placeable(self) -> z3.BoolRef:
+        """A literal for "the set-up of the pair can be placed as the model says":
+        view 1's ball, every robot of ours and view 1's opponents within
+        :func:`stp.sim.setup_write.placement_bounds` of the set-up's field, robots
+        apart from each other and a robot that does not hold the ball clear of it
+        (per axis: ``|dx| >= gap`` or ``|dy| >= gap``, which implies the distance).
+        View 1 is what a pair's set-up places (robot B's differences are its world
+        model, ``stp.checker.witness_files.setup_for_pair``). Witness choice only:
+        asked for first and dropped where no such pair exists (the pair is then
+        reported unplaceable, never missed)."""
+        hit = self._lits.get("placeable")
+        if hit is not None:
+            return hit
+        from stp.sim.setup_write import placement_bounds
+
+        b = placement_bounds()
+        e1 = self.e[0]
+        out: list[Any] = []
+        slots = list(e1.own) + list(e1.opponents)
+        for s in slots:
+            out += [s.x <= q(_fr(b.robot_x)), s.x >= -q(_fr(b.robot_x)),
+                    s.y <= q(_fr(b.robot_y)), s.y >= -q(_fr(b.robot_y))]
+        # a centimetre over each gap: the placement compares float distances
+        gap = q(_fr(b.robot_gap_m) + Fraction(1, 100))
+        for i, s in enumerate(slots):
+            for t in slots[i + 1:]:
+                out.append(_apart(s.x, s.y, t.x, t.y, gap))
+        if self.ball is not None:
+            bx, by = e1.state_var(self.ball)
+            out += [bx <= q(_fr(b.ball_x)), bx >= -q(_fr(b.ball_x)),
+                    by <= q(_fr(b.ball_y)), by >= -q(_fr(b.ball_y))]
+            bgap = q(_fr(b.ball_gap_m) + Fraction(1, 100))
+            for s in slots:
+                out.append(z3.Or(s.has_ball, _apart(s.x, s.y, bx, by, bgap)))
+        return self.lit("placeable", z3.And(out) if out else z3.BoolVal(True))
+
+    def two_voters(self) -> z3.BoolRef:
+        """A literal for "at least two robots of ours are active": the two robots of a
+        pair both vote. Robots are shared by the views (only sensed values differ),
+        so without it z3 may choose a pair with one active robot, whose second voter
+        a set-up would have to switch on, changing the robot count both views see
+        (and with it, often, what they select). Witness choice only, like
+        :meth:`placeable`."""
+        own = self.e[0].own
+        if len(own) < 2:
+            return self.lit("two_voters", z3.BoolVal(False))
+        return self.lit("two_voters", z3.Sum([z3.If(s.active, 1, 0) for s in own]) >= 2)
+
+    def spots(self) -> list[z3.BoolRef]:
+        """One literal per robot slot of view 1: "this robot stands at its default
+        spot" (``stp.checker.witness``), so that robots the pair does not need
+        somewhere stay where a witness marks them free (and a set-up may move them).
+        The views tie every robot's position, so without these z3 gives each a value."""
+        from .witness import default_spot
+
+        out: list[z3.BoolRef] = []
+        for side, slots in (("own", self.e[0].own), ("opp", self.e[0].opponents)):
+            for s in slots:
+                sx, sy = default_spot(side, s.index)
+                out.append(self.lit(("spot", side, s.index),
+                                    z3.And(s.x == q(_fr(sx)), s.y == q(_fr(sy)))))
+        return out
+
     def robust_domain(self) -> list[Any]:
         """Both views' domain constraints at the margin."""
         if self._rdom is None:
@@ -361,6 +425,14 @@ def _unique(res: Resolved) -> list[r.StateVar]:
             if prev is None or (prev.sensed_error is None and sv.sensed_error is not None):
                 out[sv.binding] = sv
     return list(out.values())
+
+
+def _fr(v: float) -> Fraction:
+    return Fraction(str(v))
+
+
+def _apart(x1: Any, y1: Any, x2: Any, y2: Any, gap: Any) -> z3.BoolRef:
+    return z3.Or(x1 - x2 >= gap, x2 - x1 >= gap, y1 - y2 >= gap, y2 - y1 >= gap)
 
 
 def _eq(a: Any, b: Any) -> list[z3.BoolRef]:

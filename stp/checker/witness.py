@@ -25,7 +25,7 @@ from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
 from .encode import Encoding, RobotSlot
 
-__all__ = ["Witness", "from_model", "describe_world", "world_to_json"]
+__all__ = ["Witness", "from_model", "describe_world", "world_to_json", "default_spot"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -183,6 +183,13 @@ _OWN_SPOTS = ((0.0, -10.0), (-3.0, -7.0), (3.0, -7.0), (-5.0, -4.0), (5.0, -4.0)
               (1.5, -2.5), (-6.0, -9.0), (6.0, -9.0), (-4.0, -1.5), (4.0, -1.5))
 _OPP_SPOTS = ((0.0, 10.0), (-3.0, 7.0), (3.0, 7.0), (-5.0, 4.0), (5.0, 4.0), (-1.5, 2.5),
               (1.5, 2.5), (-6.0, 9.0), (6.0, 9.0), (-4.0, 1.5), (4.0, 1.5))
+
+
+def default_spot(side: str, index: int) -> tuple[float, float]:
+    """Where a witness puts robot ``index`` of ``side`` (``"own"`` / ``"opp"``) when
+    the model leaves its position free."""
+    spots = _OWN_SPOTS if side == "own" else _OPP_SPOTS
+    return spots[index % len(spots)]
 
 
 def _robot(model: z3.ModelRef, s: RobotSlot, spot: tuple[float, float], rid: int,

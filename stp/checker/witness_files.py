@@ -44,7 +44,7 @@ from .findings import Finding
 from .witness import Witness
 
 __all__ = ["SetupData", "setup_for", "setup_for_pair", "playbook_for", "file_name",
-           "relative_path", "placed_witness", "CONFIRMABLE"]
+           "relative_path", "placed_witness", "keeps", "pair_votes_differ", "CONFIRMABLE"]
 
 CONFIRMABLE = ("precondition-overlap", "shadowed-play", "coverage-gap", "transient-gap",
                "invariant-not-implied", "starved-role", "boundary-only", "consensus-fragility")
@@ -71,7 +71,10 @@ class SetupData:
 
     def expect_at(self, data: Mapping[str, Any]) -> Mapping[str, Any]:
         """``expect`` for the same witness with the ball and robots where ``data`` puts them."""
-        ws = tuple((rid, placed_witness(w, data)) for rid, w in self.witnesses)
+        # a pair's robot B believes its own ball (its world model), wherever the
+        # placement puts the true ball
+        ws = tuple((rid, placed_witness(w, data, ball=k == 0))
+                   for k, (rid, w) in enumerate(self.witnesses))
         if len(ws) == 1:
             return _expect(self.res, self.playbook, self.finding, ws[0][1])
         (ra, wa), (rb, wb) = ws
@@ -79,9 +82,9 @@ class SetupData:
         return _pair_expect(self.res, self.playbook, self.finding, (ra, wa), (rb, wb))
 
 
-def placed_witness(w: Witness, data: Mapping[str, Any]) -> Witness:
-    """``w`` with its robots' positions and headings (and a loose ball's position)
-    taken from set-up ``data``."""
+def placed_witness(w: Witness, data: Mapping[str, Any], ball: bool = True) -> Witness:
+    """``w`` with its robots' positions and headings (and, with ``ball``, a loose
+    ball's position) taken from set-up ``data``."""
     pos = {(t, x["id"]): (tuple(x["pos"]), x.get("heading")) for t in ("ours", "theirs")
            for x in data.get(t, [])}
 
@@ -98,10 +101,10 @@ def placed_witness(w: Witness, data: Mapping[str, Any]) -> Witness:
         return tuple(out)
 
     world = replace(w.world, own=move("ours", w.world.own), opponents=move("theirs", w.world.opponents))
-    ball = data.get("ball", {})
-    if "pos" in ball and "holder" not in ball:
-        world = replace(world, ball=replace(world.ball, pos=(float(ball["pos"][0]),
-                                                             float(ball["pos"][1]))))
+    b = data.get("ball", {})
+    if ball and "pos" in b and "holder" not in b:
+        world = replace(world, ball=replace(world.ball, pos=(float(b["pos"][0]),
+                                                             float(b["pos"][1]))))
     return replace(w, world=world)
 
 
@@ -209,9 +212,14 @@ def _applicability(res: Resolved, pb: r.Playbook, w: Witness, settled: bool = Tr
 
 
 def _selected(pb: r.Playbook, applicable: Sequence[str]) -> tuple[bool, str | None]:
-    """Whether the selection is predictable, and the play the team runs."""
-    if pb.selection is ir.SelectionMode.PRIORITY or len(applicable) <= 1:
-        return True, (applicable[0] if applicable else pb.default_play)
+    """Whether the selection is predictable, and the play the team runs: the first
+    applicable play of positive weight (``docs/semantics.md``: a weight-0 play is
+    never selected), else the default play; in weights mode only when at most one
+    play of positive weight applies (otherwise a weighted draw picks)."""
+    weights = dict(pb.plays)
+    live = [p for p in applicable if weights.get(p, 0) > 0]
+    if pb.selection is ir.SelectionMode.PRIORITY or len(live) <= 1:
+        return True, (live[0] if live else pb.default_play)
     return False, None
 
 
@@ -300,8 +308,11 @@ def setup_for_pair(res: Resolved, f: Finding, playbook_file: str,
     robot ``b[0]`` believes ``b[1]``'s at the same moment. The truth (and every other
     robot's model) is A's; B's differences in what it senses for itself (the ball's
     position and velocity, the opponents' positions) become its ``world_models``
-    entry. ``expect``: each of the two votes for the play its own model selects (in
-    priority mode; in weights mode, when that is predictable)."""
+    entry. A pair found while the team runs play ``P`` (``finding.data["running"]``)
+    says so (``running``: every robot starts in ``P``). ``expect``: each of the two
+    votes for what its own model gives: ``P`` where it keeps ``P`` (:func:`keeps`),
+    else the play its model selects (in priority mode; in weights mode, when that is
+    predictable)."""
     (ra, wa), (rb, wb) = a, b
     if ra == rb:
         return "the pair names one robot twice"
@@ -331,8 +342,13 @@ def setup_for_pair(res: Resolved, f: Finding, playbook_file: str,
     out.update(data)
     out.update({"own_policy": None, "opp_policy": "idle", "sensing": "ideal",
                 "hold_timers": "run_out", "time_limit_s": 10,
-                "world_models": {str(ra): {"ball": _ball_belief(wa.world)}, str(rb): wm},
-                "expect": _pair_expect(res, pb, f, a, b)})
+                "world_models": {str(ra): {"ball": _ball_belief(wa.world)}, str(rb): wm}})
+    running = f.data.get("running")
+    if isinstance(running, str):
+        if running not in {n for n, _ in pb.plays} or running == pb.default_play:
+            return f"`{running}` is not a play the team of `{pb.name}` adopts"
+        out["running"] = {"play": running}
+    out["expect"] = _pair_expect(res, pb, f, a, b)
     if notes:
         out["notes"] = notes
     return SetupData(out, frozenset(movable), res, f, pb, ((ra, wa), (rb, wb)))
@@ -345,19 +361,45 @@ def _ball_belief(world: WorldState) -> dict[str, Any]:
     return out
 
 
+def keeps(res: Resolved, play: str, w: Witness) -> bool:
+    """Whether a robot of a team running ``play`` votes to keep it on world ``w``
+    (``docs/semantics.md``, "Selection and keeping"): its invariant holds and none of
+    its DONE conditions does (a DONE condition ends the play at once)."""
+    p = res.plays[play]
+    ctx = replace(w, holds=None).context(settled=True)
+    return bool(evaluate(p.invariant, ctx)) and not any(bool(evaluate(e, ctx))
+                                                         for _o, e in p.done)
+
+
 def _pair_expect(res: Resolved, pb: r.Playbook, f: Finding, a: tuple[int, Witness],
                  b: tuple[int, Witness]) -> dict[str, Any]:
     claims = []
+    running = f.data.get("running")
     for rid, w in (a, b):
         app = _applicability(res, pb, replace(w, holds=None))
-        ok, sel = _selected(pb, app)
+        if isinstance(running, str) and running in res.plays and keeps(res, running, w):
+            ok, sel = True, running
+        else:
+            ok, sel = _selected(pb, app)
         c: dict[str, Any] = {"at": "settled", "robots": [rid]}
         if pb.plays:
             c["applicable"] = {p: p in app for p in [n for n, _ in pb.plays]}
         if ok:
             c["vote"] = sel if sel != pb.default_play else None
+        else:
+            # weights mode: a weighted draw over the applicable plays of positive weight
+            weights = dict(pb.plays)
+            c["vote_among"] = [p for p in app if weights.get(p, 0) > 0]
         claims.append(c)
     return {"check": f.check, "settle_s": 0.0, "claims": claims}
+
+
+def pair_votes_differ(expect: Mapping[str, Any]) -> bool:
+    """Whether the two claims of a pair's ``expect`` make the votes differ whatever a
+    weighted draw picks: the sets of votes each robot can cast are disjoint."""
+    sets = [{c["vote"]} if "vote" in c else set(c.get("vote_among", ()))
+            for c in expect["claims"]]
+    return len(sets) == 2 and all(sets) and not (sets[0] & sets[1])
 
 
 def relative_path(target: str, start_dir: str) -> str:

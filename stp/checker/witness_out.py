@@ -26,6 +26,7 @@ from .witness_files import (
     CONFIRMABLE,
     SetupData,
     file_name,
+    pair_votes_differ,
     relative_path,
     setup_for,
     setup_for_pair,
@@ -45,32 +46,35 @@ def _origin(f: Finding, origins: Sequence[tuple[Any, str, Any]]) -> tuple[str, A
     return None
 
 
-def _pair(f: Finding) -> Any:
+def _pair(f: Finding) -> tuple[Any, bool]:
     """The finding's consensus pair as two ``(robot id, Witness)`` items, or ``None``:
-    ``data["witness_pair"]`` as given, or :attr:`Finding.pair` of a selection pair
-    (robots 1 and 2 of the finding's notes are the two lowest active ids of A's world)."""
+    ``data["witness_pair"]`` as given, or :attr:`Finding.pair` (robots 1 and 2 of the
+    finding's notes are the two lowest active ids of A's world); also whether a robot
+    had to be switched on for it (the witness has one active robot)."""
     given = f.data.get("witness_pair")
     if given is not None:
-        return given
-    if f.pair is None or f.data.get("running") is not None:
-        return None
+        return given, False
+    if f.pair is None:
+        return None, False
     w1, w2 = f.pair
     ids = [x.id for x in w1.world.own if x.active and any(
         y.id == x.id and y.active for y in w2.world.own)]
     if len(ids) >= 2:
-        return ((ids[0], w1), (ids[1], w2))
-    # each view has only its believer active: the second robot must take part (the set-up
-    # then has both active in both views; its expect is recomputed on that)
+        return ((ids[0], w1), (ids[1], w2)), False
+    # only one robot is active (the views share our robots, so both views have it): a
+    # second voter must take part, which changes the robot count both views see (the
+    # set-up's expect is recomputed on that). The checker asks z3 for a pair with two
+    # active robots first (Views.two_voters), so this happens only where none exists.
     rest = [x.id for x in w1.world.own if x.id not in ids]
     if not ids or not rest:
-        return None
+        return None, False
     b = rest[0]
 
     def on(w: Witness) -> Witness:
         own = tuple(replace(x, active=True) if x.id == b else x for x in w.world.own)
         return replace(w, world=replace(w.world, own=own))
 
-    return ((ids[0], on(w1)), (b, on(w2)))
+    return ((ids[0], on(w1)), (b, on(w2))), True
 
 
 def _place(sd: SetupData, place: Any) -> tuple[dict[str, Any], list[str]]:
@@ -80,6 +84,8 @@ def _place(sd: SetupData, place: Any) -> tuple[dict[str, Any], list[str]]:
     problems."""
     data, problems = place(sd.data, sd.movable)
     if not problems:
+        if sd.expect_at(data) != sd.data["expect"]:
+            return data, ["moving the robots the witness leaves free changes what it shows"]
         return data, []
     in_way = {k for k, _ in problems if k is not None}
     moved, again = place(sd.data, sd.movable | in_way, ball_movable=True)
@@ -106,7 +112,7 @@ def write_witnesses(findings: Sequence[Finding], origins: Sequence[tuple[Any, st
     lines: list[str] = []
     written = 0
     for f in findings:
-        pair = _pair(f)
+        pair, switched_on = _pair(f)
         if f.check not in CONFIRMABLE or (f.witness is None and pair is None):
             continue
         entry: dict[str, Any] = {"check": f.check, "code": f.diagnostic.code,
@@ -122,15 +128,23 @@ def write_witnesses(findings: Sequence[Finding], origins: Sequence[tuple[Any, st
         rel = relative_path(path, str(d))
         sd = (setup_for_pair(cr.resolved, f, rel, pair[0], pair[1], own) if pair is not None
               else setup_for(cr.resolved, f, rel, own))
+        votes = [] if isinstance(sd, str) or pair is None else [
+            c.get("vote", "?") for c in sd.data["expect"]["claims"]]
         if f.pair is not None and pair is None:
-            entry["problem"] = ("a pair while a play runs needs the team to be running it at "
-                                "the start, which a set-up cannot say yet")
+            entry["problem"] = "the witness pair has no robot of ours active to vote"
         elif isinstance(sd, str):
             entry["problem"] = sd
-        elif pair is not None and len({str(c.get("vote", "?")) for c in
-                                       sd.data["expect"]["claims"]}) < 2:
-            entry["problem"] = ("with both robots of the pair active, their views no longer "
-                                "select different plays")
+        elif pair is not None and "?" in votes and not pair_votes_differ(sd.data["expect"]):
+            entry["problem"] = ("in weights mode each robot's vote is a weighted draw over the "
+                                "plays that apply in its view; here both can draw the same "
+                                "play, so the disagreement is not certain in one run")
+        elif pair is not None and not pair_votes_differ(sd.data["expect"]):
+            entry["problem"] = (
+                "the pair exists only with one robot active; with a second robot active to "
+                "vote, the robot count changes and both views select the same play"
+                if switched_on else
+                "on the witness, the two robots' votes (by the reference evaluator) are the "
+                "same: " + ", ".join("no play" if v is None else f"`{v}`" for v in votes))
         else:
             data, problems = _place(sd, place_validly)
             if problems:

@@ -277,6 +277,22 @@ class Agent:
             if (run_out is None or run_out(p.name)) and self._safe(body, base):
                 self.holds.update(now_s - float(p.hold_s or 0) - 1.0, {p: True})
 
+    def prime_play(self, name: str, now_s: float) -> None:
+        """Start as a robot of a team that has been running play ``name`` (set-ups
+        that say so, ``stp sim --setup``, ``running``): the robot executes it from
+        the first tick and votes to keep it in its first cycle
+        (:meth:`AgreementNode.prime`); roles are assigned at the first tally, as for
+        a newly adopted play. Its invariant, DONE conditions and timeout are checked
+        from the first tick, on the robot's own world model. Call before the first tick."""
+        if name not in self.plays or name == self.pb.default_play:
+            raise ConfigError(f"the set-up's running play `{name}` is not a play of playbook "
+                              f"`{self.pb.name}` ({', '.join(n for n, _ in self.pb.plays)})")
+        play = self.plays[name]
+        opp = bind_opponent_roles(play, lambda f: self._decide(f, ())) \
+            if play.opponent_roles else None
+        self.current = _PlayState(name, now_s, opponents=opp)
+        self.node.prime(name)
+
     # ------------------------------------------------------------------ the tick
     def tick(self, now_s: float | None = None) -> Annotation:
         """One control tick at clock reading ``now_s`` (default: the world model's time)."""

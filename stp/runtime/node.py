@@ -67,9 +67,20 @@ class AgreementNode:
     peers: dict[int, Beacon] = field(default_factory=dict)
     """The latest beacon accepted from each teammate."""
 
+    primed: str | None = None
+    """Set by :meth:`prime`: the play the robot votes for in its first cycle."""
+
     def __post_init__(self) -> None:
         c = self.config
         self.inbox = Inbox(c.key, c.team, c.playbook, frozenset(c.roster), self.robot_id)
+
+    def prime(self, play: str) -> None:
+        """Start as a robot of a team that has been running ``play``: in its first
+        cycle the robot votes to keep it instead of abstaining (a robot that has just
+        started cannot know its earlier vote; a set-up that says the team runs
+        ``play`` says what it was). Call before the first :meth:`advance`."""
+        self.current = play
+        self.primed = play
 
     def receive(self, frames: Iterable[bytes]) -> list[Beacon]:
         """Accept ``frames``; store their votes. Returns the accepted beacons."""
@@ -88,8 +99,11 @@ class AgreementNode:
         ended: Tally | None = None
         if self.cycle is None:
             self.cycle = self.started_cycle = cycle
-            self.vote, self.reason = None, VoteReason.RESTARTED
-            self.book.record(cycle, self.robot_id, cycle, None)
+            if self.primed is not None:
+                self.vote, self.reason = self.primed, VoteReason.KEEP
+            else:
+                self.vote, self.reason = None, VoteReason.RESTARTED
+            self.book.record(cycle, self.robot_id, cycle, self.vote)
             return None
         if cycle <= self.cycle:
             return None

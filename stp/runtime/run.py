@@ -79,6 +79,8 @@ class PlaybookPolicy:
     errors: str
     """The lint findings at the error level, rendered as ``stp lint`` prints them
     (empty: none); only non-empty when the caller allowed an unverified run."""
+    has_default: bool = False
+    """Whether the last of :attr:`plays` is the playbook's default play."""
 
 
 def lint_errors(path: str | os.PathLike[str]) -> str:
@@ -111,4 +113,5 @@ def playbook_policy(path: str | os.PathLike[str], playbook: str | None = None, *
                           f"give --allow-unverified to run it anyway):\n{errors.rstrip()}")
     pb = team.playbook
     plays = tuple(n for n, _ in pb.plays) + ((pb.default_play,) if pb.default_play else ())
-    return PlaybookPolicy(team, name, plays, team.res.team.own, errors)
+    return PlaybookPolicy(team, name, plays, team.res.team.own, errors,
+                          has_default=bool(pb.default_play))

@@ -8,7 +8,9 @@ stream (:func:`~stp.runtime.network.network_rng` of the run's seed); at each
 control tick every agent observes its own world model, ticks on simulation time
 (the ``sim`` clock) and returns its robot's command. A scenario whose start state
 says the hold timers have run out (``env.scenario.start.hold_timers``, set-up
-files) primes the agents' timers at the first tick (:meth:`Agent.prime_holds`). The simulator imports none of
+files) primes the agents' timers at the first tick (:meth:`Agent.prime_holds`), and
+one that says the team is running a play (``start.running``) starts every agent in
+it (:meth:`Agent.prime_play`). The simulator imports none of
 this: the runtime drives it through its public policy interface.
 """
 
@@ -48,6 +50,8 @@ class AgentTeam:
         """The play weights every agent starts from (``None``: the playbook's)."""
         self._holds: Any = None
         """A set-up's ``hold_timers`` (``env.scenario.start``), applied at the first tick."""
+        self._running: str | None = None
+        """A set-up's ``running`` play (``env.scenario.start``), primed at the first tick."""
 
     def reset(self, env: Any, team: Any, rng: Any) -> None:
         """Make the robots, the network and the agents for a new run."""
@@ -65,6 +69,7 @@ class AgentTeam:
         self.log = []
         start = getattr(env.scenario, "start", None)
         self._holds = getattr(start, "hold_timers", None)
+        self._running = getattr(start, "running", None)
 
     @property
     def weights(self) -> PlayWeights | None:
@@ -81,11 +86,14 @@ class AgentTeam:
         out: dict[int, Command] = {}
         anns: dict[int, Annotation] = {}
         prime, self._holds = self._holds, None
+        running, self._running = self._running, None
         for i, agent in self.agents.items():
             robot = self.robots[i]
             robot.observe(env.observe(i, team))
             if prime is not None and prime != "start":
                 agent.prime_holds(t, None if prime == "run_out" else _named(prime))
+            if running is not None:
+                agent.prime_play(running, t)
             anns[i] = agent.tick(t)
             out[i] = robot.command
         self.log.append(anns)

@@ -1,7 +1,8 @@
 """The parts of a set-up file beyond the placement (``docs/simulator.md``, "Set-up
 files"): possession, game state, inactive robots, hold timers, the sensing model,
-our robots' own world models (``world_models``), the playbook, the finding it
-came from and what ``stp sim --confirm`` expects (``expect``).
+our robots' own world models (``world_models``), the play the team is running at
+the start (``running``), the playbook, the finding it came from and what
+``stp sim --confirm`` expects (``expect``).
 
 Each is validated key by key like the rest of :mod:`stp.sim.setup_file`: a problem
 raises :class:`~stp.errors.ConfigError` naming the file and the key.
@@ -21,10 +22,11 @@ __all__ = ["START_KEYS", "CLAIM_KEYS", "HOLD_VALUES", "parse_start", "parse_expe
            "parse_playbook", "parse_finding", "check_notes"]
 
 START_KEYS = frozenset({"possession", "game", "hold_timers", "sensing", "world_models",
-                        "expect", "playbook", "finding", "notes"})
+                        "expect", "playbook", "finding", "notes", "running"})
 """Top-level keys this module reads."""
 
-CLAIM_KEYS = frozenset({"at", "robots", "applicable", "vote", "play", "invariant", "what"})
+CLAIM_KEYS = frozenset({"at", "robots", "applicable", "vote", "vote_among", "play", "invariant",
+                        "what"})
 """The keys of one claim of ``expect.claims``."""
 
 HOLD_VALUES = ("run_out", "start")
@@ -97,7 +99,20 @@ def parse_start(c: _Ctx, top: Mapping[str, Any], robots: list[RobotPlacement],
     for t, i in sorted(inactive, key=lambda k: (k[0].value, k[1])):
         if holder == (t, i):
             raise c.fail("ball.holder", f"{t.value} {i} is inactive and cannot hold the ball")
-    return StartState(possession, game, frozenset(inactive), beliefs, holds), str(sensing)
+    running = _running(c, top.get("running"))
+    return StartState(possession, game, frozenset(inactive), beliefs, holds,
+                      running), str(sensing)
+
+
+def _running(c: _Ctx, v: Any) -> str | None:
+    """``running``: ``{"play": name}``, the play the team has been running at the
+    start (``null`` or absent: none); the name is checked by the team's policy."""
+    if v is None:
+        return None
+    m = c.obj(v, "running", {"play"})
+    if "play" not in m:
+        raise c.fail("running.play", "missing: the name of the play the team is running")
+    return _name(c, m["play"], "running.play")
 
 
 def _hold_timers(c: _Ctx, v: Any) -> str | Mapping[str, str] | None:
@@ -166,7 +181,8 @@ def _world_models(c: _Ctx, v: Any, robots: list[RobotPlacement]) -> dict[int, Be
 def parse_expect(c: _Ctx, v: Any, own_ids: set[int]) -> Mapping[str, Any] | None:
     """``expect``: ``{"settle_s": S, "claims": [claim, ...]}``, each claim
     ``{"at": "start"|"settled", "robots": "all"|[ids], "applicable": {play: bool},
-    "vote": play|null, "play": play|null, "invariant": bool, "what": text}``."""
+    "vote": play|null, "vote_among": [play, ...], "play": play|null, "invariant": bool,
+    "what": text}``."""
     if v is None:
         return None
     e = c.obj(v, "expect", {"settle_s", "claims", "check"})
@@ -198,14 +214,21 @@ def parse_expect(c: _Ctx, v: Any, own_ids: set[int]) -> Mapping[str, Any] | None
         for k2 in ("vote", "play"):
             if k2 in cl:
                 claim[k2] = _name(c, cl[k2], f"{key}.{k2}", null=True)
+        if "vote_among" in cl:
+            va = cl["vote_among"]
+            if not isinstance(va, list) or not va:
+                raise c.fail(f"{key}.vote_among", f"expected a non-empty list of play names "
+                             f"(the votes a weighted draw may cast), got {_show(va)}")
+            claim["vote_among"] = [_name(c, n, f"{key}.vote_among[{j}]") for j, n in enumerate(va)]
         if "invariant" in cl:
             claim["invariant"] = _bool(c, cl["invariant"], f"{key}.invariant")
         if "what" in cl:
             if not isinstance(cl["what"], str):
                 raise c.fail(f"{key}.what", "expected a string")
             claim["what"] = cl["what"]
-        if not set(claim) & {"applicable", "vote", "play", "invariant"}:
-            raise c.fail(key, "a claim needs at least one of applicable, vote, play, invariant")
+        if not set(claim) & {"applicable", "vote", "vote_among", "play", "invariant"}:
+            raise c.fail(key, "a claim needs at least one of applicable, vote, vote_among, play, "
+                         "invariant")
         out.append(claim)
     check = e.get("check")
     if check is not None:

@@ -273,6 +273,12 @@ def run(args: argparse.Namespace) -> int:
     if args.confirm and playbook is None:
         return _usage("--confirm needs a playbook: give PLAYBOOK, or a set-up that names one")
 
+    running = getattr(getattr(scenario, "start", None), "running", None)
+    if running is not None and playbook is None:
+        print(f"{_PROG}: error: {args.setup}: running.play: the set-up says the team is "
+              f"running `{running}`, which needs a playbook's agents: give PLAYBOOK, or a "
+              f"set-up that names one", file=sys.stderr)
+        return bad_input
     meta: dict[str, str | int | float | bool | None] = {"behaviour": "scripted"}
     team: Any = None
     behaviour = "scripted"
@@ -293,6 +299,11 @@ def run(args: argparse.Namespace) -> int:
                                 lint=not args.confirm)
         except STPError as exc:
             print(f"{_PROG}: error: {exc}", file=sys.stderr)
+            return bad_input
+        if running is not None and running not in team.plays[:-1 if team.has_default else None]:
+            print(f"{_PROG}: error: {args.setup}: running.play: `{running}` is not a play of "
+                  f"playbook `{team.playbook}` ({', '.join(team.plays)}; not its default "
+                  f"play, which is no play the team adopts)", file=sys.stderr)
             return bad_input
         behaviour = f"agents (playbook `{team.playbook}` of {playbook})"
         meta.update({"behaviour": "agents", "playbook": playbook,

@@ -15,7 +15,8 @@ abstain in the cycle they started in, ``docs/runtime.md``): its votes are cast o
 world in which every hold timer has run out.
 Claims ``at: "settled"`` are read there:
 
-- ``applicable`` and ``vote``: at the settled cycle's first tick (what each robot
+- ``applicable``, ``vote`` and ``vote_among`` (the vote is one of these plays: a
+  weighted draw's candidates): at the settled cycle's first tick (what each robot
   evaluated and voted);
 - ``play``: at the first tick of the next cycle, when the settled cycle has been
   tallied and its decision is executed (one decision cycle after ``S``);
@@ -146,6 +147,10 @@ def judge(expect: Mapping[str, Any], ticks: Sequence[Tick], active: Sequence[int
                 got = vote_ann.get("vote")
                 (good if got == claim["vote"] else bad).append(
                     f"robot {rid} votes {_fmt(got)}")
+            if "vote_among" in claim:
+                got = vote_ann.get("vote")
+                (good if got in claim["vote_among"] else bad).append(
+                    f"robot {rid} votes {_fmt(got)}")
             if "play" in claim:
                 got = play_ann.get("play")
                 (good if got == claim["play"] else bad).append(
@@ -176,6 +181,8 @@ def _describe(claim: Mapping[str, Any]) -> str:
         parts.append(f"`{name}` {'applies' if want else 'does not apply'}")
     if "vote" in claim:
         parts.append(f"votes {_fmt(claim['vote'])}")
+    if "vote_among" in claim:
+        parts.append("votes one of " + ", ".join(_fmt(v) for v in claim["vote_among"]))
     if "play" in claim:
         parts.append(f"runs {_fmt(claim['play'])}")
     if "invariant" in claim:

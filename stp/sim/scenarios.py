@@ -97,13 +97,17 @@ class StartState:
     - ``hold_timers``: for policies with hysteresis timers: ``"run_out"`` (every held
       predicate whose body holds at the start has held long enough already), or a
       mapping from predicate names to ``"run_out"`` / ``"start"``; ``None`` (and
-      ``"start"``): timers start at the first tick, as they would after a reset."""
+      ``"start"``): timers start at the first tick, as they would after a reset;
+    - ``running``: for policies that run plays: the play the team has been running
+      (adopted by the team, roles to be assigned) when the run starts; ``None``: none
+      (robots start afresh). The simulator knows no plays: the policy checks the name."""
 
     possession: str | None = None
     game: GameState = GameState.RUNNING
     inactive: frozenset[tuple[Team, int]] = frozenset()
     beliefs: Mapping[int, Belief] = field(default_factory=dict)
     hold_timers: str | Mapping[str, str] | None = None
+    running: str | None = None
 
 
 @dataclass(frozen=True)

@@ -18,14 +18,16 @@ import math
 import os
 import re
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from stp.errors import ConfigError
 from stp.sim.setup_file import _FIELDS, _Obstacles, parse_setup
-from stp.sim.specs import BallSpec, HandlerSpec, RobotSpec
+from stp.sim.specs import BallSpec, HandlerSpec, PhysicsConfig, RobotSpec
 
-__all__ = ["ROBOT_GAP_M", "BALL_GAP_M", "Problem", "place_validly", "holder_pose", "write_setup"]
+__all__ = ["ROBOT_GAP_M", "BALL_GAP_M", "CLEARANCE_M", "Problem", "PlacementBounds",
+           "placement_bounds", "place_validly", "holder_pose", "write_setup"]
 
 ROBOT_GAP_M = 0.6
 """Centre distance kept between two placed robots: the 0.52 m footprint's width
@@ -34,6 +36,10 @@ plus 8 cm (the reader refuses less than 0.55 m)."""
 BALL_GAP_M = 0.5
 """Centre distance kept between the ball and a robot that does not hold it: half the
 footprint's diagonal (0.37 m) plus the ball's radius (0.11 m), rounded up."""
+
+CLEARANCE_M = 0.05
+"""Kept between a placed robot or ball and the wall or the goal line, beyond touching
+(an estimate: room for float rounding and a robot's first control tick)."""
 
 _GRID_M = 0.25
 _MAX_RING = 40  # rings of the search: up to 10 m away
@@ -68,6 +74,41 @@ def _static(obs: _Obstacles, pos: tuple[float, float], heading: float | None = N
     except ConfigError as e:
         return str(e)
     return None
+
+
+@dataclass(frozen=True, slots=True)
+class PlacementBounds:
+    """Where a set-up may put robots and a loose ball so that the reader accepts it,
+    whatever a robot's heading (:func:`placement_bounds`): ``|x| <= robot_x``,
+    ``|y| <= robot_y`` for a robot's centre, ``ball_x`` / ``ball_y`` for the ball's;
+    robots' centres at least ``robot_gap_m`` apart, and a robot that does not hold
+    the ball at least ``ball_gap_m`` from it. A tool that chooses positions (the
+    checker's witnesses) asks for these so that its choice can be placed as it is."""
+
+    robot_x: float
+    robot_y: float
+    ball_x: float
+    ball_y: float
+    robot_gap_m: float = ROBOT_GAP_M
+    ball_gap_m: float = BALL_GAP_M
+
+
+def placement_bounds(field: str = "msl22x14") -> PlacementBounds:
+    """The bounds of :class:`PlacementBounds` on a named field: robots clear of the
+    wall in x (the footprint's half-diagonal, the wall's radius and
+    :data:`CLEARANCE_M`) and inside the goal lines in y (clear of the posts and the
+    nets behind them at any x); the ball likewise with its radius."""
+    g = _FIELDS[field]
+    wx, _wy = g.wall_half_extents
+    wall_r = PhysicsConfig().wall_radius_m
+    reach = RobotSpec().size_m / math.sqrt(2)
+    ball_r = BallSpec().radius_m
+    hl = g.half_length_m
+    return PlacementBounds(
+        robot_x=round(wx - wall_r - reach - CLEARANCE_M, 3),
+        robot_y=round(hl - g.post_radius_m - reach - CLEARANCE_M, 3),
+        ball_x=round(wx - wall_r - ball_r - CLEARANCE_M, 3),
+        ball_y=round(hl - ball_r - CLEARANCE_M, 3))
 
 
 Problem = tuple[tuple[str, int] | None, str]
