@@ -255,36 +255,40 @@ class _Run:
             if conds:
                 v.s.pop()
 
-    def witness_model(self, need: z3.BoolRef) -> z3.ModelRef | None:
+    def witness_model(self, need: z3.BoolRef) -> tuple[z3.ModelRef | None, frozenset[str]]:
         """A model of ``need`` for a witness pair, asking for as much as it can get of
         (in this order of giving up): the robots the pair does not need at their
         default spots (:meth:`Views.spots`), the other sensed values equal in both
         views (:meth:`Views.calm`), two active robots (:meth:`Views.two_voters`) and a
         placement a set-up can show (:meth:`Views.placeable`). What z3's unsat core
         blames is given up, a group at a time; ``None`` when ``need`` alone is unsat
-        (or unknown). Witness choice only: the finding is the same either way."""
+        (or unknown). Also the names of the groups given up, but the spots. Witness
+        choice only: the finding is the same either way."""
         v = self.views
+        names = ["spots", "calm", "two_voters", "placeable"]
         groups = [v.spots(), [v.lit("calm", v.calm())], [v.two_voters()], [v.placeable()]]
+        lost: set[str] = set()
         for _ in range(len(groups) + 8):
             lits = [need] + [x for g in groups for x in g]
             v.finish()
             v.queries += 1
             res = v.s.check(*lits)
             if res == z3.sat:
-                return v.s.model()
+                return v.s.model(), frozenset(lost)
             if res == z3.unknown:
                 self.unknown.append(v.s.reason_unknown())
-                return None
+                return None, frozenset(lost)
             core = {str(c) for c in v.s.unsat_core()}
             hit = next((k for k, g in enumerate(groups) if any(str(x) in core for x in g)), None)
             if hit is None:
-                return None  # ``need`` alone is unsat
+                return None, frozenset(lost)  # ``need`` alone is unsat
             if hit == 0:
                 # the spots z3 blames go; the others stay asked for
                 groups[0] = [x for x in groups[0] if str(x) not in core]
             else:
                 groups[hit] = []
-        return None
+                lost.add(names[hit])
+        return None, frozenset(lost)
 
     def _num(self, name: str | None) -> int:
         return 0 if name is None else self.sel.names.index(name) + 1
@@ -461,10 +465,17 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
                                               run._num(pm[0].b) or 10 ** 6)):
         near, around = run.near(m)
         robust = views.lit(("robust", pb.name, p), z3.And(run.robust(p, near), *around))
-        rm = run.witness_model(robust)
+        rm, lost = run.witness_model(robust)
+        if rm is not None and lost:
+            # the margin was asked for near the first pair only: a placeable pair at the
+            # margin may lie elsewhere (the whole condition, every play at the margin)
+            wide = views.lit(("robust-wide", pb.name, p), run.robust(p, None))
+            rw, lost_w = run.witness_model(wide)
+            if rw is not None and len(lost_w) < len(lost):
+                rm = rw
         boundary = rm is None
         if rm is None:
-            rm = run.witness_model(views.lit(("pair", pb.name, p), run.cond(p)))
+            rm, _lost = run.witness_model(views.lit(("pair", pb.name, p), run.cond(p)))
         mm = m if rm is None else rm
         w1, w2 = views.witnesses(mm, boundary)
         share, ncells = run.share(p, field)

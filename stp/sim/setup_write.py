@@ -78,8 +78,8 @@ def _static(obs: _Obstacles, pos: tuple[float, float], heading: float | None = N
 
 @dataclass(frozen=True, slots=True)
 class PlacementBounds:
-    """Where a set-up may put robots and a loose ball so that the reader accepts it,
-    whatever a robot's heading (:func:`placement_bounds`): ``|x| <= robot_x``,
+    """Where a set-up may put robots and a loose ball so that the reader accepts it
+    and the referee lets play go on, whatever a robot's heading (:func:`placement_bounds`): ``|x| <= robot_x``,
     ``|y| <= robot_y`` for a robot's centre, ``ball_x`` / ``ball_y`` for the ball's;
     robots' centres at least ``robot_gap_m`` apart, and a robot that does not hold
     the ball at least ``ball_gap_m`` from it. A tool that chooses positions (the
@@ -97,7 +97,9 @@ def placement_bounds(field: str = "msl22x14") -> PlacementBounds:
     """The bounds of :class:`PlacementBounds` on a named field: robots clear of the
     wall in x (the footprint's half-diagonal, the wall's radius and
     :data:`CLEARANCE_M`) and inside the goal lines in y (clear of the posts and the
-    nets behind them at any x); the ball likewise with its radius."""
+    nets behind them at any x); the ball inside the field lines with its radius (a
+    ball over a line is out of play: the referee restarts the game, changing the
+    game state the set-up gives)."""
     g = _FIELDS[field]
     wx, _wy = g.wall_half_extents
     wall_r = PhysicsConfig().wall_radius_m
@@ -107,7 +109,7 @@ def placement_bounds(field: str = "msl22x14") -> PlacementBounds:
     return PlacementBounds(
         robot_x=round(wx - wall_r - reach - CLEARANCE_M, 3),
         robot_y=round(hl - g.post_radius_m - reach - CLEARANCE_M, 3),
-        ball_x=round(wx - wall_r - ball_r - CLEARANCE_M, 3),
+        ball_x=round(g.half_width_m - ball_r - CLEARANCE_M, 3),
         ball_y=round(hl - ball_r - CLEARANCE_M, 3))
 
 
