@@ -192,9 +192,12 @@ def check_playbook(an: Analysis, pb: r.Playbook) -> list[Finding]:
     if pb.selection == ir.SelectionMode.PRIORITY:
         # a play of weight 0 is never chosen, under priority too (docs/semantics.md)
         out += _shadowed(an, live, plays, pairs, weights)
+    # a play of weight 0 is never selected (docs/semantics.md, "Selection and keeping"):
+    # it covers no state, in either selection mode
+    chosen = [p for p in plays if weights.get(p.name, Fraction(1)) > 0]
     out += an.guarded(f"the coverage of `{pb.name}`", pb.span, tuple(p.name for p in plays),
-                      lambda: gap_regions(an, pb, plays)) or []
-    out += transient_gaps(an, pb, plays)
+                      lambda: gap_regions(an, pb, chosen)) or []
+    out += transient_gaps(an, pb, chosen)
     return out
 
 

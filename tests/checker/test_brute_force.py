@@ -82,6 +82,29 @@ def test_weight_zero_never_takes_a_play_under_priority() -> None:
     assert "never chosen: in priority order `P1` wins there" in ov.diagnostic.message
 
 
+@pytest.mark.parametrize("mode", ["priority", "weights"])
+def test_a_state_covered_only_by_weight_zero_plays_is_a_gap(mode: str) -> None:
+    # P0 (weight 0) is the only play with their ball: never selected, so a gap there
+    fp = FinitePlaybook(
+        _VOCAB + "play P0 {\n  pre possession == theirs\n  inv true\n  robots 1..1\n"
+        "  role 0 r0 { tactics Hold }\n}\n"
+        "play P1 {\n  pre possession != theirs\n  inv true\n  robots 1..1\n"
+        "  role 0 r0 { tactics Hold }\n}\n"
+        f"playbook main {{\n  select {mode}\n  play P0 weight 0\n  play P1\n}}\n",
+        2, ("p0",), False, ("P0", "P1"))
+
+    def theirs(found: Any) -> list[Any]:
+        # gaps with one robot active (1..1 leaves the other counts uncovered anyway)
+        return [f for f in found if f.check == "coverage-gap" and f.witness is not None
+                and f.witness.world.possession.value == "theirs"
+                and f.witness.world.n_own_active == 1]
+
+    assert theirs(_play_logic(fp))
+    with_weight = FinitePlaybook(fp.source.replace("play P0 weight 0", "play P0 weight 1"),
+                                 2, ("p0",), False, ("P0", "P1"))
+    assert not theirs(_play_logic(with_weight))
+
+
 def _play_logic(fp: FinitePlaybook) -> Any:
     res = _compile(fp)
     found = check_resolved(res, shares=False).findings
@@ -113,7 +136,10 @@ def _play_logic(fp: FinitePlaybook) -> Any:
                     and all(any(s.app[a] and w[a] > 0 for a in order[:j])
                             for s in states if s.app[b])}
         assert named("shadowed-play") == shadowed, fp.source
-    gap = any(not any(s.app[p] for p in order) for s in states)
+    # a state covered only by weight-0 plays is a gap: such a play is never selected
+    # (docs/semantics.md, "Selection and keeping"), in either mode
+    w0 = dict(pb.plays)
+    gap = any(not any(s.app[p] and w0[p] > 0 for p in order) for s in states)
     assert any(f.check == "coverage-gap" for f in found) == gap, fp.source
     return found
 

@@ -32,6 +32,7 @@ EXAMPLES = {
     "transient-gap": "C110-transient-gap-Fragile-",
     "boundary-only": "C111-boundary-only-",
     "starved-role": "C301-starved-role-Lonely-",
+    "consensus-fragility": "C401-consensus-fragility-AttackWithThree-",
 }
 
 
@@ -65,8 +66,9 @@ def test_every_witness_gets_a_valid_set_up(witnesses: Path) -> None:
     problems = [e for e in index if e["problem"]]
     # every witness of one world gets a set-up; a consensus pair may not (docs/checker.md)
     assert [e for e in problems if e["check"] != "consensus-fragility"] == []
-    reasons = ("a pair while a play runs", "no longer select different plays",
-               "cannot be placed validly")
+    reasons = ("in weights mode each robot's vote is a weighted draw",
+               "the pair exists only with one robot active", "votes (by the reference "
+               "evaluator) are the same", "cannot be placed validly")
     assert all(any(r in e["problem"] for r in reasons) for e in problems)
     files = sorted(p.name for p in witnesses.glob("C*.json"))
     assert files == sorted(e["file"] for e in index if e["file"])
@@ -98,6 +100,45 @@ def test_every_set_up_is_confirmed(witnesses: Path) -> None:
         if code != 0:
             failed.append((f.name, out[-600:], err[-300:]))
     assert failed == []
+
+
+def test_a_pair_while_a_play_runs_starts_the_team_in_it(witnesses: Path) -> None:
+    """table1 (priority): while the team runs a play, one robot keeps it (its
+    invariant holds in its view) and the other votes for another play. The set-up
+    says which play the team is running (``running``); the agents start in it."""
+    index = _index(witnesses)
+    running = [e for e in index if e["check"] == "consensus-fragility" and e["file"]
+               and "while the team runs" in e["message"]]
+    assert running, [e["problem"] for e in index if e["check"] == "consensus-fragility"]
+    f = witnesses / running[0]["file"]
+    data = json.loads(f.read_text())
+    play = data["running"]["play"]
+    votes = [c["vote"] for c in data["expect"]["claims"]]
+    assert play in votes and len(set(votes)) == 2
+    code, out, err = _run("sim", "--setup", str(f), "--confirm")
+    assert code == 0, out + err
+    assert f"votes `{play}`" in out
+    # without `running` the robots start afresh: the keeper has nothing to keep
+    data.pop("running")
+    g = write_setup(f.with_name("not-running.json"), data)
+    code, out, _err = _run("sim", "--setup", str(g), "--confirm")
+    g.unlink()
+    assert code == 1 and "result    not confirmed" in out
+
+
+def test_a_running_play_that_is_not_in_the_playbook_is_an_error(witnesses: Path,
+                                                                 tmp_path: Path) -> None:
+    f = _example(witnesses, EXAMPLES["consensus-fragility"])
+    data = json.loads(f.read_text())
+    data["running"] = {"play": "NoSuchPlay"}
+    g = write_setup(f.with_name("bad-running.json"), data)
+    code, _out, err = _run("sim", "--setup", str(g), "--confirm")
+    g.unlink()
+    assert code == 2 and "running.play" in err and "`NoSuchPlay` is not a play" in err
+    data["running"] = {"plays": "x"}
+    (tmp_path / "bad2.json").write_text(json.dumps(data))
+    code, _out, err = _run("sim", "--setup", str(tmp_path / "bad2.json"), "--confirm")
+    assert code == 2 and "running.plays" in err and "unknown key" in err
 
 
 def test_a_wrong_expectation_is_not_confirmed(witnesses: Path, tmp_path: Path) -> None:
