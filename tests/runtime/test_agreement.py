@@ -159,3 +159,31 @@ def test_harness_agrees_and_survives_a_crash_with_roster() -> None:
     h.run_cycles(3)
     assert h.by_cycle()[max(h.by_cycle())] == {0: "A", 1: "A", 2: "A"}
     assert h.nodes[2] is not None and h.nodes[2].epoch == 2
+
+
+def test_a_primed_node_keeps_its_play_in_its_first_cycle() -> None:
+    """A set-up that says the team runs `A` (``running``): a primed robot votes to
+    keep `A` in the cycle it starts in (an unprimed one abstains), so a team of
+    primed robots adopts `A` at the first tally and keeps it where `A`'s invariant
+    holds; a robot whose invariant fails selects afresh."""
+    from stp.runtime.node import AgreementNode, NodeConfig
+
+    cfg = NodeConfig((1, 2, 3), SPEC, b"team-key", "0123456789abcdef")
+    nodes = {i: AgreementNode(cfg, i, 1) for i in (1, 2, 3)}
+    plain = AgreementNode(cfg, 1, 1)
+    plain.advance(0, View())
+    assert (plain.vote, plain.reason) == (None, VoteReason.RESTARTED)
+    for n in nodes.values():
+        n.prime("A")
+        n.advance(0, View())
+        assert (n.vote, n.reason) == ("A", VoteReason.KEEP)
+    frames = [n.frame() for n in nodes.values()]
+    for n in nodes.values():
+        n.receive(frames)
+    keeps = View(frozenset({"B"}), frozenset({"A"}))
+    fails = View(frozenset({"B"}))
+    for i, n in nodes.items():
+        t = n.advance(1, keeps if i != 3 else fails)
+        assert t is not None and t.adopted == "A"
+    assert [(n.vote, n.reason) for n in nodes.values()] == [
+        ("A", VoteReason.KEEP), ("A", VoteReason.KEEP), ("B", VoteReason.SELECT)]

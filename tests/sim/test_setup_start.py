@@ -14,7 +14,13 @@ from stp.errors import ConfigError
 from stp.robot import Command
 from stp.sim.env import SimEnv
 from stp.sim.setup_file import load_setup
-from stp.sim.setup_write import BALL_GAP_M, ROBOT_GAP_M, place_validly, write_setup
+from stp.sim.setup_write import (
+    BALL_GAP_M,
+    ROBOT_GAP_M,
+    place_validly,
+    placement_bounds,
+    write_setup,
+)
 from stp.world import GameState, Possession
 
 BASE: dict[str, Any] = {"ours": [{"id": 1, "pos": [0, -5]}, {"id": 2, "pos": [2, -5]}],
@@ -57,6 +63,12 @@ def _error(tmp_path: Path, extra: dict[str, Any]) -> str:
     ({"playbook": {"file": 3}}, "'playbook.file'"),
     ({"finding": {"line": "x"}}, "'finding.line'"),
     ({"notes": "n"}, "'notes'"),
+    ({"running": "Attack"}, "'running'"),
+    ({"running": {}}, "'running.play'"),
+    ({"running": {"play": 3}}, "'running.play'"),
+    ({"running": {"play": "A", "roles": {}}}, "'running.roles'"),
+    ({"expect": {"claims": [{"vote_among": []}]}}, "'expect.claims[0].vote_among'"),
+    ({"expect": {"claims": [{"vote_among": ["A", 2]}]}}, "'expect.claims[0].vote_among[1]'"),
     ({"ours": [{"id": 1, "pos": [0, -5], "active": "no"}]}, "'ours[0].active'"),
 ])
 def test_bad_new_keys_name_the_file_and_key(tmp_path: Path, extra: dict[str, Any], key: str) -> None:
@@ -153,3 +165,26 @@ def test_write_setup_validates_and_is_stable(tmp_path: Path) -> None:
     assert not (tmp_path / "c.json").exists()
 
 
+
+
+def test_running_reaches_the_start_state(tmp_path: Path) -> None:
+    setup = _load(tmp_path, {"running": {"play": "Attack"}})
+    assert setup.start.running == "Attack"
+    assert _load(tmp_path, {}).start.running is None
+
+
+def test_placement_bounds_place_as_they_are_and_match_the_docs(tmp_path: Path) -> None:
+    """A robot at the bounds' corners (any heading) and a ball at theirs are valid
+    set-ups; the figures are the ones docs/simulator.md gives."""
+    b = placement_bounds()
+    assert (b.robot_x, b.robot_y, b.ball_x, b.ball_y) == (8.032, 10.52, 6.84, 10.84)
+    doc = (Path(__file__).resolve().parents[2] / "docs" / "simulator.md").read_text()
+    for v in ("8.032", "10.52", "6.84", "10.84"):
+        assert v in doc
+    for sx in (1, -1):
+        for sy in (1, -1):
+            for heading in (0.0, 0.7854):
+                data = {"ours": [{"id": 1, "pos": [sx * b.robot_x, sy * b.robot_y],
+                                  "heading": heading}],
+                        "ball": {"pos": [sx * b.ball_x * 0.5, sy * b.ball_y]}}
+                write_setup(tmp_path / "corner.json", data)  # raises when invalid
