@@ -308,6 +308,21 @@ class _Run:
             z3.And(self._keep(i, 0), self.sel.sel(1) == o),
             z3.And(self._keep(i, 1), self.sel.sel(0) == o)))
 
+    def oriented(self, p: _Pair) -> z3.BoolRef:
+        """The exact condition of the pair in its witness's orientation (view 1 votes
+        ``p.orient[0]``; running: view ``p.keeper`` keeps), without the margin."""
+        sel = self.sel
+        n1, n2 = self._num(p.orient[0]), self._num(p.orient[1])
+        if p.when is None:
+            both = z3.And(sel.sel(0) == n1, sel.sel(1) == n2)
+            if not sel.priority:
+                both = z3.And(both, sel.sets_differ())
+            return z3.And(self.views.skew, both)
+        i = self._num(p.when) - 1
+        kv = p.keeper
+        other = n2 if kv == 0 else n1
+        return z3.And(self.views.skew, self._keep(i, kv), sel.sel(1 - kv) == other)
+
     def near(self, m: z3.ModelRef) -> tuple[frozenset[int] | None, list[Any]]:
         """The plays that can apply within :data:`NEAR_M` of the model's two ball
         estimates (by their ball boxes, with the margin), and that neighbourhood as
@@ -475,7 +490,7 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
                 rm = rw
         boundary = rm is None
         if rm is None:
-            rm, _lost = run.witness_model(views.lit(("pair", pb.name, p), run.cond(p)))
+            rm, _lost = run.witness_model(views.lit(("oriented", pb.name, p), run.oriented(p)))
         mm = m if rm is None else rm
         w1, w2 = views.witnesses(mm, boundary)
         share, ncells = run.share(p, field)
