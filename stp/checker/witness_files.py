@@ -377,6 +377,7 @@ def _pair_expect(res: Resolved, pb: r.Playbook, f: Finding, a: tuple[int, Witnes
     running = f.data.get("running")
     for rid, w in (a, b):
         app = _applicability(res, pb, replace(w, holds=None))
+        sel: str | None
         if isinstance(running, str) and running in res.plays and keeps(res, running, w):
             ok, sel = True, running
         else:
