@@ -102,7 +102,7 @@ def test_every_set_up_is_confirmed(witnesses: Path) -> None:
     assert failed == []
 
 
-def test_a_pair_while_a_play_runs_starts_the_team_in_it(witnesses: Path) -> None:
+def test_a_pair_while_a_play_runs_starts_the_team_in_it(witnesses: Path, tmp_path: Path) -> None:
     """table1 (priority): while the team runs a play, one robot keeps it (its
     invariant holds in its view) and the other votes for another play. The set-up
     says which play the team is running (``running``); the agents start in it."""
@@ -115,15 +115,26 @@ def test_a_pair_while_a_play_runs_starts_the_team_in_it(witnesses: Path) -> None
     play = data["running"]["play"]
     votes = [c["vote"] for c in data["expect"]["claims"]]
     assert play in votes and len(set(votes)) == 2
-    code, out, err = _run("sim", "--setup", str(f), "--confirm")
+    rec = tmp_path / "run.rec"
+    code, out, err = _run("sim", "--setup", str(f), "--confirm", "--record", str(rec))
     assert code == 0, out + err
     assert f"votes `{play}`" in out
-    # without `running` the robots start afresh: the keeper has nothing to keep
+    from stp.sim.recording import load_recording
+
+    # the robot that keeps runs the play from the first tick (the other, whose
+    # invariant fails, leaves it at once); an unprimed team starts in the default play
+    # or none, until its first tally
+    def first_plays(path: Path) -> dict[int, Any]:
+        frame = next(fr for fr in load_recording(path).frames if fr.annotations)
+        return {i: a.get("play") for i, a in frame.annotations.items()}
+
+    keeper = [c["robots"][0] for c in data["expect"]["claims"] if c["vote"] == play]
+    assert keeper and first_plays(rec)[keeper[0]] == play
     data.pop("running")
-    g = write_setup(f.with_name("not-running.json"), data)
-    code, out, _err = _run("sim", "--setup", str(g), "--confirm")
-    g.unlink()
-    assert code == 1 and "result    not confirmed" in out
+    data["playbook"]["file"] = str((f.parent / data["playbook"]["file"]).resolve())
+    g = write_setup(tmp_path / "not-running.json", data)
+    _run("sim", "--setup", str(g), "--confirm", "--record", str(tmp_path / "run2.rec"))
+    assert play not in first_plays(tmp_path / "run2.rec").values()
 
 
 def test_a_running_play_that_is_not_in_the_playbook_is_an_error(witnesses: Path,
