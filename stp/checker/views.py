@@ -302,7 +302,8 @@ class Views:
         view 1's ball, every robot of ours and view 1's opponents within
         :func:`stp.sim.setup_write.placement_bounds` of the set-up's field, robots
         apart from each other and a robot that does not hold the ball clear of it
-        (per axis: ``|dx| >= gap`` or ``|dy| >= gap``, which implies the distance).
+        (per axis: ``|dx| >= gap`` or ``|dy| >= gap``, which implies the distance), a
+        robot that holds it facing it along an axis with the ball in its mouth.
         View 1 is what a pair's set-up places (robot B's differences are its world
         model, ``stp.checker.witness_files.setup_for_pair``). Witness choice only:
         asked for first and dropped where no such pair exists (the pair is then
@@ -329,8 +330,14 @@ class Views:
             out += [bx <= q(_fr(b.ball_x)), bx >= -q(_fr(b.ball_x)),
                     by <= q(_fr(b.ball_y)), by >= -q(_fr(b.ball_y))]
             bgap = q(_fr(b.ball_gap_m) + Fraction(1, 100))
+            reach = q(_fr(b.holder_reach_m))
             for s in slots:
                 out.append(z3.Or(s.has_ball, _apart(s.x, s.y, bx, by, bgap)))
+                # a holder faces the ball along an axis, the ball in its mouth (the
+                # set-up starts a held ball there)
+                out.append(z3.Implies(s.has_ball, z3.Or(
+                    z3.And(s.x == bx - reach, s.y == by), z3.And(s.x == bx + reach, s.y == by),
+                    z3.And(s.y == by - reach, s.x == bx), z3.And(s.y == by + reach, s.x == bx))))
         return self.lit("placeable", z3.And(out) if out else z3.BoolVal(True))
 
     def two_voters(self) -> z3.BoolRef:

@@ -81,8 +81,9 @@ class PlacementBounds:
     """Where a set-up may put robots and a loose ball so that the reader accepts it
     and the referee lets play go on, whatever a robot's heading (:func:`placement_bounds`): ``|x| <= robot_x``,
     ``|y| <= robot_y`` for a robot's centre, ``ball_x`` / ``ball_y`` for the ball's;
-    robots' centres at least ``robot_gap_m`` apart, and a robot that does not hold
-    the ball at least ``ball_gap_m`` from it. A tool that chooses positions (the
+    robots' centres at least ``robot_gap_m`` apart, a robot that does not hold
+    the ball at least ``ball_gap_m`` from it, and one that holds it
+    ``holder_reach_m`` from it (facing it, the ball in its mouth). A tool that chooses positions (the
     checker's witnesses) asks for these so that its choice can be placed as it is."""
 
     robot_x: float
@@ -91,6 +92,8 @@ class PlacementBounds:
     ball_y: float
     robot_gap_m: float = ROBOT_GAP_M
     ball_gap_m: float = BALL_GAP_M
+    holder_reach_m: float = 0.0
+    """How far a robot's centre stands from the ball it holds (:func:`holder_pose`)."""
 
 
 def placement_bounds(field: str = "msl22x14") -> PlacementBounds:
@@ -110,7 +113,8 @@ def placement_bounds(field: str = "msl22x14") -> PlacementBounds:
         robot_x=round(wx - wall_r - reach - CLEARANCE_M, 3),
         robot_y=round(hl - g.post_radius_m - reach - CLEARANCE_M, 3),
         ball_x=round(g.half_width_m - ball_r - CLEARANCE_M, 3),
-        ball_y=round(hl - ball_r - CLEARANCE_M, 3))
+        ball_y=round(hl - ball_r - CLEARANCE_M, 3),
+        holder_reach_m=round(RobotSpec().size_m / 2 + ball_r + HandlerSpec().hold_gap_m, 4))
 
 
 Problem = tuple[tuple[str, int] | None, str]

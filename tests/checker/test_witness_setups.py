@@ -69,7 +69,9 @@ def test_every_witness_gets_a_valid_set_up(witnesses: Path) -> None:
     reasons = ("in weights mode each robot's vote is a weighted draw",
                "the pair exists only with one robot active", "votes (by the reference "
                "evaluator) are the same", "cannot be placed validly")
-    assert all(any(r in e["problem"] for r in reasons) for e in problems)
+    odd = [(e["plays"], e["problem"]) for e in problems
+           if not any(r in e["problem"] for r in reasons)]
+    assert odd == []
     files = sorted(p.name for p in witnesses.glob("C*.json"))
     assert files == sorted(e["file"] for e in index if e["file"])
     for name in files:
