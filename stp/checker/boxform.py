@@ -28,8 +28,6 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-import numpy as np
-
 from stp.lang import ir
 from stp.lang.ir import resolved as r
 from stp.lang.ir.resolve import Resolved
@@ -285,6 +283,8 @@ def covered(dom: Domain, b: Form, others: list[Form]) -> bool | None:
                 v in en.get(k, (v,)) for k, v in zip(keys, combo, strict=True)))
             hit = seen.get(which)
             if hit is None:
+                import numpy as np  # only here: `stp lint` starts without numpy
+
                 grid = np.zeros((len(xs) - 1, len(ys) - 1), dtype=bool)
                 for i in which:
                     x0, x1, y0, y1 = spans[i]

@@ -300,7 +300,7 @@ class Views:
     def placeable(self) -> z3.BoolRef:
         """A literal for "the set-up of the pair can be placed as the model says":
         view 1's ball, every robot of ours and view 1's opponents within
-        :func:`stp.sim.setup_write.placement_bounds` of the set-up's field, robots
+        :func:`stp.sim.placement.placement_bounds` of the set-up's field, robots
         apart from each other and a robot that does not hold the ball clear of it
         (per axis: ``|dx| >= gap`` or ``|dy| >= gap``, which implies the distance), a
         robot that holds it facing it along an axis with the ball in its mouth.
@@ -311,7 +311,7 @@ class Views:
         hit = self._lits.get("placeable")
         if hit is not None:
             return hit
-        from stp.sim.setup_write import placement_bounds
+        from stp.sim.placement import placement_bounds
 
         b = placement_bounds()
         e1 = self.e[0]

@@ -45,9 +45,7 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import fields
 from pathlib import Path
-from typing import Any
-
-import pymunk
+from typing import TYPE_CHECKING, Any
 
 from stp.errors import ConfigError
 from stp.sim._setup_start import (
@@ -58,18 +56,21 @@ from stp.sim._setup_start import (
     parse_playbook,
     parse_start,
 )
-from stp.sim.field import FieldGeometry, MSL_18x12, MSL_22x14
+from stp.sim.field import FieldGeometry
+from stp.sim.placement import _FIELDS
 from stp.sim.policy import known_policies
 from stp.sim.scenarios import FreeSetup, Placement, RobotPlacement, register_setup_loader
 from stp.sim.specs import BallSpec, HandlerSpec, PhysicsConfig, RobotSpec
 from stp.sim.teams import Team
 from stp.world import Vec
 
+if TYPE_CHECKING:
+    import pymunk
+
 __all__ = ["load_setup", "parse_setup"]
 
 _TOP = {"name", "field", "ball", "ours", "theirs", "own_policy", "opp_policy", "time_limit_s",
         "jitter_m", "format", "version"} | START_KEYS
-_FIELDS = {"msl22x14": MSL_22x14, "msl18x12": MSL_18x12}
 _MAX_BYTES = 1_000_000
 _NET_RADIUS_M = 0.02  # the net segments' radius in stp.sim.physics
 
@@ -307,6 +308,8 @@ class _Obstacles:
     for an exact overlap test of a start position."""
 
     def __init__(self, g: FieldGeometry) -> None:
+        import pymunk  # here: the checker imports this module's neighbours without pymunk
+
         self.g = g
         self.space = pymunk.Space()
         st = self.space.static_body
@@ -333,6 +336,8 @@ class _Obstacles:
         wx, wy = self.g.wall_half_extents
         if not (abs(p[0]) < wx and abs(p[1]) < wy):
             raise c.fail(key, f"({p[0]}, {p[1]}) is outside the walls (|x| < {wx}, |y| < {wy})")
+        import pymunk
+
         body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         body.position = p
         shape: pymunk.Shape
