@@ -97,6 +97,16 @@ def _place(sd: SetupData, place: Any) -> tuple[dict[str, Any], list[str]]:
         moved["notes"] = [*moved.get("notes", []), note]
         return moved, []
     if not again:
+        # the nearest spots at which the reference evaluator still gives the same expect
+        want = sd.data["expect"]
+        kept, third = place(sd.data, sd.movable | in_way, ball_movable=True,
+                            accept=lambda d: sd.expect_at(d) == want)
+        if not third and sd.expect_at(kept) == want:
+            names = ", ".join(f"{t} {i}" for t, i in sorted(in_way))
+            kept["notes"] = [*kept.get("notes", []), (
+                f"moved from where the solver put them, to be physically valid, to the "
+                f"nearest spots that keep what the set-up shows: {names or 'the ball'}")]
+            return kept, []
         return data, [m for _k, m in problems] + ["moving them changes what the witness shows"]
     return data, [m for _k, m in problems]
 

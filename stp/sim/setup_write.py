@@ -17,7 +17,7 @@ import json
 import math
 import os
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -75,11 +75,16 @@ Problem = tuple[tuple[str, int] | None, str]
 
 
 def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]], *,
-                  ball_movable: bool = False) -> tuple[dict[str, Any], list[Problem]]:
+                  ball_movable: bool = False,
+                  accept: Callable[[dict[str, Any]], bool] | None = None,
+                  ) -> tuple[dict[str, Any], list[Problem]]:
     """``data`` (a set-up object) with its movable robots (``("ours", id)`` /
     ``("theirs", id)``) placed validly; also the problems of what is not movable
     (empty: the set-up is valid). With ``ball_movable``, a loose ball that touches
-    the wall, a post or a net moves up to 0.5 m towards the centre spot first."""
+    the wall, a post or a net moves up to 0.5 m towards the centre spot first.
+    With ``accept``, a movable robot's spot is the nearest valid one at which
+    ``accept`` holds of the set-up (the robots placed so far where they stand; a
+    tool that must not change what the set-up shows passes its own test)."""
     out = json.loads(json.dumps(data))
     obs = _obstacles(out)
     mov = set(movable)
@@ -138,7 +143,17 @@ def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]], *
             # beside the field, in the run-off area: robots that take no part wait there
             side = -1.0 if team == "ours" else 1.0
             start = (side * (hw + (wx - hw) / 2), start[1])
-        spot = _search(start, heading, key, conflict, (wx, wy))
+        def test(k: tuple[str, int], p: tuple[float, float], h: float,
+                 r: dict[str, Any] = r) -> str | None:
+            bad = conflict(k, p, h)
+            if bad is not None or accept is None:
+                return bad
+            was, r["pos"] = r["pos"], [round(p[0], 3), round(p[1], 3)]
+            ok = accept(out)
+            r["pos"] = was
+            return None if ok else "it would change what the set-up shows"
+
+        spot = _search(start, heading, key, test, (wx, wy))
         if spot is None:
             problems.append((key, f"{team} {r['id']}: no free spot within "
                                   f"{_MAX_RING * _GRID_M:g} m"))

@@ -8,6 +8,8 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import subprocess
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -49,7 +51,13 @@ def _run(*argv: str) -> tuple[int, str, str]:
 @pytest.fixture(scope="module")
 def witnesses(tmp_path_factory: pytest.TempPathFactory) -> Path:
     d = tmp_path_factory.mktemp("witnesses")
-    code, _out, err = _run("lint", str(FIXTURES), str(ROOT / "playbooks"), "--witnesses", str(d))
+    # in a process of its own, as `stp lint` runs: z3's choice of model depends on
+    # the queries a process asked before (docs/checker.md, "Determinism"), so an
+    # in-process run's witnesses depend on which tests ran first
+    proc = subprocess.run([sys.executable, "-m", "stp.cli", "lint", str(FIXTURES),
+                           str(ROOT / "playbooks"), "--witnesses", str(d)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=900, check=False)
+    code, err = proc.returncode, proc.stderr
     assert code in (0, 1), err
     assert f"set-up files to {d}" in err
     return d

@@ -147,6 +147,23 @@ def test_place_validly_moves_free_robots_and_reports_fixed_ones() -> None:
     assert math.dist(pos[("ours", 0)], (0.0, 0.0)) >= BALL_GAP_M
 
 
+def test_place_validly_keeps_what_accept_asks_for() -> None:
+    # an opponent on the ball at the halfway line: the nearest free spot without a
+    # test may cross the line; with one that keeps it in our half (y < 0), it stays
+    data = {"ball": {"pos": [0.0, 0.0]},
+            "theirs": [{"id": 0, "pos": [0.0, -0.05], "heading": 0.0}]}
+
+    def in_own_half(d: dict) -> bool:
+        return all(r["pos"][1] < 0 for r in d["theirs"])
+
+    out, problems = place_validly(data, {("theirs", 0)}, accept=in_own_half)
+    assert not problems
+    p = out["theirs"][0]["pos"]
+    assert p[1] < 0 and math.dist(p, (0.0, 0.0)) >= BALL_GAP_M
+    never, problems = place_validly(data, {("theirs", 0)}, accept=lambda d: False)
+    assert [k for k, _ in problems] == [("theirs", 0)]
+
+
 def test_place_validly_moves_a_ball_off_the_wall_only_when_allowed() -> None:
     data = {"ball": {"pos": [8.45, 12.45]}, "ours": [{"id": 0, "pos": [0, 0]}]}
     _, problems = place_validly(data, set())
