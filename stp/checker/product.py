@@ -765,6 +765,11 @@ def check_cross_roles(an: Analysis, play: r.Play, reduce: bool | None = None) ->
                 key = ("waits-for-end", f"{rm.name}.{where}")
             entry = found.setdefault(key, {"sizes": [], "fault": f, "prod": prod,
                                            "n": n})
+            if entry["n"] == n and f.state < entry["fault"].state:
+                # one name, two positions (a role's sequence that repeats a tactic has
+                # `T.s` once per occurrence): the trace is to the shallowest of them
+                # (states are numbered breadth first)
+                entry["fault"] = f
             if n not in entry["sizes"]:
                 entry["sizes"].append(n)
     out = []

@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 import networkx as nx
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from stp.checker.context import Analysis
@@ -228,10 +228,11 @@ def _stuck(prod: _Product) -> dict[tuple[int, tuple[int, str]], tuple[int, PStat
     return out
 
 
-def _cross_oracle(spec: PlaySpec) -> tuple[set[tuple[str, str, int]], dict[tuple[str, int], int],
-                                           dict[int, _Product]]:
-    """(check, role.Tactic.state, team size) for every role left waiting, the shortest
-    depth per (role.Tactic.state, team size), and the products."""
+def _cross_oracle(spec: PlaySpec) -> tuple[set[tuple[str, str, int]],
+                                           dict[tuple[str, int], set[int]], dict[int, _Product]]:
+    """(check, role.Tactic.state, team size) for every role left waiting; per
+    (role.Tactic.state, team size), the shortest depth of each position of that name
+    (two when the role's sequence repeats the tactic); and the products."""
     ends = spec.timeout is not None or spec.invariant == "ourBall"
     out = set()
     depth = {}
@@ -244,7 +245,9 @@ def _cross_oracle(spec: PlaySpec) -> tuple[set[tuple[str, str, int]], dict[tuple
             never = not any((e, j) in prod.sent for e in ev)
             check = "play-deadlock" if not ends else ("starved-role" if never else "waits-for-end")
             out.add((check, where, n))
-            depth[(where, n)] = d
+            # a role whose sequence repeats a tactic has two positions of one name
+            # (`T0.s0` of its first and of its second `T0`): one depth per position
+            depth.setdefault((where, n), set()).add(d)
     return out, depth, prods
 
 
@@ -302,8 +305,41 @@ _SETTINGS = settings(max_examples=60, deadline=None,
                      suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
+_S = StateSpec
+
+# found by Hypothesis on main: r0's sequence `T0(r0), T0(r0)` has `T0.s0` twice. With 2
+# robots, r0 is left waiting in the first `T0.s0` at the start (r1's decision sent it
+# nothing) and in the second after one move; the oracle kept whichever position it met
+# last (an order of a set of strings, so it varied with the hash seed) and wanted 1 move
+# where the checker's trace of 0 is the shortest
+_REPEATED_TACTIC = PlaySpec(
+    tactics=(TacticSpec("T0", (_S("s0", None, "stop()", (("e1", "decide"),), (("on e1", "s1"),)),
+                               _S("s1", "success", None, (), ()))),
+             TacticSpec("T1", (_S("s0", None, "stop()", (), ()),
+                               _S("s1", "success", None, (), ())))),
+    roles=((("T0", 0), ("T0", 0)), (("T0", 0),), (("T0", 0),)),
+    robots=(1, 2), invariant="ourBall", timeout=20)
+
+# and the checker's side of it: r0 is left waiting in the first `T0.s0` only after r1
+# fails three times (3 moves), in the second after r1 sends `e0` and r0 takes it (2
+# moves); the checker reported the first position's trace, not the shortest to `T0.s0`
+_REPEATED_TACTIC_DEEP = PlaySpec(
+    tactics=(
+        TacticSpec("T0", (_S("s0", None, "block()", (), (("on e0", "s1"),)),
+                          _S("s1", "success", None, (), ()))),
+        TacticSpec("T1", (
+            _S("s0", None, "receive_pass()", (), (("on succeeded", "s1"), ("on failed", "s2"))),
+            _S("s1", None, "block()", (("e0", "mate"),), ()),
+            _S("s2", None, "receive_pass()", (), (("on succeeded", "s1"), ("on failed", "s3"))),
+            _S("s3", None, "receive_pass()", (), (("on succeeded", "s1"), ("on failed", "s4"))),
+            _S("s4", "success", None, (), ())))),
+    roles=((("T0", 1), ("T0", 1)), (("T1", 0),)), robots=(2, 2), invariant="ourBall", timeout=20)
+
+
 @_SETTINGS
 @given(play_specs(max_roles=3, max_states=4, max_events=2))
+@example(_REPEATED_TACTIC)
+@example(_REPEATED_TACTIC_DEEP)
 def test_verdicts_agree_with_the_explicit_product(spec: PlaySpec) -> None:
     tac, cross = _checker(spec, None)
     assert tac == _tactic_oracle(spec)
@@ -315,10 +351,14 @@ def test_verdicts_agree_with_the_explicit_product(spec: PlaySpec) -> None:
         assert _replay(prods[n], f.trace), f.trace
         moves = sum(1 for s in f.trace if s["event"] is not None)
         if not f.data["reduced"]:
-            keys = ([(f"{w['role']}.{w['state']}", n) for w in f.data["waiting"]]
-                    if f.check == "play-deadlock" else [(f"{f.data['role']}.{f.data['state']}", n)])
-            # the trace is the shortest to the fault it reports
-            assert moves in {depth[k] for k in keys}, (moves, keys, depth)
+            if f.check == "play-deadlock":
+                # per set W: the shortest to where one of its positions is left waiting
+                keys = [(f"{w['role']}.{w['state']}", n) for w in f.data["waiting"]]
+                assert moves in set().union(*(depth[k] for k in keys)), (moves, keys, depth)
+            else:
+                # the shortest to where the role is left waiting in the state it names
+                key = (f"{f.data['role']}.{f.data['state']}", n)
+                assert moves == min(depth[key]), (moves, key, depth)
 
 
 @_SETTINGS
