@@ -255,6 +255,41 @@ class _Run:
             if conds:
                 v.s.pop()
 
+    def witness_model(self, need: z3.BoolRef) -> tuple[z3.ModelRef | None, frozenset[str]]:
+        """A model of ``need`` for a witness pair, asking for as much as it can get of
+        (in this order of giving up): the robots the pair does not need at their
+        default spots (:meth:`Views.spots`), the other sensed values equal in both
+        views (:meth:`Views.calm`), two active robots (:meth:`Views.two_voters`) and a
+        placement a set-up can show (:meth:`Views.placeable`). What z3's unsat core
+        blames is given up, a group at a time; ``None`` when ``need`` alone is unsat
+        (or unknown). Also the names of the groups given up, but the spots. Witness
+        choice only: the finding is the same either way."""
+        v = self.views
+        names = ["spots", "calm", "two_voters", "placeable"]
+        groups = [v.spots(), [v.lit("calm", v.calm())], [v.two_voters()], [v.placeable()]]
+        lost: set[str] = set()
+        for _ in range(len(groups) + 8):
+            lits = [need] + [x for g in groups for x in g]
+            v.finish()
+            v.queries += 1
+            res = v.s.check(*lits)
+            if res == z3.sat:
+                return v.s.model(), frozenset(lost)
+            if res == z3.unknown:
+                self.unknown.append(v.s.reason_unknown())
+                return None, frozenset(lost)
+            core = {str(c) for c in v.s.unsat_core()}
+            hit = next((k for k, g in enumerate(groups) if any(str(x) in core for x in g)), None)
+            if hit is None:
+                return None, frozenset(lost)  # ``need`` alone is unsat
+            if hit == 0:
+                # the spots z3 blames go; the others stay asked for
+                groups[0] = [x for x in groups[0] if str(x) not in core]
+            else:
+                groups[hit] = []
+                lost.add(names[hit])
+        return None, frozenset(lost)
+
     def _num(self, name: str | None) -> int:
         return 0 if name is None else self.sel.names.index(name) + 1
 
@@ -272,6 +307,21 @@ class _Run:
         return z3.And(self.views.skew, z3.Or(
             z3.And(self._keep(i, 0), self.sel.sel(1) == o),
             z3.And(self._keep(i, 1), self.sel.sel(0) == o)))
+
+    def oriented(self, p: _Pair) -> z3.BoolRef:
+        """The exact condition of the pair in its witness's orientation (view 1 votes
+        ``p.orient[0]``; running: view ``p.keeper`` keeps), without the margin."""
+        sel = self.sel
+        n1, n2 = self._num(p.orient[0]), self._num(p.orient[1])
+        if p.when is None:
+            both = z3.And(sel.sel(0) == n1, sel.sel(1) == n2)
+            if not sel.priority:
+                both = z3.And(both, sel.sets_differ())
+            return z3.And(self.views.skew, both)
+        i = self._num(p.when) - 1
+        kv = p.keeper
+        other = n2 if kv == 0 else n1
+        return z3.And(self.views.skew, self._keep(i, kv), sel.sel(1 - kv) == other)
 
     def near(self, m: z3.ModelRef) -> tuple[frozenset[int] | None, list[Any]]:
         """The plays that can apply within :data:`NEAR_M` of the model's two ball
@@ -430,9 +480,17 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
                                               run._num(pm[0].b) or 10 ** 6)):
         near, around = run.near(m)
         robust = views.lit(("robust", pb.name, p), z3.And(run.robust(p, near), *around))
-        calm = views.lit("calm", views.calm())
-        rm = run._model(lits=(robust, calm)) or run._model(lits=(robust,))
+        rm, lost = run.witness_model(robust)
+        if rm is not None and lost:
+            # the margin was asked for near the first pair only: a placeable pair at the
+            # margin may lie elsewhere (the whole condition, every play at the margin)
+            wide = views.lit(("robust-wide", pb.name, p), run.robust(p, None))
+            rw, lost_w = run.witness_model(wide)
+            if rw is not None and len(lost_w) < len(lost):
+                rm = rw
         boundary = rm is None
+        if rm is None:
+            rm, _lost = run.witness_model(views.lit(("oriented", pb.name, p), run.oriented(p)))
         mm = m if rm is None else rm
         w1, w2 = views.witnesses(mm, boundary)
         share, ncells = run.share(p, field)
@@ -447,8 +505,7 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
                     f"holds) while another's fails and it votes for {_vote(p.b)}")
         where = ("" if share is None else
                  f"; it can happen with the ball in at most {num(share * 100)} % of the field")
-        notes = [f"witness pair: {describe_pair(w1, w2)}"
-                 + (" (on a boundary)" if boundary else ""),
+        notes = [f"witness pair: {describe_pair(w1, w2)}",
                  f"robot 1 votes for {_vote(p.orient[0])}, robot 2 for {_vote(p.orient[1])}",
                  f"assumed: {how}"]
         if share is not None:

@@ -22,18 +22,18 @@ from pathlib import Path
 from typing import Any
 
 from stp.errors import ConfigError
+from stp.sim.placement import (
+    BALL_GAP_M,
+    CLEARANCE_M,
+    ROBOT_GAP_M,
+    PlacementBounds,
+    placement_bounds,
+)
 from stp.sim.setup_file import _FIELDS, _Obstacles, parse_setup
 from stp.sim.specs import BallSpec, HandlerSpec, RobotSpec
 
-__all__ = ["ROBOT_GAP_M", "BALL_GAP_M", "Problem", "place_validly", "holder_pose", "write_setup"]
-
-ROBOT_GAP_M = 0.6
-"""Centre distance kept between two placed robots: the 0.52 m footprint's width
-plus 8 cm (the reader refuses less than 0.55 m)."""
-
-BALL_GAP_M = 0.5
-"""Centre distance kept between the ball and a robot that does not hold it: half the
-footprint's diagonal (0.37 m) plus the ball's radius (0.11 m), rounded up."""
+__all__ = ["ROBOT_GAP_M", "BALL_GAP_M", "CLEARANCE_M", "Problem", "PlacementBounds",
+           "placement_bounds", "place_validly", "holder_pose", "write_setup"]
 
 _GRID_M = 0.25
 _MAX_RING = 40  # rings of the search: up to 10 m away
