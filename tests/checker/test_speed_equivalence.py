@@ -32,7 +32,6 @@ from stp.checker.confirm import claims, confirm
 from stp.checker.context import Analysis
 from stp.checker.play_logic import _overlap
 from stp.checker.regions import MAX_REGIONS
-from stp.cli import main
 from stp.lang.loader import compile_file, compile_text
 
 from .baseline_strip import strip
@@ -57,7 +56,13 @@ depend on them and are still compared."""
 
 
 def _lint_json(path: Path, out: Path) -> dict[str, Any]:
-    main(["lint", str(path), "--format", "json", "-o", str(out)])
+    # in a process of its own, as `stp lint` runs: within one process z3's models
+    # depend on the queries asked before, so which of a playbook's many gap regions
+    # are listed depended on the tests that ran first
+    import subprocess
+
+    subprocess.run([sys.executable, "-m", "stp.cli", "lint", str(path), "--format", "json",
+                    "-o", str(out)], check=False, cwd=ROOT, timeout=900)
     doc: dict[str, Any] = json.loads(out.read_text(encoding="utf-8"))
     return doc
 
