@@ -205,3 +205,17 @@ def test_placement_bounds_place_as_they_are_and_match_the_docs(tmp_path: Path) -
                                   "heading": heading}],
                         "ball": {"pos": [sx * b.ball_x * 0.5, sy * b.ball_y]}}
                 write_setup(tmp_path / "corner.json", data)  # raises when invalid
+
+
+def test_stp_sim_reads_a_set_up_in_a_fresh_process(tmp_path: Path) -> None:
+    # stp.sim imports its modules on first use: the set-up reader must still be
+    # found when nothing imported it before (a fresh `stp sim --setup` process)
+    import subprocess
+    import sys
+
+    f = tmp_path / "s.json"
+    f.write_text(json.dumps({**BASE, "possession": "none"}))
+    proc = subprocess.run([sys.executable, "-m", "stp.cli", "sim", "--setup", str(f),
+                           "--duration", "0.1"], capture_output=True, text=True,
+                          timeout=300, check=False)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
