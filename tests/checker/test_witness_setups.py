@@ -114,7 +114,7 @@ def test_every_set_up_is_confirmed(witnesses: Path) -> None:
     # confirmed: the believing robot (the pinned keeper, robot 1) votes `Attack11` on
     # its model but no play in the simulator. Any other failure still fails the test.
     known = [x for x in failed if x[0].startswith("C401-consensus-fragility-")
-             and "msl11_match" in x[1]]
+             and "msl11_match" in (witnesses / x[0]).read_text()]
     assert len(known) <= 2
     assert [x for x in failed if x not in known] == []
 
