@@ -48,6 +48,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import stp.sim.setup_file  # noqa: F401  (registers the set-up reader for --setup)
 from stp.errors import STPError
 
 __all__ = ["MAX_DURATION_S", "MAX_HTML_FRAMES", "add_arguments", "run", "register_playbook_runner",

@@ -375,12 +375,7 @@ def make_scenario(name: str, *, zone: int = 1, setup: str | None = None,
         if setup is None:
             raise ConfigError("scenario 'file' needs a set-up file")
         loader = _SETUP_LOADERS.get("file")
-        if loader is None:
-            # stp.sim imports its modules on first use: the reader registers itself
-            import stp.sim.setup_file  # noqa: F401
-
-            loader = _SETUP_LOADERS.get("file")
-        if loader is None:  # pragma: no cover - stp.sim.setup_file registers it
-            raise ConfigError("no set-up file loader is registered (import stp.sim.setup_file)")
+        if loader is None:  # pragma: no cover - stp.sim's __init__ registers it
+            raise ConfigError("no set-up file loader is registered (import stp.sim)")
         return loader(setup)
     raise ConfigError(f"unknown scenario {name!r} (known: {', '.join(SCENARIO_NAMES)})")
