@@ -112,6 +112,7 @@ def selected(res: Resolved, pb: r.Playbook, ctx: Context, flt: BallFilter | None
     applicability exactly off its factors, on a settled state."""
     n = len(play_robots(res, ctx.world))
     order = range(len(pb.plays)) if flt is None else flt.candidates(ctx.world.ball.pos)
+    first = pb.selection == ir.SelectionMode.PRIORITY
     names = []
     for i in order:
         name = pb.plays[i][0]
@@ -121,12 +122,23 @@ def selected(res: Resolved, pb: r.Playbook, ctx: Context, flt: BallFilter | None
         if hit is None:
             hit = applicable(res.plays[name], n, ctx, exact=exact)
         if hit:
+            if first:  # priority: the first applicable play; the rest are not read
+                return name
             names.append(name)
     if not names:
         return f"default ({pb.default_play})" if pb.default_play else "none"
-    if pb.selection == ir.SelectionMode.PRIORITY:
-        return names[0]
     return " | ".join(names)
+
+
+def _and(terms: list[Any]) -> Any:
+    """``z3.And(*terms)`` of z3 Boolean terms, made by one call of z3's C interface:
+    the same term, without z3's Python coercion of every argument (a priority
+    playbook's selection terms have a quadratic number of them)."""
+    if not terms:
+        return z3.And(*terms)
+    ctx = terms[0].ctx
+    arr = (z3.Ast * len(terms))(*[t.as_ast() for t in terms])
+    return z3.BoolRef(z3.Z3_mk_and(ctx.ref(), len(terms), arr), ctx)
 
 
 def _sel_terms(an: Analysis, res: Resolved, pb: r.Playbook) -> dict[str, Any]:
@@ -137,11 +149,11 @@ def _sel_terms(an: Analysis, res: Resolved, pb: r.Playbook) -> dict[str, Any]:
         p = res.plays[name]
         app = z3.And(an.play_count(p), an.enc.expr(p.precondition))
         if pb.selection == ir.SelectionMode.PRIORITY:
-            out[name] = z3.And(app, *none_before)
+            out[name] = _and([app, *none_before])
         else:
             out[name] = app
         none_before.append(z3.Not(app))
-    out["__none__"] = z3.And(*none_before) if none_before else z3.BoolVal(True)
+    out["__none__"] = _and(none_before) if none_before else z3.BoolVal(True)
     return out
 
 
@@ -179,6 +191,8 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
     dom_old, dom_new = boxform.domain_form(old), boxform.domain_form(new)
     fm_old = [boxform.play_form(dom_old, old.plays[n]) if dom_old else None for n, _ in pa.plays]
     fm_new = [boxform.play_form(dom_new, new.plays[n]) if dom_new else None for n, _ in pb.plays]
+    # the field's cells: the same for every change
+    cuts = _cuts(exprs, bounds[0], bounds[1]) if bounds is not None else None
     more = False
     while True:
         ans = an.solver.find(z3.And(differ, *blocks), None)
@@ -187,19 +201,21 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
         if len(changes) == MAX_CHANGES:
             more = True
             break
+        # by the reference evaluator; the ball filters skip only plays it finds false
         ctx = ans.witness.context()
-        was, now = selected(old, pa, ctx), selected(new, pb, ctx)
+        was, now = selected(old, pa, ctx, flt_old), selected(new, pb, ctx, flt_new)
         if was == now:  # cannot happen when z3 and the reference agree
             raise AssertionError(f"diff witness shows no change: {was}")
         pair = z3.And(_label_term(pa, sel_old, was), _label_term(pb, sel_new, now))
         robust = z3.And(_label_robust(an_old, old, pa, was), _label_robust(an, new, pb, now))
         again = an.solver.find(z3.And(pair, *blocks), z3.And(robust, pair, *blocks))
         w = again.witness if again.sat and again.witness is not None else ans.witness
-        if (selected(old, pa, w.context()), selected(new, pb, w.context())) != (was, now):
+        wctx = w.context()
+        if (selected(old, pa, wctx, flt_old), selected(new, pb, wctx, flt_new)) != (was, now):
             raise AssertionError("diff witness at the margin shows another change")
         boxes: list[tuple[Fraction, Fraction, Fraction, Fraction]] = []
-        if bounds is not None:
-            xs, ys, _c = _cuts(exprs, bounds[0], bounds[1])
+        if cuts is not None:
+            xs, ys, _c = cuts
             cells = set()
             for j in range(len(ys) - 1):
                 for i in range(len(xs) - 1):
@@ -222,16 +238,16 @@ def _label_robust(an: Analysis, res: Resolved, pb: r.Playbook, label: str) -> An
     """The selection ``label`` with every atom of the conditions it reads at the margin."""
     plays = [res.plays[n] for n, _w in pb.plays]
     if label.startswith("default") or label == "none":
-        return z3.And(*[an.applies_robust(p, positive=False) for p in plays])
+        return _and([an.applies_robust(p, positive=False) for p in plays])
     if pb.selection == ir.SelectionMode.PRIORITY:
         out = []
         for p in plays:
             out.append(an.applies_robust(p, positive=p.name == label))
             if p.name == label:
                 break
-        return z3.And(*out)
+        return _and(out)
     names = set(label.split(" | "))
-    return z3.And(*[an.applies_robust(p, positive=p.name in names) for p in plays])
+    return _and([an.applies_robust(p, positive=p.name in names) for p in plays])
 
 
 def _label_term(pb: r.Playbook, sel: dict[str, Any], label: str) -> Any:
