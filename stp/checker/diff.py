@@ -22,6 +22,7 @@ robots, free predicates) kept; they are listed in the region's ``kept``.
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, replace
 from fractions import Fraction
 from typing import Any
@@ -125,9 +126,50 @@ def selected(res: Resolved, pb: r.Playbook, ctx: Context, flt: BallFilter | None
             if first:  # priority: the first applicable play; the rest are not read
                 return name
             names.append(name)
+    return _label(pb, names)
+
+
+def _label(pb: r.Playbook, names: list[str]) -> str:
+    """The selection label of the applicable plays ``names`` (in playbook order)."""
     if not names:
         return f"default ({pb.default_play})" if pb.default_play else "none"
+    if pb.selection == ir.SelectionMode.PRIORITY:
+        return names[0]
     return " | ".join(names)
+
+
+def _painted(res: Resolved, pb: r.Playbook, forms: list[boxform.Form | None], ctx: Context,
+             xs: list[Fraction], ys: list[Fraction]) -> list[list[str]] | None:
+    """The selection at the centre of every cell (``[j][i]``: between ``ys[j]``,
+    ``ys[j + 1]`` and ``xs[i]``, ``xs[i + 1]``) with the ball moved there and the rest
+    of ``ctx`` kept, as :func:`selected` with the box forms gives it, when every play
+    is in box form: the factors other than the ball are read once
+    (:func:`boxform.applies_at` of the form without its box), and each applying play
+    paints the cells whose centre (the float the moved ball holds, read exactly) lies
+    in its closed box. ``None`` when a play is not in box form, a factor needs an
+    evaluator, or the state is not settled."""
+    if not ctx.settled or any(f is None for f in forms):
+        return None
+    n = len(play_robots(res, ctx.world))
+    on: list[tuple[str, tuple[Fraction, Fraction, Fraction, Fraction] | None]] = []
+    for (name, _w), f in zip(pb.plays, forms, strict=True):
+        assert f is not None
+        hit = boxform.applies_at(replace(f, box=None), ctx.world, n)
+        if hit is None:
+            return None
+        if hit:
+            on.append((name, f.box))
+    cx = [Fraction(float((xs[i] + xs[i + 1]) / 2)) for i in range(len(xs) - 1)]
+    cy = [Fraction(float((ys[j] + ys[j + 1]) / 2)) for j in range(len(ys) - 1)]
+    names: list[list[list[str]]] = [[[] for _ in cx] for _ in cy]
+    for name, box in on:  # in playbook order: each cell lists its plays in that order
+        i0, i1 = (0, len(cx)) if box is None else (bisect_left(cx, box[0]), bisect_right(cx, box[1]))
+        j0, j1 = (0, len(cy)) if box is None else (bisect_left(cy, box[2]), bisect_right(cy, box[3]))
+        for j in range(j0, j1):
+            row = names[j]
+            for i in range(i0, i1):
+                row[i].append(name)
+    return [[_label(pb, c) for c in row] for row in names]
 
 
 def _and(terms: list[Any]) -> Any:
@@ -216,9 +258,15 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
         boxes: list[tuple[Fraction, Fraction, Fraction, Fraction]] = []
         if cuts is not None:
             xs, ys, _c = cuts
+            grid_old = _painted(old, pa, fm_old, wctx, xs, ys)
+            grid_new = _painted(new, pb, fm_new, wctx, xs, ys) if grid_old else None
             cells = set()
             for j in range(len(ys) - 1):
                 for i in range(len(xs) - 1):
+                    if grid_old and grid_new:
+                        if grid_old[j][i] == was and grid_new[j][i] == now:
+                            cells.add((i, j))
+                        continue
                     wc = replace(w, world=_with_ball(w.world, (xs[i] + xs[i + 1]) / 2,
                                                      (ys[j] + ys[j + 1]) / 2))
                     c2 = wc.context()
