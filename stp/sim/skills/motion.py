@@ -88,11 +88,18 @@ class PositionInZone(SkillController):
 
 
 class Stop(SkillController):
-    """Stand still (zero velocity and turn rate). Always SUCCEEDED."""
+    """Stand still (zero velocity and turn rate). A robot that holds the ball keeps
+    it: its dribbler stays on while it has the ball (standing still is no reason to
+    let the ball go; dropping it would hand a loose ball to whoever is near). Always
+    SUCCEEDED."""
 
     name = "stop"
     params = ()
 
     def update(self, world: WorldState, me: RobotState, args: Mapping[str, Value],
                mem: RobotMemory) -> tuple[Command, SkillStatus]:
-        return STOP, SkillStatus.SUCCEEDED
+        return (_STOP_HOLDING if me.has_ball else STOP), SkillStatus.SUCCEEDED
+
+
+_STOP_HOLDING = Command(vel=(0.0, 0.0), omega=0.0, dribble=True)
+""":class:`Stop`'s command while the robot holds the ball."""
