@@ -487,12 +487,16 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
             wide = views.lit(("robust-wide", pb.name, p), run.robust(p, None))
             rw, lost_w = run.witness_model(wide)
             if rw is not None and len(lost_w) < len(lost):
-                rm = rw
+                rm, lost = rw, lost_w
         boundary = rm is None
         if rm is None:
-            rm, _lost = run.witness_model(views.lit(("oriented", pb.name, p), run.oriented(p)))
+            rm, lost = run.witness_model(views.lit(("oriented", pb.name, p), run.oriented(p)))
         mm = m if rm is None else rm
         w1, w2 = views.witnesses(mm, boundary)
+        # where the ball really is, when the model places it (Views.placeable): the
+        # set-up puts the ball there, each robot's estimate near it
+        truth = (views.truth_of(mm) if rm is not None and "placeable" not in lost
+                 else None)
         share, ncells = run.share(p, field)
         over = share is not None and share > st.warn_share
         first = p.a if p.a is not None else p.b
@@ -526,7 +530,8 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
                   "share": None if share is None else float(share),
                   "share_method": "bounded: an upper bound from cells z3 could not exclude",
                   "share_cells": ncells, "boundary_only": boundary,
-                  "settings": st.to_json()},
+                  "settings": st.to_json(),
+                  **({} if truth is None else {"truth_ball": list(truth)})},
             key=f"{pb.name}:{'select' if p.when is None else 'run:' + p.when}:"
                 f"{p.a or '-'}:{p.b or '-'}"))
     for way in capped:

@@ -283,6 +283,18 @@ class Views:
             return (v[0], v[1])
         return None
 
+    def truth_of(self, model: z3.ModelRef) -> tuple[float, float] | None:
+        """Where ``model`` puts the ball really (:attr:`truth`), ``None`` when the
+        ball is not sensed (or the model leaves it free)."""
+        if self.truth is None:
+            return None
+        from .witness import model_value
+
+        x, y = (model_value(model, t) for t in self.truth)
+        if x is None or y is None:
+            return None
+        return (round(float(x), 4), round(float(y), 4))
+
     def calm(self) -> z3.BoolRef:
         """Every sensed value but the ball's position equal in both views: tried first
         for witnesses, so that a pair differs only where the finding needs it."""
@@ -299,13 +311,15 @@ class Views:
     # -- witnesses that a simulator set-up can show --------------------------------
     def placeable(self) -> z3.BoolRef:
         """A literal for "the set-up of the pair can be placed as the model says":
-        view 1's ball, every robot of ours and view 1's opponents within
+        the ball where it really is (:meth:`ball_at`: the truth, which both robots'
+        estimates lie near), every robot of ours and view 1's opponents within
         :func:`stp.sim.placement.placement_bounds` of the set-up's field, robots
         apart from each other and a robot that does not hold the ball clear of it
         (per axis: ``|dx| >= gap`` or ``|dy| >= gap``, which implies the distance), a
         robot that holds it facing it along an axis with the ball in its mouth.
-        View 1 is what a pair's set-up places (robot B's differences are its world
-        model, ``stp.checker.witness_files.setup_for_pair``). Witness choice only:
+        A pair's set-up places the truth and view 1's opponents; each robot's own
+        ball estimate, and B's opponents, are its world model
+        (``stp.checker.witness_files.setup_for_pair``). Witness choice only:
         asked for first and dropped where no such pair exists (the pair is then
         reported unplaceable, never missed)."""
         hit = self._lits.get("placeable")
@@ -325,10 +339,14 @@ class Views:
         for i, s in enumerate(slots):
             for t in slots[i + 1:]:
                 out.append(_apart(s.x, s.y, t.x, t.y, gap))
-        if self.ball is not None:
-            bx, by = e1.state_var(self.ball)
+        at = self.ball_at()
+        if at is not None:
+            bx, by = at
             out += [bx <= q(_fr(b.ball_x)), bx >= -q(_fr(b.ball_x)),
-                    by <= q(_fr(b.ball_y)), by >= -q(_fr(b.ball_y))]
+                    z3.Or(_abs_le(by, 0, q(_fr(b.ball_y))),
+                          z3.And(_abs_le(by, 0, q(_fr(b.ball_y_line))),
+                                 z3.Or(bx >= q(_fr(b.goal_clear_x)),
+                                       bx <= -q(_fr(b.goal_clear_x)))))]
             bgap = q(_fr(b.ball_gap_m) + Fraction(1, 100))
             reach = q(_fr(b.holder_reach_m))
             for s in slots:
@@ -338,6 +356,15 @@ class Views:
                 out.append(z3.Implies(s.has_ball, z3.Or(
                     z3.And(s.x == bx - reach, s.y == by), z3.And(s.x == bx + reach, s.y == by),
                     z3.And(s.y == by - reach, s.x == bx), z3.And(s.y == by + reach, s.x == bx))))
+        # a team holding the ball has it (the set-up reader refuses a holder whose team
+        # does not; a vocabulary without `possession` gives the witness none)
+        poss = next((sv for sv in _unique(self.res) if sv.binding == "possession"), None)
+        names = list(self.res.enums.get(poss.ty.enum or "", ())) if poss is not None else []
+        pv = e1.state_var(poss) if poss is not None else None
+        for side, team in ((e1.own, "ours"), (e1.opponents, "theirs")):
+            has = (pv == names.index(team)) if pv is not None and team in names else None
+            for s in side:
+                out.append(z3.Implies(s.has_ball, has) if has is not None else z3.Not(s.has_ball))
         return self.lit("placeable", z3.And(out) if out else z3.BoolVal(True))
 
     def two_voters(self) -> z3.BoolRef:

@@ -26,7 +26,7 @@ from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
 from .encode import Encoding, RobotSlot
 
-__all__ = ["Witness", "from_model", "describe_world", "world_to_json", "default_spot"]
+__all__ = ["Witness", "from_model", "model_value", "describe_world", "world_to_json", "default_spot"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -105,6 +105,12 @@ def world_to_json(w: WorldState) -> dict[str, Any]:
                 for x in w.own],
         "opponents": [{"id": x.id, "pos": list(x.pos), "active": x.active} for x in w.opponents],
     }
+
+
+def model_value(model: z3.ModelRef, v: Any) -> Any:
+    """The model's value of the z3 constant ``v`` (a ``Fraction`` for a number, a
+    pair for a point), ``None`` when the model leaves it free."""
+    return _val(model, v)
 
 
 def _val(model: z3.ModelRef, v: Any) -> Any:

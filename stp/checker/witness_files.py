@@ -5,9 +5,9 @@
 of ``docs/simulator.md``, "Set-up files") together with the robots it leaves free;
 :func:`setup_for_pair` does the same for two robots that hold different world
 models at the same moment (a consensus pair: robot A believes witness A, robot B
-witness B; the truth is A's). Each set-up names its playbook and says what
-``stp sim --setup F --confirm`` must see (``expect``), computed with the reference
-evaluator on the witness (``docs/semantics.md``):
+witness B; the truth is A's but for the ball, placed near both). Each set-up names
+its playbook and says what ``stp sim --setup F --confirm`` must see (``expect``),
+computed with the reference evaluator on the witness (``docs/semantics.md``):
 
 - the finding's plays apply or not, as the witness says, on every robot's model;
 - in priority mode the team runs the first applicable play of the playbook, or its
@@ -71,10 +71,10 @@ class SetupData:
 
     def expect_at(self, data: Mapping[str, Any]) -> Mapping[str, Any]:
         """``expect`` for the same witness with the ball and robots where ``data`` puts them."""
-        # a pair's robot B believes its own ball (its world model), wherever the
-        # placement puts the true ball
-        ws = tuple((rid, placed_witness(w, data, ball=k == 0))
-                   for k, (rid, w) in enumerate(self.witnesses))
+        # a pair's two robots believe their own balls (their world models), wherever
+        # the placement puts the true ball
+        one = len(self.witnesses) == 1
+        ws = tuple((rid, placed_witness(w, data, ball=one)) for rid, w in self.witnesses)
         if len(ws) == 1:
             return _expect(self.res, self.playbook, self.finding, ws[0][1])
         (ra, wa), (rb, wb) = ws
@@ -305,10 +305,14 @@ def setup_for_pair(res: Resolved, f: Finding, playbook_file: str,
                    a: tuple[int, Witness], b: tuple[int, Witness],
                    own_names: Iterable[str] = ()) -> SetupData | str:
     """The set-up of a consensus pair: our robot ``a[0]`` believes ``a[1]``'s world and
-    robot ``b[0]`` believes ``b[1]``'s at the same moment. The truth (and every other
-    robot's model) is A's; B's differences in what it senses for itself (the ball's
-    position and velocity, the opponents' positions) become its ``world_models``
-    entry. A pair found while the team runs play ``P`` (``finding.data["running"]``)
+    robot ``b[0]`` believes ``b[1]``'s at the same moment. The truth, which every
+    other robot sees, is A's world but for the ball, which lies where the finding's
+    ``truth_ball`` puts it when the checker placed it (``Views.placeable``: both
+    robots' estimates lie within sensing noise of it, and a placement the simulator
+    accepts may need the truth elsewhere than either estimate, such as on the line
+    when an estimate lies just over it); A's ball estimate and B's differences in
+    what it senses for itself (the ball's position and velocity, the opponents'
+    positions) become their ``world_models`` entries. A pair found while the team runs play ``P`` (``finding.data["running"]``)
     says so (``running``: every robot starts in ``P``). ``expect``: each of the two
     votes for what its own model gives: ``P`` where it keeps ``P`` (:func:`keeps`),
     else the play its model selects (in priority mode; in weights mode, when that is
@@ -319,7 +323,12 @@ def setup_for_pair(res: Resolved, f: Finding, playbook_file: str,
     pb = playbook_for(res, f, own_names)
     if pb is None:
         return "no playbook holds the finding's plays"
-    data, movable, notes = _world_part(wa)
+    truth = f.data.get("truth_ball")
+    placed = wa
+    if isinstance(truth, list) and len(truth) == 2:
+        ball = replace(wa.world.ball, pos=(float(truth[0]), float(truth[1])))
+        placed = replace(wa, world=replace(wa.world, ball=ball))
+    data, movable, notes = _world_part(placed)
     ids = {x["id"] for x in data["ours"]}
     if ra not in ids or rb not in ids:
         return f"robots {ra} and {rb} are not both in the team"
@@ -340,9 +349,11 @@ def setup_for_pair(res: Resolved, f: Finding, playbook_file: str,
                      "(not sensed for themselves): the set-up uses robot A's")
     out = _head(f, (playbook_file, pb.name))
     out.update(data)
+    models = dict(out.pop("world_models", {}))  # robots that do not see the ball
+    models.update({str(ra): {"ball": _ball_belief(wa.world)}, str(rb): wm})
     out.update({"own_policy": None, "opp_policy": "idle", "sensing": "ideal",
                 "hold_timers": "run_out", "time_limit_s": 10,
-                "world_models": {str(ra): {"ball": _ball_belief(wa.world)}, str(rb): wm}})
+                "world_models": dict(sorted(models.items(), key=lambda kv: int(kv[0])))})
     running = f.data.get("running")
     if isinstance(running, str):
         if running not in {n for n, _ in pb.plays} or running == pb.default_play:

@@ -52,6 +52,17 @@ def _obstacles(data: Mapping[str, Any]) -> _Obstacles:
     return _Obstacles(geometry)
 
 
+def _over_a_line(obs: _Obstacles, pos: tuple[float, float]) -> str | None:
+    """Which line the ball at ``pos`` has wholly crossed (out of play, FIFA Law 9, as
+    :meth:`stp.sim.referee.Referee.check_ball` calls it), or ``None``."""
+    r = BallSpec().radius_m
+    if abs(pos[0]) > obs.g.half_width_m + r:
+        return "touch line"
+    if abs(pos[1]) > obs.g.half_length_m + r:
+        return "goal line"
+    return None
+
+
 def _static(obs: _Obstacles, pos: tuple[float, float], heading: float | None = None
             ) -> str | None:
     """What of the field's static shapes a robot (``heading`` given) or the ball at
@@ -106,6 +117,10 @@ def place_validly(data: Mapping[str, Any], movable: Iterable[tuple[str, int]], *
                     break
         if why is not None:
             problems.append((None, f"the ball at ({bpos[0]:g}, {bpos[1]:g}): {why}"))
+    over = _over_a_line(obs, bpos) if out.get("game", "running") == "running" else None
+    if over is not None:
+        problems.append((None, f"the ball at ({bpos[0]:g}, {bpos[1]:g}) is wholly over the "
+                               f"{over}: the referee stops the running game at once"))
     placed: list[tuple[tuple[str, int], tuple[float, float]]] = []
     robots = [(team, r) for team in ("ours", "theirs") for r in out.get(team, [])]
 

@@ -109,14 +109,7 @@ def test_every_set_up_is_confirmed(witnesses: Path) -> None:
         code, out, err = _run("sim", "--setup", str(f), "--confirm")
         if code != 0:
             failed.append((f.name, out[-600:], err[-300:]))
-    # KNOWN DEFECT (open in issue 8's note, not fixed): two consensus pairs of the
-    # 11-a-side playbook, placeable since the placement-aware witnesses, are not
-    # confirmed: the believing robot (the pinned keeper, robot 1) votes `Attack11` on
-    # its model but no play in the simulator. Any other failure still fails the test.
-    known = [x for x in failed if x[0].startswith("C401-consensus-fragility-")
-             and "msl11_match" in (witnesses / x[0]).read_text()]
-    assert len(known) <= 2
-    assert [x for x in failed if x not in known] == []
+    assert failed == []
 
 
 def test_a_pair_while_a_play_runs_starts_the_team_in_it(witnesses: Path, tmp_path: Path) -> None:

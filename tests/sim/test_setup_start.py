@@ -165,7 +165,9 @@ def test_place_validly_keeps_what_accept_asks_for() -> None:
 
 
 def test_place_validly_moves_a_ball_off_the_wall_only_when_allowed() -> None:
-    data = {"ball": {"pos": [8.45, 12.45]}, "ours": [{"id": 0, "pos": [0, 0]}]}
+    # (the game stopped: a ball in the run-off is out of play, reported while it runs)
+    data = {"ball": {"pos": [8.45, 12.45]}, "ours": [{"id": 0, "pos": [0, 0]}],
+            "game": "stopped"}
     _, problems = place_validly(data, set())
     assert problems and problems[0][0] is None and "the wall" in problems[0][1]
     out, problems = place_validly(data, set(), ball_movable=True)
@@ -194,10 +196,16 @@ def test_placement_bounds_place_as_they_are_and_match_the_docs(tmp_path: Path) -
     """A robot at the bounds' corners (any heading) and a ball at theirs are valid
     set-ups; the figures are the ones docs/simulator.md gives."""
     b = placement_bounds()
-    assert (b.robot_x, b.robot_y, b.ball_x, b.ball_y) == (8.032, 10.52, 6.84, 10.84)
+    assert (b.robot_x, b.robot_y, b.ball_x, b.ball_y) == (8.032, 10.52, 7.06, 10.84)
+    assert (b.ball_y_line, b.goal_clear_x) == (11.06, 1.485)
     doc = (Path(__file__).resolve().parents[2] / "docs" / "simulator.md").read_text()
-    for v in ("8.032", "10.52", "6.84", "10.84"):
+    for v in ("8.032", "10.52", "7.06", "10.84", "11.06", "1.485"):
         assert v in doc
+    for x, y in ((b.ball_x, 0.0), (-b.ball_x, b.ball_y_line), (b.goal_clear_x, -b.ball_y_line)):
+        data = {"ours": [{"id": 1, "pos": [0.0, 0.0]}], "ball": {"pos": [x, y]}}
+        placed, problems = place_validly(data, ())
+        assert problems == [], (x, y)
+        write_setup(tmp_path / "line.json", data)  # on the line: valid, and in play
     for sx in (1, -1):
         for sy in (1, -1):
             for heading in (0.0, 0.7854):
@@ -219,3 +227,22 @@ def test_stp_sim_reads_a_set_up_in_a_fresh_process(tmp_path: Path) -> None:
                            "--duration", "0.1"], capture_output=True, text=True,
                           timeout=300, check=False)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_a_ball_on_the_line_stays_in_play_and_one_over_it_is_reported(tmp_path: Path) -> None:
+    """The placement bounds let the ball's centre lie just over a touch line (a ball
+    is out only when wholly over it): the referee lets play go on. A ball wholly over
+    the line is a problem ``place_validly`` reports, while the game runs."""
+    b = placement_bounds()
+    env = SimEnv(_load(tmp_path, {"ball": {"pos": [-b.ball_x, 3.0]}, "possession": "none"}))
+    env.reset(seed=0)
+    for _ in range(50):
+        env.step()
+    assert env.true_state().game is GameState.RUNNING
+    over = {**BASE, "ball": {"pos": [-7.2, 3.0]}}
+    _placed, problems = place_validly(over, ())
+    assert [m for _k, m in problems] == [
+        "the ball at (-7.2, 3) is wholly over the touch line: the referee stops the running "
+        "game at once"]
+    _placed, problems = place_validly({**over, "game": "stopped"}, ())
+    assert problems == []
