@@ -191,6 +191,15 @@ def test_stop_brings_the_robot_to_rest() -> None:
     assert run.status(1) is SkillStatus.SUCCEEDED
 
 
+def test_stop_keeps_a_ball_the_robot_holds() -> None:
+    # standing still is no reason to let the ball go (a robot with no play yet, or
+    # none agreed, runs `stop`): the dribbler stays on while the robot has the ball
+    run = Run([(US, 1, (0.0, 0.0), UP)], (0.0, 0.37), {1: ("stop", {})}, holder=(US, 1))
+    run.for_(2.0)
+    assert run.env.holder() == (US, 1)
+    assert EventKind.LOSS not in run.kinds()
+
+
 def test_choose_pass_receiver_picks_the_uncovered_teammate_and_the_pass_arrives() -> None:
     def passer(robot: SimRobot, world: WorldState) -> tuple[str, Mapping[str, Value]]:
         rid = robot.decide("choose_pass_receiver", {})
