@@ -159,6 +159,15 @@ def run(args: argparse.Namespace) -> int:
     from .run import _dedupe, _order
 
     t0 = time.perf_counter()
+    # the cyclic collector found little to free but cost about 6 % of a run (761
+    # collections over the objects of z3 terms, models and findings): objects of the
+    # start-up are frozen and the first generation collected less often. Only what
+    # sits in reference cycles is freed later; the reports of playbooks/, the fixtures
+    # and the generated playbooks stayed byte-identical
+    import gc
+
+    gc.freeze()
+    gc.set_threshold(50_000, 20, 100)
     try:
         cfg = load_config(args.config)
         baseline = load_baseline(args.baseline) if args.baseline else frozenset()
