@@ -81,6 +81,10 @@ def _free_preds(plays: list[r.Play]) -> list[str]:
 
 
 _CACHE: dict[Any, list[Context]] = {}
+_CACHE_KEYS = 4
+"""Samples kept for this many keys (the oldest goes first): ``stp lint playbooks/``
+checks 5-a-side programs before and after the 11-a-side one, and drew the 5-a-side
+sample twice when only the last key was kept."""
 
 
 def samples(res: Resolved, plays: list[r.Play], n: int = SAMPLES,
@@ -94,7 +98,8 @@ def samples(res: Resolved, plays: list[r.Play], n: int = SAMPLES,
     hit = _CACHE.get(key)
     if hit is None:
         hit = _draw(res, box, names, free, n, seed)
-        _CACHE.clear()
+        if len(_CACHE) >= _CACHE_KEYS:
+            del _CACHE[next(iter(_CACHE))]
         _CACHE[key] = hit
     return hit
 
