@@ -104,6 +104,30 @@ def samples(res: Resolved, plays: list[r.Play], n: int = SAMPLES,
     return hit
 
 
+ROBOT_FIELDS = ("id", "pos", "heading", "vel", "omega", "active", "has_ball")
+"""The fields of :class:`~stp.world.RobotState` that :func:`_robot` sets (a test
+checks they are all of them)."""
+
+_SET = tuple(RobotState.__dict__[k].__set__ for k in ROBOT_FIELDS)
+_NEW = RobotState.__new__
+
+
+def _robot(i: int, pos: tuple[float, float], active: bool) -> RobotState:
+    """``RobotState(i, pos, 0.0, active=active)``, built by its slots: the frozen
+    dataclass's ``__init__`` (one ``object.__setattr__`` per field) took a third of
+    the sampling's time (2,000 samples of up to 22 robots)."""
+    rs = _NEW(RobotState)
+    s_id, s_pos, s_heading, s_vel, s_omega, s_active, s_ball = _SET
+    s_id(rs, i)
+    s_pos(rs, pos)
+    s_heading(rs, 0.0)
+    s_vel(rs, (0.0, 0.0))
+    s_omega(rs, 0.0)
+    s_active(rs, active)
+    s_ball(rs, False)
+    return rs
+
+
 def _draw(res: Resolved, box: tuple[float, float, float, float], names: Any, free: list[str],
           n: int, seed: int) -> list[Context]:
     rng = random.Random(seed)
@@ -121,9 +145,9 @@ def _draw(res: Resolved, box: tuple[float, float, float, float], names: Any, fre
     for _ in range(n):
         k = rng.randint(1, max(1, n_own))
         active = set(rng.sample(range(n_own), k)) if n_own else set()
-        own = tuple(RobotState(i, (x0 + dx * rnd(), y0 + dy * rnd()), 0.0, active=i in active)
+        own = tuple(_robot(i, (x0 + dx * rnd(), y0 + dy * rnd()), i in active)
                     for i in range(n_own))
-        opp = tuple(RobotState(i, (x0 + dx * rnd(), y0 + dy * rnd()), 0.0, active=rnd() < 0.5)
+        opp = tuple(_robot(i, (x0 + dx * rnd(), y0 + dy * rnd()), rnd() < 0.5)
                     for i in range(n_opp))
         world = WorldState(0.0, BallState((x0 + dx * rnd(), y0 + dy * rnd())), own, opp,
                            rng.choice(poss), rng.choice(games))

@@ -43,3 +43,13 @@ def test_the_sampler_draws_what_uniform_draws() -> None:
         want = _reference(res, box, names, free, 300, SEED)
         assert [(c.world, dict(c.facts)) for c in got] == want
         assert all(c.settled for c in got)
+
+
+def test_the_fast_robot_sets_every_field() -> None:
+    import dataclasses
+
+    from stp.checker.rare import ROBOT_FIELDS, _robot
+
+    assert tuple(f.name for f in dataclasses.fields(RobotState)) == ROBOT_FIELDS
+    assert _robot(3, (1.5, -2.0), True) == RobotState(3, (1.5, -2.0), 0.0, active=True)
+    assert _robot(0, (0.0, 0.0), False) == RobotState(0, (0.0, 0.0), 0.0, active=False)
