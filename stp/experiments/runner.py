@@ -19,6 +19,7 @@ process.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 import struct
@@ -187,10 +188,27 @@ def preload(cfg_json: dict[str, Any], tasks: Any) -> None:
         build_env(cfg, zone, arm)
 
 
+_LAST_CFG: list[tuple[dict[str, Any], AttackConfig]] = []
+"""The last configuration :func:`run_attack` read, with a copy of its JSON: a worker
+runs every task of a run with the same configuration, and reading it again for
+each attack cost about 0.4 % of an attack's CPU."""
+
+
+def _config(cfg_json: dict[str, Any]) -> AttackConfig:
+    """``AttackConfig.from_json(cfg_json)``, reusing the last one read when the JSON
+    is equal (compared with a private deep copy, so mutating the caller's dict later
+    cannot make a stale hit)."""
+    if _LAST_CFG and _LAST_CFG[0][0] == cfg_json:
+        return _LAST_CFG[0][1]
+    cfg = AttackConfig.from_json(cfg_json)
+    _LAST_CFG[:] = [(copy.deepcopy(cfg_json), cfg)]
+    return cfg
+
+
 def run_attack(cfg_json: dict[str, Any], zone: int, attack: int, arm: str) -> dict[str, Any]:
     """Run attack number ``attack`` from ``zone`` for ``arm``; returns
     :meth:`AttackResult.to_row`."""
-    return simulate(AttackConfig.from_json(cfg_json), zone, attack, arm)[0].to_row()
+    return simulate(_config(cfg_json), zone, attack, arm)[0].to_row()
 
 
 def simulate(cfg: AttackConfig, zone: int, attack: int, arm: str, *,

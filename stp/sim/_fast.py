@@ -27,7 +27,7 @@ from typing import Any
 from stp.robot import Command
 from stp.world import BallState, GameState, Possession, RobotState, Vec, WorldState
 
-__all__ = ["robot_state", "ball_state", "world_state", "command", "FAST"]
+__all__ = ["robot_state", "ball_state", "world_state", "command", "FAST", "twin_usable"]
 
 
 class _RobotTwin:
@@ -81,8 +81,11 @@ class _CommandTwin:
         self.__class__ = Command  # type: ignore[assignment]
 
 
-def _usable(real: type, twin: type, sample: tuple[Any, ...]) -> bool:
-    """True if ``twin`` builds exactly what ``real`` does."""
+def twin_usable(real: type, twin: type, sample: tuple[Any, ...]) -> bool:
+    """True if ``twin`` builds exactly what ``real`` does: the same fields as slots, in
+    the same order, no ``__post_init__``, and on ``sample`` an object of ``real``
+    equal to, hashing and printing like the one ``real(*sample)`` builds. Modules
+    with a twin of their own use it this way."""
     try:
         names = tuple(f.name for f in dataclasses.fields(real))
         if (names != getattr(twin, "__slots__", None) or tuple(getattr(real, "__slots__", ())) != names
@@ -94,12 +97,12 @@ def _usable(real: type, twin: type, sample: tuple[Any, ...]) -> bool:
         return False
 
 
-_rs_ok = _usable(RobotState, _RobotTwin, (3, (1.0, 2.0), 0.5, (0.1, 0.2), 0.3, True, False))
-_bs_ok = _usable(BallState, _BallTwin, ((1.0, 2.0), (0.1, 0.2)))
-_ws_ok = _usable(WorldState, _WorldTwin, (
+_rs_ok = twin_usable(RobotState, _RobotTwin, (3, (1.0, 2.0), 0.5, (0.1, 0.2), 0.3, True, False))
+_bs_ok = twin_usable(BallState, _BallTwin, ((1.0, 2.0), (0.1, 0.2)))
+_ws_ok = twin_usable(WorldState, _WorldTwin, (
     1.0, BallState((1.0, 2.0)), (RobotState(1, (0.0, 0.0), 0.0),), (), Possession.OURS,
     GameState.RUNNING))
-_cm_ok = _usable(Command, _CommandTwin, ((1.0, 2.0), 0.5, 3.0, False))
+_cm_ok = twin_usable(Command, _CommandTwin, ((1.0, 2.0), 0.5, 3.0, False))
 
 FAST: bool = _rs_ok and _bs_ok and _ws_ok and _cm_ok
 """True if the fast constructors are in use (they are on CPython with the current
@@ -113,9 +116,9 @@ command: Callable[[Vec, float, float, bool], Command] = (
     _CommandTwin if _cm_ok else Command)  # type: ignore[assignment]
 """``command(vel, omega, kick_speed_mps, dribble)``: a Command (all fields positional;
 ``Command()``'s defaults are ``(0.0, 0.0), 0.0, 0.0, False``)."""
-ball_state: Callable[[Vec, Vec], BallState] = (
+ball_state: Callable[..., BallState] = (
     _BallTwin if _bs_ok else BallState)  # type: ignore[assignment]
-"""``ball_state(pos, vel)``: a BallState."""
+"""``ball_state(pos, vel[, age_s])``: a BallState."""
 world_state: Callable[[float, BallState, tuple[RobotState, ...], tuple[RobotState, ...],
                        Possession, GameState], WorldState] = (
     _WorldTwin if _ws_ok else WorldState)  # type: ignore[assignment]

@@ -35,7 +35,7 @@ from stp.sim.physics import Physics, PhysicsConfig, RobotSetup, RobotSpec
 from stp.sim.policy import TeamPolicy, make_policy
 from stp.sim.referee import Event, EventKind, Referee, RefereeConfig, restart_after
 from stp.sim.scenarios import Attack, Placement, Scenario, StartState
-from stp.sim.sensing import Sensing, SensingConfig, Snapshot, world_from_snapshot
+from stp.sim.sensing import Sensing, SensingConfig, Snapshot, snapshot, world_from_snapshot
 from stp.sim.teams import Team
 from stp.world import BallState, GameState, WorldState
 
@@ -340,7 +340,7 @@ class SimEnv:
         assert ph is not None
         ball, robots = ph.read_all()
         ref = self.referee
-        return Snapshot(self._step * self.dt_s, ball, robots, ph.holder, ref.possession.team,
+        return snapshot(self._step * self.dt_s, ball, robots, ph.holder, ref.possession.team,
                         ref.game)
 
     # ------------------------------------------------------------------ views

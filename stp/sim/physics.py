@@ -63,6 +63,7 @@ __all__ = ["RobotLimits", "RobotSpec", "BallSpec", "HandlerSpec", "PhysicsConfig
 # The specs live in stp.sim.specs and are re-exported here.
 
 _CT_BALL, _CT_ROBOT, _CT_STATIC = 1, 2, 3
+_cos, _sin, _hypot = math.cos, math.sin, math.hypot
 
 
 class Physics:
@@ -278,7 +279,7 @@ class Physics:
         else:  # pragma: no cover
             b = self.bodies[i]
             ang, (rvx, rvy), w0 = b.angle, b.velocity, b.angular_velocity
-        c, s = math.cos(ang), math.sin(ang)
+        c, s = _cos(ang), _sin(ang)
         f, lat = vx * c + vy * s, vy * c - vx * s
         k = 1.0
         fl = fwd if f >= 0.0 else bwd
@@ -298,8 +299,10 @@ class Physics:
         al = s_brk if dl * rl < 0.0 else s_acc
         adf, adl = abs(df), abs(dl)
         if adf > 1e-12 and adl > 1e-12:
-            n = math.hypot(df, dl)
-            force = min(af * n / adf, al * n / adl)
+            n = _hypot(df, dl)
+            force, f2 = af * n / adf, al * n / adl
+            if f2 < force:  # min(), without the call
+                force = f2
         else:
             force = af if adf >= adl else al
         torque = t_brk if (omega - w0) * w0 < 0.0 else t_acc

@@ -42,17 +42,18 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields
 
 import numpy as np
 
 from stp.errors import ConfigError
-from stp.sim._fast import ball_state, robot_state, world_state
+from stp.sim._fast import ball_state, robot_state, twin_usable, world_state
 from stp.sim.teams import Team
 from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
-__all__ = ["SensingConfig", "SENSING_DEFAULTS", "Snapshot", "Sensing", "world_from_snapshot"]
+__all__ = ["SensingConfig", "SENSING_DEFAULTS", "Snapshot", "Sensing", "world_from_snapshot",
+           "snapshot"]
 
 _PI = math.pi
 _TWO_PI = 2 * math.pi
@@ -168,6 +169,34 @@ class Snapshot:
     holder: int
     possession: Team | None
     game: GameState = GameState.RUNNING
+
+
+class _SnapshotTwin:
+    """:class:`Snapshot`'s fast constructor (see :mod:`stp.sim._fast`): the
+    environment makes one per control tick."""
+
+    __slots__ = ("t_s", "ball", "robots", "holder", "possession", "game")
+
+    def __init__(self, t_s: float, ball: tuple[float, float, float, float],
+                 robots: tuple[tuple[float, float, float, float, float, float], ...],
+                 holder: int, possession: Team | None, game: GameState) -> None:
+        self.t_s = t_s
+        self.ball = ball
+        self.robots = robots
+        self.holder = holder
+        self.possession = possession
+        self.game = game
+        self.__class__ = Snapshot  # type: ignore[assignment]
+
+
+snapshot: Callable[[float, tuple[float, float, float, float],
+                    tuple[tuple[float, float, float, float, float, float], ...], int,
+                    Team | None, GameState], Snapshot] = (
+    _SnapshotTwin if twin_usable(Snapshot, _SnapshotTwin, (
+        1.0, (1.0, 2.0, 0.0, 0.0), ((0.0, 1.0, 0.5, 0.0, 0.0, 0.0),), 0, Team.OURS,
+        GameState.RUNNING)) else Snapshot)  # type: ignore[assignment]
+"""``snapshot(t_s, ball, robots, holder, possession, game)``: a :class:`Snapshot`
+(all fields positional), built as fast as :mod:`stp.sim._fast` builds world states."""
 
 
 _FLIP_GAME: dict[GameState, GameState] = {}
@@ -488,7 +517,7 @@ class Sensing:
                                 (tvx + sv * z[q + 3], tvy + sv * z[q + 4]), w, True, hb)
                              for rid, tx, ty, th, tvx, tvy, w, hb, q in others])
             b, age = balls[i]
-            ball = bs((b[0], b[1]), (b[2], b[3])) if age == 0.0 else BallState(
+            ball = bs((b[0], b[1]), (b[2], b[3])) if age == 0.0 else bs(
                 (b[0], b[1]), (b[2], b[3]), age)
             views[i] = ws(t_s, ball, own_t, opp, pos, game)
 

@@ -36,6 +36,24 @@ def test_fast_constructors_build_the_real_classes() -> None:
         raise AssertionError("a fast-built RobotState must stay frozen")
 
 
+def test_fast_snapshot_and_aged_ball_build_the_real_classes() -> None:
+    from stp.sim.sensing import Snapshot, snapshot
+    from stp.sim.teams import Team
+
+    b = _fast.ball_state((1.0, 2.0), (3.0, 4.0), 0.25)
+    assert type(b) is BallState and b == BallState((1.0, 2.0), (3.0, 4.0), 0.25)
+    args = (0.5, (1.0, 2.0, 0.1, 0.2), ((0.0, 1.0, 0.5, 0.0, 0.0, 0.0),), -1, Team.THEIRS,
+            GameState.STOPPED)
+    s = snapshot(*args)
+    assert type(s) is Snapshot and s == Snapshot(*args) and hash(s) == hash(Snapshot(*args))
+    try:
+        s.holder = 1  # type: ignore[misc]
+    except AttributeError:
+        pass
+    else:  # pragma: no cover
+        raise AssertionError("a fast-built Snapshot must stay frozen")
+
+
 def _reference_intercept(world: WorldState, me: RobotState, cfg: SkillConfig) -> Vec:
     """The plain scan (every scan point evaluated), with the path ending where it
     leaves the field (found here by stepping the path, not by a ray-box formula)."""
