@@ -67,8 +67,9 @@ class AttackResult:
     tick and of the event log: equal digests mean equal runs."""
 
     def to_row(self) -> dict[str, Any]:
-        """As a plain dict (the store's and ``attacks.csv``'s columns)."""
-        return dataclasses.asdict(self)
+        """As a plain dict (the store's and ``attacks.csv``'s columns). Every field is
+        a plain scalar, so this equals ``dataclasses.asdict`` without its deep copy."""
+        return {name: getattr(self, name) for name in RESULT_FIELDS}
 
     @classmethod
     def from_row(cls, row: dict[str, Any]) -> AttackResult:
@@ -224,14 +225,19 @@ def simulate(cfg: AttackConfig, zone: int, attack: int, arm: str, *,
     pack = struct.Struct("<2d").pack
     ph = env.physics
     every = env.control_every
+    # the ball positions of every control tick, hashed at once at the end (the same
+    # digest as one update per tick: SHA-256 hashes the concatenation)
+    track = bytearray()
+    step = env.step
     while True:
-        r = env.step()
+        r = step()
         if r.step % every == 0:
-            h.update(pack(*ph.ball_xy()))
+            track += pack(*ph.ball_xy())
             if recorder is not None:
                 recorder(env)
         if r.terminated or r.truncated:
             break
+    h.update(track)
     for e in env.events:
         h.update(repr((e.t_s, e.kind.value, e.team, e.robots, sorted(e.data.items()))).encode())
     v = judge_attack(env.events, cfg.passes_for_possession)

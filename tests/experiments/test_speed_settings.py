@@ -78,3 +78,24 @@ def test_each_row_is_readable_by_another_connection_at_once(tmp_path: Path) -> N
     assert not Path(f"{path}-wal").exists()  # closing folded the log into the store
     with Store.open_existing(path) as again:
         assert [r.attack for r in again.results()] == [0, 1, 2]
+
+
+def test_a_row_is_what_asdict_gives_and_reads_back() -> None:
+    import dataclasses
+
+    r = _result(4)
+    row = r.to_row()
+    assert row == dataclasses.asdict(r) and list(row) == list(dataclasses.asdict(r))
+    assert AttackResult.from_row(row) == r
+
+
+def test_a_worker_rereads_a_changed_configuration() -> None:
+    from stp.experiments import runner
+
+    a = CFG.to_json()
+    assert runner._config(a) == CFG
+    assert runner._config(dict(a)) is runner._config(a)  # equal JSON: read once
+    assert runner._config(CFG.replace(seed=4).to_json()).seed == 4
+    assert runner._config(a) == CFG
+    a["seed"] = 5  # the caller's dict changed after it was read: no stale reuse
+    assert runner._config(a).seed == 5
