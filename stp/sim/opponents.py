@@ -320,7 +320,11 @@ class ScriptedOpponents:
         """A lane blocker's spot: part-way from the ball to the attacker ``arg``, or on
         the ball-goal line (``arg`` -1 or an attacker no longer active)."""
         b = view.ball.pos
-        threat = next((o for o in view.opponents if o.id == arg and o.active), None)
+        threat = None
+        for o in view.opponents:  # the first active one with that id (a loop: every tick)
+            if o.id == arg and o.active:
+                threat = o
+                break
         if threat is None:
             return block_point(b, self.cfg.skills)
         f = self.cfg.lane_fraction

@@ -44,6 +44,7 @@ def test_fast_snapshot_and_aged_ball_build_the_real_classes() -> None:
     assert type(b) is BallState and b == BallState((1.0, 2.0), (3.0, 4.0), 0.25)
     args = (0.5, (1.0, 2.0, 0.1, 0.2), ((0.0, 1.0, 0.5, 0.0, 0.0, 0.0),), -1, Team.THEIRS,
             GameState.STOPPED)
+    assert snapshot is not Snapshot  # the fast constructor is in use
     s = snapshot(*args)
     assert type(s) is Snapshot and s == Snapshot(*args) and hash(s) == hash(Snapshot(*args))
     try:
