@@ -19,6 +19,7 @@ process.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 import struct
@@ -66,8 +67,9 @@ class AttackResult:
     tick and of the event log: equal digests mean equal runs."""
 
     def to_row(self) -> dict[str, Any]:
-        """As a plain dict (the store's and ``attacks.csv``'s columns)."""
-        return dataclasses.asdict(self)
+        """As a plain dict (the store's and ``attacks.csv``'s columns). Every field is
+        a plain scalar, so this equals ``dataclasses.asdict`` without its deep copy."""
+        return {name: getattr(self, name) for name in RESULT_FIELDS}
 
     @classmethod
     def from_row(cls, row: dict[str, Any]) -> AttackResult:
@@ -187,10 +189,27 @@ def preload(cfg_json: dict[str, Any], tasks: Any) -> None:
         build_env(cfg, zone, arm)
 
 
+_LAST_CFG: list[tuple[dict[str, Any], AttackConfig]] = []
+"""The last configuration :func:`run_attack` read, with a copy of its JSON: a worker
+runs every task of a run with the same configuration, and reading it again for
+each attack cost about 0.4 % of an attack's CPU."""
+
+
+def _config(cfg_json: dict[str, Any]) -> AttackConfig:
+    """``AttackConfig.from_json(cfg_json)``, reusing the last one read when the JSON
+    is equal (compared with a private deep copy, so mutating the caller's dict later
+    cannot make a stale hit)."""
+    if _LAST_CFG and _LAST_CFG[0][0] == cfg_json:
+        return _LAST_CFG[0][1]
+    cfg = AttackConfig.from_json(cfg_json)
+    _LAST_CFG[:] = [(copy.deepcopy(cfg_json), cfg)]
+    return cfg
+
+
 def run_attack(cfg_json: dict[str, Any], zone: int, attack: int, arm: str) -> dict[str, Any]:
     """Run attack number ``attack`` from ``zone`` for ``arm``; returns
     :meth:`AttackResult.to_row`."""
-    return simulate(AttackConfig.from_json(cfg_json), zone, attack, arm)[0].to_row()
+    return simulate(_config(cfg_json), zone, attack, arm)[0].to_row()
 
 
 def simulate(cfg: AttackConfig, zone: int, attack: int, arm: str, *,
@@ -206,14 +225,19 @@ def simulate(cfg: AttackConfig, zone: int, attack: int, arm: str, *,
     pack = struct.Struct("<2d").pack
     ph = env.physics
     every = env.control_every
+    # the ball positions of every control tick, hashed at once at the end (the same
+    # digest as one update per tick: SHA-256 hashes the concatenation)
+    track = bytearray()
+    step = env.step
     while True:
-        r = env.step()
+        r = step()
         if r.step % every == 0:
-            h.update(pack(*ph.ball_xy()))
+            track += pack(*ph.ball_xy())
             if recorder is not None:
                 recorder(env)
         if r.terminated or r.truncated:
             break
+    h.update(track)
     for e in env.events:
         h.update(repr((e.t_s, e.kind.value, e.team, e.robots, sorted(e.data.items()))).encode())
     v = judge_attack(env.events, cfg.passes_for_possession)
