@@ -38,6 +38,7 @@ from stp.lang.ir.program import Program
 from stp.lang.ir.resolve import Resolved
 from stp.lang.typecheck._types import BOOL
 from stp.robot import Robot, motion_limits_of
+from stp.runtime._fast import checked
 from stp.runtime.adaptation import AdaptationRule, PlayWeights
 from stp.runtime.agreement import QuorumMode, Tally
 from stp.runtime.assignment import (
@@ -54,7 +55,7 @@ from stp.runtime.clock import DecisionClock
 from stp.runtime.events import TeamEvents
 from stp.runtime.messages import Beacon, RoleProgress, playbook_hash
 from stp.runtime.node import AgreementNode, NodeConfig
-from stp.runtime.selection import PlayOption, SelectionSpec, View, VoteReason
+from stp.runtime.selection import PlayOption, SelectionSpec, VoteReason, make_view
 from stp.runtime.tactics import RoleRunner, RoleState
 from stp.runtime.transport import Transport
 from stp.semantics import (
@@ -64,6 +65,7 @@ from stp.semantics import (
     HoldTimers,
     filled_roles,
     held_predicates,
+    make_context,
     outside_robots,
     play_robots,
 )
@@ -141,6 +143,35 @@ class Annotation:
     predicates: tuple[tuple[str, bool], ...]
     """The running play's precondition and invariant values, and each play's applicability."""
     stale: bool
+
+
+class _AnnotationTwin:
+    __slots__ = ("t_s", "cycle", "vote", "reason", "play", "role", "assignment", "tactic",
+                 "state", "tally", "predicates", "stale")
+
+    def __init__(self, t_s: float, cycle: int, vote: str | None, reason: str, play: str | None,
+                 role: int | None, assignment: tuple[int, ...], tactic: str | None,
+                 state: str | None, tally: Tally | None,
+                 predicates: tuple[tuple[str, bool], ...], stale: bool) -> None:
+        self.t_s = t_s
+        self.cycle = cycle
+        self.vote = vote
+        self.reason = reason
+        self.play = play
+        self.role = role
+        self.assignment = assignment
+        self.tactic = tactic
+        self.state = state
+        self.tally = tally
+        self.predicates = predicates
+        self.stale = stale
+        self.__class__ = Annotation  # type: ignore[assignment]
+
+
+_annotation = checked(Annotation, _AnnotationTwin, (
+    0.05, 1, "A", "keep", "A", 0, (3, 1), "t", "s", Tally(0, "A", (("A", 2),), 2, 2, ()),
+    (("applicable:A", True),), False))
+"""``Annotation`` with every field positional, built fast (:mod:`stp.runtime._fast`)."""
 
 
 @dataclass(slots=True)
@@ -236,14 +267,14 @@ class Agent:
         self._pred_labels = tuple(sorted((f"applicable:{p}", p) for p in self.plays
                                          if p != playbook.default_play))
         """The annotation's applicability entries, sorted by label (fixed per playbook)."""
+        self._preds_seen: dict[tuple[frozenset[str], bool | None], tuple[tuple[str, bool], ...]] = {}
 
     # ------------------------------------------------------------------ helpers
     def _ctx(self, world: WorldState, now: float) -> Context:
         roles = {}
         if self.current is not None and self.current.assignment is not None:
             roles = dict(self.current.assignment.roles)
-        return Context(world, holds=self.holds, me=self.robot_id, roles=roles, now_s=now,
-                       decide=self._decide)
+        return make_context(world, self.holds, self.robot_id, roles, now, self._decide)
 
     def _play_ctx(self, world: WorldState, now: float, roles: tuple[tuple[int, int], ...],
                   ) -> Context:
@@ -254,8 +285,7 @@ class Agent:
         if made is not None and made[1] is roles and made[0].world is world \
                 and made[0].now_s == now:
             return made[0]
-        return Context(world, holds=self.holds, me=self.robot_id, roles=dict(roles), now_s=now,
-                       decide=self._decide)
+        return make_context(world, self.holds, self.robot_id, dict(roles), now, self._decide)
 
     def _decide(self, name: str, args: tuple[Any, ...]) -> Any:
         names = self.decision_params.get(name)
@@ -322,7 +352,7 @@ class Agent:
         if stale:
             self.holds.reset()
         else:
-            base = Context(world, holds=self.holds, now_s=now, me=self.robot_id)
+            base = make_context(world, self.holds, self.robot_id, {}, now, None)
             safe = self._safe
             self.holds.update_items(now, [(p, safe(body, base)) for p, body in self._held])
         ctx = self._ctx(world, now)
@@ -331,9 +361,15 @@ class Agent:
                           cur.assignment is not None else None)
         robots = play_robots(self.res, world)
         n = len(robots)
-        safe = self._safe
-        applic = frozenset(name for name, lo, hi, pre in self._pre_list
-                           if lo <= n <= hi and safe(pre, ctx))
+        names = []
+        for name, lo, hi, pre in self._pre_list:
+            if lo <= n <= hi:
+                try:
+                    if pre(ctx):
+                        names.append(name)
+                except (EvalError, ZeroDivisionError, TypeError, ValueError):
+                    pass  # a condition that cannot be evaluated does not hold (_safe)
+        applic = frozenset(names)
         cur = self.current
         invariant: frozenset[str] = frozenset()
         if cur is not None and cur.ended is None and not cur.default:
@@ -344,7 +380,7 @@ class Agent:
                  and not cur.default else frozenset())
         if ended:
             self._leave_ended(world, now, robots)
-        view = View(applic, invariant, ended, stale)
+        view = make_view(applic, invariant, ended, stale)
         beacons = self.node.receive(self.transport.receive())
         for b in beacons:
             if b.cost_robots:
@@ -383,12 +419,27 @@ class Agent:
         extra.update(self.events.beacon_fields(cycle))
         self.transport.send(self.node.frame(**extra))
         role = cur.assignment.role_of(self.robot_id) if cur and cur.assignment else None
-        preds = tuple((label, p in applic) for label, p in self._pred_labels)
-        if cur is not None:
-            preds += (("invariant", bool(invariant)),)
-        return Annotation(now, cycle, self.node.vote, self.node.reason._value_,
-                          cur.name if cur is not None and cur.ended is None else None,
-                          role, extra.get("assignment", ()), tactic, state, t, preds, stale)
+        return _annotation(now, cycle, self.node.vote, self.node.reason._value_,
+                           cur.name if cur is not None and cur.ended is None else None,
+                           role, extra.get("assignment", ()), tactic, state, t,
+                           self._predicates(applic, None if cur is None else bool(invariant)),
+                           stale)
+
+    def _predicates(self, applic: frozenset[str], invariant: bool | None,
+                    ) -> tuple[tuple[str, bool], ...]:
+        """The annotation's predicates: each play's applicability, sorted by label,
+        then the running play's invariant (none without a running play). Kept per
+        (applicable plays, invariant): a tick rarely changes them."""
+        key = (applic, invariant)
+        hit = self._preds_seen.get(key)
+        if hit is None:
+            hit = tuple((label, p in applic) for label, p in self._pred_labels)
+            if invariant is not None:
+                hit += (("invariant", invariant),)
+            if len(self._preds_seen) >= 256:
+                self._preds_seen.clear()
+            self._preds_seen[key] = hit
+        return hit
 
     def _status(self, cur: _PlayState, ctx: Context, world: WorldState, now: float) -> None:
         """``docs/semantics.md``'s tick order (invariant, DONE, timeout), decided by
@@ -570,8 +621,8 @@ class Agent:
                 self.runner = None
                 return None, None
             role, roles = mine, dict(cur.assignment.roles)
-        ctx = (Context(world, holds=self.holds, me=self.robot_id, roles=roles, now_s=now,
-                       decide=self._decide) if play is self._outside_play
+        ctx = (make_context(world, self.holds, self.robot_id, roles, now, self._decide)
+               if play is self._outside_play
                else self._play_ctx(world, now, self.current.assignment.roles))  # type: ignore[union-attr]
         rn = self.runner
         if rn is None or rn.play is not play or rn.role != role:

@@ -34,6 +34,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from stp.errors import ConfigError
+from stp.runtime._fast import checked
 
 __all__ = ["QuorumMode", "Tally", "tally", "VoteBook", "VOTE_HORIZON_CYCLES"]
 
@@ -81,6 +82,24 @@ class Tally:
         return self.base // 2 + 1
 
 
+class _TallyTwin:
+    __slots__ = ("cycle", "adopted", "counts", "heard", "base", "voters")
+
+    def __init__(self, cycle: int, adopted: str | None, counts: tuple[tuple[str, int], ...],
+                 heard: int, base: int, voters: tuple[tuple[int, str | None], ...]) -> None:
+        self.cycle = cycle
+        self.adopted = adopted
+        self.counts = counts
+        self.heard = heard
+        self.base = base
+        self.voters = voters
+        self.__class__ = Tally  # type: ignore[assignment]
+
+
+_make_tally = checked(Tally, _TallyTwin, (3, "A", (("A", 2), ("B", 1)), 3, 5, ((0, "A"), (1, None))))
+"""``Tally`` with every field positional, built fast (:mod:`stp.runtime._fast`)."""
+
+
 def _rank(kv: tuple[str, int]) -> tuple[int, str]:
     return -kv[1], kv[0]
 
@@ -91,13 +110,15 @@ def tally(cycle: int, votes: Mapping[int, str | None], mode: QuorumMode, roster_
     for v in votes.values():
         if v is not None:
             counter[v] = counter.get(v, 0) + 1
-    ranked = tuple(sorted(counter.items(), key=_rank))
+    # one play voted for (the rule in a team that agrees): nothing to rank
+    ranked = tuple(counter.items()) if len(counter) < 2 else tuple(sorted(counter.items(),
+                                                                          key=_rank))
     heard = len(votes)
     base = heard if mode is QuorumMode.HEARD else roster_size
     adopted = None
     if ranked and 2 * ranked[0][1] > base:
         adopted = ranked[0][0]
-    return Tally(cycle, adopted, ranked, heard, base, tuple(sorted(votes.items())))
+    return _make_tally(cycle, adopted, ranked, heard, base, tuple(sorted(votes.items())))
 
 
 @dataclass(slots=True)

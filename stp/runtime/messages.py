@@ -20,14 +20,17 @@ import hashlib
 import hmac
 import json
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 from stp.errors import STPError
+from stp.runtime._fast import checked
 
 __all__ = [
     "MAGIC", "MAX_MESSAGE_BYTES", "TAG_BYTES", "DropKind", "MessageError", "LatchedEvent",
-    "RoleProgress", "Beacon", "encode", "decode", "playbook_hash",
+    "RoleProgress", "Beacon", "encode", "decode", "playbook_hash", "make_beacon", "make_progress",
+    "make_event",
 ]
 
 MAGIC = b"STP1"
@@ -124,6 +127,70 @@ class Beacon:
     consumed: tuple[tuple[int, int, int], ...] = ()
     """Events this robot has consumed: ``(sender, epoch, event_id)``."""
     progress: RoleProgress | None = None
+
+
+class _BeaconTwin:
+    __slots__ = ("team", "sender", "epoch", "seq", "cycle", "playbook", "vote", "play",
+                 "assignment", "cost_robots", "costs", "events", "consumed", "progress")
+
+    def __init__(self, team: int, sender: int, epoch: int, seq: int, cycle: int, playbook: str,
+                 vote: str | None, play: str | None, assignment: tuple[int, ...],
+                 cost_robots: tuple[int, ...], costs: tuple[tuple[int, ...], ...],
+                 events: tuple[LatchedEvent, ...], consumed: tuple[tuple[int, int, int], ...],
+                 progress: RoleProgress | None) -> None:
+        self.team = team
+        self.sender = sender
+        self.epoch = epoch
+        self.seq = seq
+        self.cycle = cycle
+        self.playbook = playbook
+        self.vote = vote
+        self.play = play
+        self.assignment = assignment
+        self.cost_robots = cost_robots
+        self.costs = costs
+        self.events = events
+        self.consumed = consumed
+        self.progress = progress
+        self.__class__ = Beacon  # type: ignore[assignment]
+
+
+class _ProgressTwin:
+    __slots__ = ("role", "tactic", "state", "entered_ms")
+
+    def __init__(self, role: int, tactic: int, state: str, entered_ms: int) -> None:
+        self.role = role
+        self.tactic = tactic
+        self.state = state
+        self.entered_ms = entered_ms
+        self.__class__ = RoleProgress  # type: ignore[assignment]
+
+
+class _EventTwin:
+    __slots__ = ("event_id", "name", "role", "cycle")
+
+    def __init__(self, event_id: int, name: str, role: int | None, cycle: int) -> None:
+        self.event_id = event_id
+        self.name = name
+        self.role = role
+        self.cycle = cycle
+        self.__class__ = LatchedEvent  # type: ignore[assignment]
+
+
+make_beacon: Callable[[int, int, int, int, int, str, str | None, str | None, tuple[int, ...],
+                       tuple[int, ...], tuple[tuple[int, ...], ...], tuple[LatchedEvent, ...],
+                       tuple[tuple[int, int, int], ...], RoleProgress | None], Beacon] = checked(
+    Beacon, _BeaconTwin, (0, 1, 2, 3, -4, "0123456789abcdef", "A", None, (1, -1), (1,), ((5,),),
+                          (LatchedEvent(1, "e", 0, 2),), ((1, 2, 3),), RoleProgress(0, 1, "s", 5)))
+"""``make_beacon(team, sender, epoch, seq, cycle, playbook, vote, play, assignment,
+cost_robots, costs, events, consumed, progress)``: a :class:`Beacon`, every field
+positional, built fast (:mod:`stp.runtime._fast`)."""
+make_progress: Callable[[int, int, str, int], RoleProgress] = checked(
+    RoleProgress, _ProgressTwin, (0, 1, "s", 5))
+"""``make_progress(role, tactic, state, entered_ms)``: a :class:`RoleProgress`."""
+make_event: Callable[[int, str, int | None, int], LatchedEvent] = checked(
+    LatchedEvent, _EventTwin, (1, "e", None, 2))
+"""``make_event(event_id, name, role, cycle)``: a :class:`LatchedEvent`."""
 
 
 def playbook_hash(text: str | bytes) -> str:
@@ -351,9 +418,9 @@ def _decode_like(data: bytes, key: bytes) -> Beacon | None:
     tag = data[len(MAGIC):len(MAGIC) + TAG_BYTES]
     if not hmac.compare_digest(tag, _tag(key, data[len(MAGIC) + TAG_BYTES:])):
         return None  # forged: _decode says so
-    return Beacon(like.team, like.sender, like.epoch, seq, cycle, like.playbook, like.vote,
-                  like.play, like.assignment, like.cost_robots, like.costs, like.events,
-                  like.consumed, like.progress)
+    return make_beacon(like.team, like.sender, like.epoch, seq, cycle, like.playbook, like.vote,
+                       like.play, like.assignment, like.cost_robots, like.costs, like.events,
+                       like.consumed, like.progress)
 
 
 def _decode(data: bytes, key: bytes) -> Beacon:
@@ -479,7 +546,7 @@ def _validate(d: object) -> Beacon:
                 raise _bad("x", "a role index or null", role)
             if type(ecyc) is not int or abs(ecyc) > _INT_MAX:
                 raise _bad("x", "a cycle number", ecyc)
-            events.append(LatchedEvent(eid, _name(name, "x"), role, ecyc))
+            events.append(make_event(eid, _name(name, "x"), role, ecyc))
     consumed: list[tuple[int, int, int]] = []
     if "k" in d:
         k = d["k"]
@@ -500,7 +567,7 @@ def _validate(d: object) -> Beacon:
             raise _bad("g", "role and tactic indices", g)
         if type(ent) is not int or abs(ent) > _INT_MAX:
             raise _bad("g", "the state's entry time in milliseconds", g)
-        progress = RoleProgress(r, tac, _name(st, "g"), ent)
-    return Beacon(team, sender, epoch, seq, cycle, h, vote, play, assignment, cost_robots, costs,
-                  tuple(events), tuple(consumed), progress)
+        progress = make_progress(r, tac, _name(st, "g"), ent)
+    return make_beacon(team, sender, epoch, seq, cycle, h, vote, play, assignment, cost_robots,
+                       costs, tuple(events), tuple(consumed), progress)
 

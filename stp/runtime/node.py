@@ -24,10 +24,14 @@ from dataclasses import dataclass, field
 
 from stp.runtime.agreement import QuorumMode, Tally, VoteBook, tally
 from stp.runtime.inbox import Inbox
-from stp.runtime.messages import Beacon, encode
+from stp.runtime.messages import Beacon, encode, make_beacon
 from stp.runtime.selection import SelectionSpec, View, VoteReason, choose_vote
 
 __all__ = ["NodeConfig", "AgreementNode"]
+
+_EXTRA = frozenset({"assignment", "cost_robots", "costs", "events", "consumed", "progress"})
+"""The beacon fields :meth:`AgreementNode.beacon` takes from its caller (with
+:class:`~stp.runtime.messages.Beacon`'s defaults)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,7 +112,7 @@ class AgreementNode:
         if cycle <= self.cycle:
             return None
         c = self.config
-        ended = tally(self.cycle, self.book.of(self.cycle), c.mode, len(c.roster))
+        ended = tally(self.cycle, self.book.votes.get(self.cycle, {}), c.mode, len(c.roster))
         self.last = ended
         self.current = ended.adopted
         self.cycle = cycle
@@ -123,9 +127,16 @@ class AgreementNode:
         fields (assignment, costs, events, progress)."""
         c = self.config
         self.seq += 1
-        return Beacon(c.team, self.robot_id, self.epoch, self.seq,
-                      self.cycle if self.cycle is not None else 0, c.playbook, self.vote,
-                      self.current, **extra)  # type: ignore[arg-type]
+        cycle = self.cycle if self.cycle is not None else 0
+        if not extra.keys() <= _EXTRA:  # not a field: Beacon says so
+            return Beacon(c.team, self.robot_id, self.epoch, self.seq, cycle, c.playbook,
+                          self.vote, self.current, **extra)  # type: ignore[arg-type]
+        get = extra.get
+        return make_beacon(c.team, self.robot_id, self.epoch, self.seq, cycle, c.playbook,
+                           self.vote, self.current, get("assignment", ()),  # type: ignore[arg-type]
+                           get("cost_robots", ()), get("costs", ()),  # type: ignore[arg-type]
+                           get("events", ()), get("consumed", ()),  # type: ignore[arg-type]
+                           get("progress"))  # type: ignore[arg-type]
 
     def frame(self, **extra: object) -> bytes:
         """This tick's beacon, encoded and authenticated."""

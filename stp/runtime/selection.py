@@ -23,16 +23,18 @@ Section 3.2):
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from fractions import Fraction
 
 from stp.errors import ConfigError
 from stp.lang import ir
 from stp.lang.ir import resolved as r
+from stp.runtime._fast import checked
 from stp.semantics.selection import choose, weighted_choice
 
 __all__ = ["SelectionMode", "PlayOption", "SelectionSpec", "View", "VoteReason", "choose_vote",
-           "weighted_choice"]
+           "weighted_choice", "make_view"]
 
 SelectionMode = ir.SelectionMode
 """``priority`` or ``weights`` (the IR's enum)."""
@@ -88,6 +90,24 @@ class View:
     """The world model is older than the staleness limit."""
 
 
+class _ViewTwin:
+    __slots__ = ("applicable", "invariant", "ended", "stale")
+
+    def __init__(self, applicable: frozenset[str], invariant: frozenset[str],
+                 ended: frozenset[str], stale: bool) -> None:
+        self.applicable = applicable
+        self.invariant = invariant
+        self.ended = ended
+        self.stale = stale
+        self.__class__ = View  # type: ignore[assignment]
+
+
+make_view: Callable[[frozenset[str], frozenset[str], frozenset[str], bool], View] = checked(
+    View, _ViewTwin, (frozenset({"A"}), frozenset({"A"}), frozenset(), False))
+"""``make_view(applicable, invariant, ended, stale)``: a :class:`View`, built fast
+(:mod:`stp.runtime._fast`)."""
+
+
 class VoteReason(enum.Enum):
     """Why a robot voted as it did (recorded in annotations)."""
 
@@ -112,7 +132,9 @@ def choose_vote(spec: SelectionSpec, view: View, current: str | None, last_adopt
         return None, VoteReason.STALE
     keep = (current is not None and current != spec.default_play and current == last_adopted
             and current in view.invariant and current not in view.ended)
-    names = [p.name for p in spec.plays if p.name in view.applicable and p.name != spec.default_play]
+    # a kept play is voted for again whatever applies (choose() reads no candidates)
+    names = () if keep else [p.name for p in spec.plays
+                             if p.name in view.applicable and p.name != spec.default_play]
     pick = choose(spec.playbook, names, current=current, keep=keep, seed=team_seed, cycle=cycle)
     if keep:
         return pick, VoteReason.KEEP

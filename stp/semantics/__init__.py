@@ -13,7 +13,14 @@ Both evaluators take the resolved IR (:mod:`stp.lang.ir.resolved`), never text.
 
 from __future__ import annotations
 
-from stp.semantics.context import STALE_AFTER_S, Context, EvalError, HoldTimers, held_predicates
+from stp.semantics.context import (
+    STALE_AFTER_S,
+    Context,
+    EvalError,
+    HoldTimers,
+    held_predicates,
+    make_context,
+)
 from stp.semantics.fast import BOUNDARY_TOLERANCE, compile_expr, compile_zone
 from stp.semantics.plays import (
     TICK_ORDER,
@@ -31,7 +38,7 @@ from stp.semantics.plays import (
 from stp.semantics.reference import evaluate, evaluate_with_margin, zone_shape
 
 __all__ = [
-    "Context", "EvalError", "HoldTimers", "held_predicates", "STALE_AFTER_S",
+    "Context", "EvalError", "HoldTimers", "held_predicates", "STALE_AFTER_S", "make_context",
     "evaluate", "evaluate_with_margin", "zone_shape",
     "compile_expr", "compile_zone", "BOUNDARY_TOLERANCE",
     "play_robots", "outside_robots", "applicable", "applicable_plays", "filled_roles",

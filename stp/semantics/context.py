@@ -11,13 +11,14 @@ the play context (``docs/semantics.md``, "Evaluation").
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 from stp.lang.ir import resolved as r
 from stp.world import WorldState
 
-__all__ = ["Context", "HoldTimers", "EvalError", "Decide", "STALE_AFTER_S", "held_predicates"]
+__all__ = ["Context", "HoldTimers", "EvalError", "Decide", "STALE_AFTER_S", "held_predicates",
+           "make_context"]
 
 Decide = Callable[[str, tuple[Any, ...]], Any]
 """A decision function: ``decide(name, args) -> value`` (the robot interface's)."""
@@ -152,6 +153,39 @@ class Context:
     def now(self) -> float:
         """The robot's clock: ``now_s``, else the world model's time."""
         return self.world.t_s if self.now_s is None else self.now_s
+
+
+_FIELDS = ("world", "holds", "settled", "locals", "facts", "decide", "me", "roles", "now_s")
+_new = object.__new__
+
+
+def _make_context(world: WorldState, holds: HoldTimers | None, me: int | None,
+                  roles: Mapping[int, int], now_s: float | None, decide: Decide | None) -> Context:
+    c = _new(Context)
+    c.world = world
+    c.holds = holds
+    c.settled = False
+    c.locals = {}
+    c.facts = {}
+    c.decide = decide
+    c.me = me
+    c.roles = roles
+    c.now_s = now_s
+    return c
+
+
+def _slow_context(world: WorldState, holds: HoldTimers | None, me: int | None,
+                  roles: Mapping[int, int], now_s: float | None, decide: Decide | None) -> Context:
+    return Context(world, holds=holds, me=me, roles=roles, now_s=now_s, decide=decide)
+
+
+make_context = (_make_context if tuple(f.name for f in fields(Context)) == _FIELDS
+                and Context.__slots__ == _FIELDS else _slow_context)
+"""``make_context(world, holds, me, roles, now_s, decide)``: the same as
+``Context(world, holds=holds, me=me, roles=roles, now_s=now_s, decide=decide)``
+(fresh empty ``locals`` and ``facts``), without the generated ``__init__``'s keyword
+handling: the runtime builds a few per control tick. If :class:`Context` gains a
+field it is the class's own constructor."""
 
 
 def held_predicates(exprs: Iterable[r.Expr | r.Zone | None]) -> tuple[r.Pred, ...]:

@@ -38,8 +38,26 @@ def play_robots(res: Resolved, world: WorldState) -> tuple[int, ...]:
     first ``team.own`` of the world model, in id order) minus the robots the
     vocabulary keeps outside plays (whether those are active or not: a missing
     goalie is not replaced by a field player). ``n_own_active`` counts everyone."""
-    out = {o.robot for o in res.team.outside}
-    return tuple(x.id for x in world.own[: res.team.own] if x.active and x.id not in out)
+    team = res.team
+    if not team.outside:
+        return tuple([x.id for x in world.own[: team.own] if x.active])
+    out = _outside_ids(team)
+    return tuple([x.id for x in world.own[: team.own] if x.active and x.id not in out])
+
+
+_OUTSIDE: dict[int, tuple[r.Team, frozenset[int]]] = {}
+
+
+def _outside_ids(team: r.Team) -> frozenset[int]:
+    """The ids of ``team.outside``, once per team object (every control tick)."""
+    hit = _OUTSIDE.get(id(team))
+    if hit is not None and hit[0] is team:
+        return hit[1]
+    if len(_OUTSIDE) >= 64:
+        _OUTSIDE.clear()
+    ids = frozenset(o.robot for o in team.outside)
+    _OUTSIDE[id(team)] = (team, ids)
+    return ids
 
 
 def applicable(play: r.Play, n_play_robots: int, ctx: Context, exact: bool = False) -> bool:

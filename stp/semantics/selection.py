@@ -65,8 +65,23 @@ def choose(playbook: Playbook, applicable: Sequence[str], *, current: str | None
       (the robot votes for no play)."""
     if keep and current is not None:
         return current
-    weights = dict(playbook.plays)
+    weights = _weights(playbook)
     names = [n for n in applicable if n in weights]
     if playbook.selection == ir.SelectionMode.PRIORITY:
         return next((n for n in names if weights[n] > 0), None)
     return weighted_choice([(n, weights[n]) for n in names], seed, cycle)
+
+
+_WEIGHTS: dict[int, tuple[Playbook, dict[str, Fraction]]] = {}
+
+
+def _weights(playbook: Playbook) -> dict[str, Fraction]:
+    """``dict(playbook.plays)``, once per playbook object (the caller only reads it)."""
+    hit = _WEIGHTS.get(id(playbook))
+    if hit is not None and hit[0] is playbook:
+        return hit[1]
+    if len(_WEIGHTS) >= 256:
+        _WEIGHTS.clear()
+    w = dict(playbook.plays)
+    _WEIGHTS[id(playbook)] = (playbook, w)
+    return w

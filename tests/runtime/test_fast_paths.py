@@ -148,3 +148,95 @@ def test_a_key_written_twice_in_another_spelling_is_parsed(second: bytes) -> Non
         f = _signed(body, key)
         assert _outcome(m.decode, f, key) == _outcome(m._decode, f, key)
     assert b.seq == 10
+
+
+def _frozen(obj: object, field: str) -> bool:
+    try:
+        setattr(obj, field, None)
+    except AttributeError:
+        return True
+    return False
+
+
+@settings(max_examples=200, deadline=None)
+@given(beacons)
+def test_fast_built_beacons_are_the_real_beacons(b: Beacon) -> None:
+    from stp.runtime.messages import make_beacon, make_event, make_progress
+
+    fast = make_beacon(b.team, b.sender, b.epoch, b.seq, b.cycle, b.playbook, b.vote, b.play,
+                       b.assignment, b.cost_robots, b.costs, b.events, b.consumed, b.progress)
+    assert type(fast) is Beacon and fast == b and hash(fast) == hash(b) and repr(fast) == repr(b)
+    assert _frozen(fast, "seq")
+    for ev in b.events:
+        e = make_event(ev.event_id, ev.name, ev.role, ev.cycle)
+        assert type(e) is LatchedEvent and e == ev and repr(e) == repr(ev)
+    if b.progress is not None:
+        g = b.progress
+        p = make_progress(g.role, g.tactic, g.state, g.entered_ms)
+        assert type(p) is RoleProgress and p == g and repr(p) == repr(g)
+
+
+def test_the_runtime_twins_are_in_use_and_build_the_real_classes() -> None:
+    from stp.runtime import agent, agreement, messages, selection
+    from stp.runtime.agent import Annotation
+    from stp.runtime.agreement import Tally
+    from stp.runtime.selection import View
+
+    assert messages.make_beacon is messages._BeaconTwin  # CPython: the twins are used
+    assert agreement._make_tally is agreement._TallyTwin
+    assert selection.make_view is selection._ViewTwin
+    assert agent._annotation is agent._AnnotationTwin
+    t = agreement._make_tally(7, "B", (("B", 3), ("A", 1)), 4, 5, ((1, "A"), (2, None)))
+    want = Tally(7, "B", (("B", 3), ("A", 1)), 4, 5, ((1, "A"), (2, None)))
+    assert type(t) is Tally and t == want and hash(t) == hash(want) and t.needed == 3
+    assert _frozen(t, "adopted")
+    v = selection.make_view(frozenset({"A"}), frozenset(), frozenset({"B"}), True)
+    assert type(v) is View and v == View(frozenset({"A"}), frozenset(), frozenset({"B"}), True)
+    assert _frozen(v, "stale")
+    fields = (1.25, 12, None, "stale", None, None, (), None, None, want,
+              (("applicable:A", False), ("invariant", True)), True)
+    a = agent._annotation(*fields)
+    assert type(a) is Annotation and a == Annotation(*fields) and repr(a) == repr(Annotation(*fields))
+    assert _frozen(a, "play")
+
+
+def test_a_twin_that_does_not_fit_its_class_is_not_used() -> None:
+    from stp.runtime._fast import checked
+    from stp.runtime.selection import View
+
+    class Short:
+        __slots__ = ("applicable", "invariant", "ended")
+
+        def __init__(self, a: frozenset[str], b: frozenset[str], c: frozenset[str]) -> None:
+            self.applicable, self.invariant, self.ended = a, b, c
+            self.__class__ = View  # type: ignore[assignment]
+
+    class Wrong:  # the right slots, a field swapped
+        __slots__ = ("applicable", "invariant", "ended", "stale")
+
+        def __init__(self, a: frozenset[str], b: frozenset[str], c: frozenset[str],
+                     d: bool) -> None:
+            self.applicable, self.invariant, self.ended, self.stale = b, a, c, d
+            self.__class__ = View  # type: ignore[assignment]
+
+    sample = (frozenset({"A"}), frozenset({"B"}), frozenset(), False)
+    assert checked(View, Short, sample) is View
+    assert checked(View, Wrong, sample) is View
+
+
+def test_the_fast_context_is_the_context() -> None:
+    from stp.semantics.context import Context, HoldTimers, _make_context, make_context
+    from stp.world import BallState, WorldState
+
+    assert make_context is _make_context
+    w = WorldState(1.0, BallState((1.0, 2.0)), (), ())
+    h = HoldTimers()
+
+    def decide(name: str, args: tuple[object, ...]) -> object:
+        return None
+
+    a = make_context(w, h, 3, {0: 3}, 1.5, decide)
+    b = Context(w, holds=h, me=3, roles={0: 3}, now_s=1.5, decide=decide)
+    assert a == b and a.now == 1.5
+    c = make_context(w, None, None, {}, None, None)
+    assert c == Context(w) and c.locals is not make_context(w, None, None, {}, None, None).locals
