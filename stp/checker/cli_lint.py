@@ -24,6 +24,8 @@ from typing import Any
 __all__ = ["add_arguments", "run", "lint_paths", "PLAYBOOK_SUFFIXES"]
 
 PLAYBOOK_SUFFIXES = (".stp", ".tu", ".cmd", ".plb", ".ply")
+LINT_GC_THRESHOLD = (50_000, 20, 100)
+"""``gc.set_threshold`` while ``stp lint`` runs (:func:`stp.gctune.lean_gc`)."""
 """The files a folder argument contributes."""
 
 
@@ -150,6 +152,16 @@ _REPLACED = frozenset({"W101"})
 
 def run(args: argparse.Namespace) -> int:
     """Lint the paths; returns the exit code."""
+    from stp.gctune import lean_gc
+
+    # the cyclic collector found little to free but cost about 6 % of a run (761
+    # collections over the objects of z3 terms, models and findings); the reports of
+    # playbooks/, the fixtures and the generated playbooks stayed byte-identical
+    with lean_gc(LINT_GC_THRESHOLD):
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     import time
 
     from stp.diagnostics import Severity
@@ -159,15 +171,6 @@ def run(args: argparse.Namespace) -> int:
     from .run import _dedupe, _order
 
     t0 = time.perf_counter()
-    # the cyclic collector found little to free but cost about 6 % of a run (761
-    # collections over the objects of z3 terms, models and findings): objects of the
-    # start-up are frozen and the first generation collected less often. Only what
-    # sits in reference cycles is freed later; the reports of playbooks/, the fixtures
-    # and the generated playbooks stayed byte-identical
-    import gc
-
-    gc.freeze()
-    gc.set_threshold(50_000, 20, 100)
     try:
         cfg = load_config(args.config)
         baseline = load_baseline(args.baseline) if args.baseline else frozenset()

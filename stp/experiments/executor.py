@@ -24,18 +24,18 @@ the configuration, so any executor and any ``--jobs`` give the same results.
 
 from __future__ import annotations
 
-import contextlib
 import gc
 import hashlib
 import multiprocessing as mp
 import os
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
 
 from stp.errors import ConfigError
 from stp.experiments.runner import preload, run_attack
+from stp.gctune import lean_gc
 
 __all__ = ["Task", "run_tasks", "default_jobs", "code_digest", "WorkerMismatch", "BACKENDS",
            "RAY_RETRIES", "GC_THRESHOLD"]
@@ -84,26 +84,11 @@ def run_tasks(cfg_json: dict[str, Any], tasks: Sequence[Task], *, jobs: int, bac
     if backend == "ray":
         _run_ray(cfg_json, tasks, jobs, on_result)
     elif jobs == 1 or len(tasks) == 1:
-        with _lean_gc():
+        with lean_gc(GC_THRESHOLD):
             for z, a, arm in tasks:
                 on_result(run_attack(cfg_json, z, a, arm))
     else:
         _run_pool(cfg_json, tasks, jobs, on_result)
-
-
-@contextlib.contextmanager
-def _lean_gc() -> Iterator[None]:
-    """Attacks' garbage collection in this process (see the module's docstring),
-    Python's settings restored afterwards."""
-    old, was_frozen = gc.get_threshold(), gc.get_freeze_count()
-    gc.freeze()
-    gc.set_threshold(*GC_THRESHOLD)
-    try:
-        yield
-    finally:
-        gc.set_threshold(*old)
-        if not was_frozen:  # someone else's frozen objects stay frozen
-            gc.unfreeze()
 
 
 def _worker_init() -> None:
