@@ -255,44 +255,93 @@ def _ints_json(xs: tuple[int, ...]) -> str:
 def _body(msg: Beacon) -> str:
     """The beacon's compact JSON, written field by field in sorted key order: the
     same text as :func:`_body_json` (tested), several times faster."""
-    p = []
-    if msg.assignment:
-        p.append('"a":' + _ints_json(msg.assignment))
-    p.append('"c":' + _jint(msg.cycle))
-    p.append('"e":' + _jint(msg.epoch))
+    head, mid, tail = _body_parts(msg)
+    return head + _jint(msg.cycle) + mid + _jint(msg.seq) + tail
+
+
+def _body_parts(msg: Beacon) -> tuple[str, str, str]:
+    """:func:`_body` cut around the digits of the cycle and the sequence number: the
+    text up to ``"c":``, from there up to ``"q":``, and the rest (``c`` sorts before
+    ``q``, and every body has both)."""
+    a = msg.assignment
+    head = '{"a":' + _ints_json(a) + ',"c":' if a else '{"c":'
+    p = [',"e":' + _jint(msg.epoch)]
     g = msg.progress
     if g is not None:
-        p.append(f'"g":[{_jint(g.role)},{_jint(g.tactic)},{_jstr(g.state)},'
+        p.append(f',"g":[{_jint(g.role)},{_jint(g.tactic)},{_jstr(g.state)},'
                  f'{_jint(g.entered_ms)}]')
-    p.append('"h":' + _jstr(msg.playbook))
+    p.append(',"h":' + _jstr(msg.playbook))
     if msg.consumed:
-        p.append('"k":[' + ",".join(map(_ints_json, msg.consumed)) + "]")
+        p.append(',"k":[' + ",".join(map(_ints_json, msg.consumed)) + "]")
     if msg.cost_robots:
-        p.append('"m":[' + ",".join(map(_ints_json, msg.costs)) + "]")
+        p.append(',"m":[' + ",".join(map(_ints_json, msg.costs)) + "]")
     if msg.play is not None:
-        p.append('"p":' + _jstr(msg.play))
-    p.append('"q":' + _jint(msg.seq))
+        p.append(',"p":' + _jstr(msg.play))
+    p.append(',"q":')
+    mid = "".join(p)
+    p = []
     if msg.cost_robots:
-        p.append('"r":' + _ints_json(msg.cost_robots))
-    p.append('"s":' + _jint(msg.sender))
-    p.append('"t":' + _jint(msg.team))
+        p.append(',"r":' + _ints_json(msg.cost_robots))
+    p.append(',"s":' + _jint(msg.sender))
+    p.append(',"t":' + _jint(msg.team))
     if msg.vote is not None:
-        p.append('"v":' + _jstr(msg.vote))
+        p.append(',"v":' + _jstr(msg.vote))
     if msg.events:
-        p.append('"x":[' + ",".join(
+        p.append(',"x":[' + ",".join(
             f'[{_jint(ev.event_id)},{_jstr(ev.name)},'
             f'{"null" if ev.role is None else _jint(ev.role)},{_jint(ev.cycle)}]'
             for ev in msg.events) + "]")
-    return "{" + ",".join(p) + "}"
+    p.append("}")
+    return head, mid, "".join(p)
 
 
 def encode(msg: Beacon, key: bytes) -> bytes:
-    """The authenticated wire form of ``msg`` under ``key``."""
+    """The authenticated wire form of ``msg`` under ``key``.
+
+    When the body has the shape of a frame decoded before (:data:`_shapes`), what
+    :func:`decode` returns for this frame is known here without reading the frame
+    back, and goes in the decode cache (:func:`_seed`): in one process, the first
+    receiver of a teammate's next beacon does not cut the frame's shape out again."""
     try:
-        body = _body(msg).encode()
+        head, mid, tail = _body_parts(msg)
+        cycle, seq = msg.cycle, msg.seq
+        body = (head + _jint(cycle) + mid + _jint(seq) + tail).encode()
     except (TypeError, AttributeError):  # not the schema's types: json decides
         body = _body_json(msg)
-    return MAGIC + _tag(key, body) + body
+        return MAGIC + _tag(key, body) + body
+    data = MAGIC + _tag(key, body) + body
+    if _shapes and type(seq) is int and type(cycle) is int:
+        _seed(data, key, (head + mid + tail).encode(), seq, cycle)
+    return data
+
+
+def _seed(data: bytes, key: bytes, shape: bytes, seq: int, cycle: int) -> None:
+    """Cache what :func:`decode` returns for ``data``, a frame :func:`encode` has just
+    written under ``key`` whose body is ``shape`` with the digits of ``cycle`` and
+    ``seq`` put back after ``"c":`` and ``"q":``, when :func:`_decode_like` would
+    return it (else nothing: ``decode`` decides when the frame arrives).
+
+    Why it is :func:`_decode_like`'s answer: ``shape`` is in :data:`_shapes`, so an
+    earlier body of this shape passed :func:`_shape`'s checks. That body was
+    ``shape`` with two integers put in, so ``shape`` has no backslash or white space
+    and names ``"c":`` and ``"q":`` once each (cutting digits out between a colon
+    and a comma cannot form either key); putting in the digits of two ints (no
+    quote, letter or colon) keeps that, so :func:`_shape` of ``data`` finds the keys
+    where :func:`encode` put the digits. An int in the ranges checked below has at
+    most 16 digits, and a comma follows them (``"e"`` comes after ``c``, ``"s"``
+    after ``q``), so :data:`_JSON_INT` matches them whole: :func:`_shape` returns
+    ``(shape, seq, cycle)``. The tag is the one :func:`_decode_like` computes (the
+    same function of the same key and body), and the length is checked as there."""
+    like = _shapes.get((shape, key))
+    if (like is None or len(data) > MAX_MESSAGE_BYTES
+            or not (0 <= seq <= _INT_MAX and -_INT_MAX <= cycle <= _INT_MAX)):
+        return
+    if len(_cache) >= DECODE_CACHE:
+        _cache.clear()
+    _cache[(data, key)] = make_beacon(
+        like.team, like.sender, like.epoch, seq, cycle, like.playbook, like.vote, like.play,
+        like.assignment, like.cost_robots, like.costs, like.events, like.consumed,
+        like.progress)
 
 
 def _body_json(msg: Beacon) -> bytes:

@@ -132,6 +132,52 @@ def test_a_like_frame_is_not_parsed_again() -> None:
     assert m._decode_like(forged, key) is None
 
 
+@settings(max_examples=300, deadline=None)
+@given(beacons, st.lists(st.tuples(st.integers(-2**54, 2**54), st.integers(-2**54, 2**54)),
+                         min_size=1, max_size=4), st.booleans())
+def test_a_frame_encoded_like_one_seen_is_cached_as_decoding_it(
+        b: Beacon, numbers: list[tuple[int, int]], other_play: bool) -> None:
+    """``encode`` puts a frame whose body has the shape of one decoded before in the
+    decode cache (``messages._seed``): what it puts there is what the uncached
+    ``_decode`` says, whatever the numbers and fields (out-of-range numbers, and
+    strings with escapes or white space, are left to ``decode``)."""
+    from stp.runtime import messages as m
+
+    key = b"property key"
+    m._cache.clear()
+    m._shapes.clear()
+    _outcome(m.decode, encode(b, key), key)
+    for seq, cycle in numbers:
+        nxt = Beacon(b.team, b.sender, b.epoch, seq, cycle, b.playbook, b.vote,
+                     "Other" if other_play else b.play, b.assignment, b.cost_robots, b.costs,
+                     b.events, b.consumed, b.progress)
+        m._cache.clear()
+        f = encode(nxt, key)
+        seeded = m._cache.get((f, key))
+        if seeded is not None:
+            ref = m._decode(f, key)
+            assert type(seeded) is Beacon and seeded == ref and repr(seeded) == repr(ref)
+        assert _outcome(m.decode, f, key) == _outcome(m._decode, f, key)
+
+
+def test_a_teammates_next_frame_is_cached_when_encoded() -> None:
+    """In one process the next beacon of a robot (a new sequence number and cycle) is
+    in the decode cache as soon as it is encoded, equal to decoding it."""
+    from stp.runtime import messages as m
+
+    key = b"property key"
+    b = Beacon(0, 2, 1, 10, 4, PB, "A", "A", (0, 1, 2), events=(LatchedEvent(1, "go", 1, 4),),
+               progress=RoleProgress(1, 0, "go", 300))
+    m._cache.clear()
+    m._shapes.clear()
+    assert m.decode(encode(b, key), key) == b
+    nxt = Beacon(0, 2, 1, 11, 5, PB, "A", "A", (0, 1, 2), events=(LatchedEvent(1, "go", 1, 4),),
+                 progress=RoleProgress(1, 0, "go", 300))
+    f = encode(nxt, key)
+    assert m._cache[(f, key)] == nxt == m._decode(f, key)
+    assert (encode(nxt, b"another key!"), b"another key!") not in m._cache
+
+
 @pytest.mark.parametrize("second", [b'"\\u0071":9', b'"q" :9', b'"q": 9', b'"\\u0063":9',
                                     b'"c"\n:9'])
 def test_a_key_written_twice_in_another_spelling_is_parsed(second: bytes) -> None:
