@@ -194,6 +194,11 @@ class Agent:
     """The role progress of the last beacon (reused while it is the same)."""
     _tick_ctx: tuple[Context, tuple[tuple[int, int], ...] | None] | None = None
     """This tick's condition context and the assignment's roles it was built on."""
+    _sent_assignment: tuple[Assignment, int, tuple[int, ...]] | None = None
+    """The last beacon's assignment field and the (frozen) assignment and role count
+    it was written from: the same tuple while the roles (robot ids, ints) and the
+    count stay (the beacon encoder then reuses its text,
+    :func:`stp.runtime.messages._parts`)."""
 
     def __init__(self, res: Resolved, playbook: r.Playbook, robot: Robot, transport: Transport,
                  config: AgentConfig, *, roster: tuple[int, ...] | None = None,
@@ -404,7 +409,12 @@ class Agent:
         cur = self.current
         if cur is not None and cur.assignment is not None:
             n_roles = len(self.plays[cur.name].roles)
-            extra["assignment"] = cur.assignment.as_list(n_roles)
+            sent = self._sent_assignment
+            if sent is None or sent[1] != n_roles or (sent[0] is not cur.assignment
+                                                      and sent[0].roles != cur.assignment.roles):
+                sent = self._sent_assignment = (cur.assignment, n_roles,
+                                                cur.assignment.as_list(n_roles))
+            extra["assignment"] = sent[2]
             if self._own_costs is not None:
                 extra["cost_robots"], extra["costs"] = self._own_costs
         rn = self.runner

@@ -92,7 +92,10 @@ class TeamEvents:
         if hit is not None and hit[0] == cycle:
             return dict(hit[1])
         events = tuple(LatchedEvent(i, e, rl, cycle) for i, (e, rl) in sorted(self.own.items()))[-32:]
-        consumed = tuple(sorted(self.consumed))[-32:]
+        # a kept value of an earlier cycle has the same consumptions (every change of
+        # them drops it): the same tuple, which the beacon encoder recognises
+        consumed = (hit[1]["consumed"] if hit is not None
+                    else tuple(sorted(self.consumed))[-32:])
         out: dict[str, object] = {"events": events, "consumed": consumed}
         self._fields = (cycle, out)
         return dict(out)

@@ -303,7 +303,7 @@ def encode(msg: Beacon, key: bytes) -> bytes:
     back, and goes in the decode cache (:func:`_seed`): in one process, the first
     receiver of a teammate's next beacon does not cut the frame's shape out again."""
     try:
-        head, mid, tail = _body_parts(msg)
+        head, mid, tail, shape = _parts(msg)
         cycle, seq = msg.cycle, msg.seq
         body = (head + _jint(cycle) + mid + _jint(seq) + tail).encode()
     except (TypeError, AttributeError):  # not the schema's types: json decides
@@ -311,8 +311,52 @@ def encode(msg: Beacon, key: bytes) -> bytes:
         return MAGIC + _tag(key, body) + body
     data = MAGIC + _tag(key, body) + body
     if _shapes and type(seq) is int and type(cycle) is int:
-        _seed(data, key, (head + mid + tail).encode(), seq, cycle)
+        _seed(data, key, shape, seq, cycle)
     return data
+
+
+_parts_seen: dict[int, tuple[Beacon, str, str, str, bytes]] = {}
+"""Per sender id: the last beacon :func:`_parts` cut, with its parts and shape."""
+
+
+def _parts(msg: Beacon) -> tuple[str, str, str, bytes]:
+    """:func:`_body_parts` of ``msg`` and its shape (the parts joined, as bytes).
+
+    A robot's beacons differ from tick to tick mostly in the sequence number and
+    the cycle, which the parts leave out: when every other field of ``msg`` is the
+    very object the sender's last beacon had (``is``), the parts are that beacon's.
+    Only beacons whose fields cannot change under the same identity are kept
+    (:func:`_fixed`): tuples of ints, strings and the frozen message records, held
+    alive here, so an identical object is an equal value and writes the same text."""
+    sender = msg.sender
+    if type(sender) is int:
+        seen = _parts_seen.get(sender)
+        if seen is not None:
+            p = seen[0]
+            if (msg.assignment is p.assignment and msg.progress is p.progress
+                    and msg.vote is p.vote and msg.play is p.play and msg.events is p.events
+                    and msg.consumed is p.consumed and msg.epoch is p.epoch
+                    and msg.playbook is p.playbook and msg.team is p.team
+                    and msg.cost_robots is p.cost_robots and msg.costs is p.costs):
+                return seen[1], seen[2], seen[3], seen[4]
+    head, mid, tail = _body_parts(msg)
+    shape = (head + mid + tail).encode()
+    if type(sender) is int and _fixed(msg):
+        if len(_parts_seen) >= 256:
+            _parts_seen.clear()
+        _parts_seen[sender] = (msg, head, mid, tail, shape)
+    return head, mid, tail, shape
+
+
+def _fixed(msg: Beacon) -> bool:
+    """Every field of ``msg`` that :func:`_body_parts` wrote is immutable: its
+    sequences are tuples (of tuples), its events and progress the frozen records
+    (whose fields the body wrote as ints and strings)."""
+    return (type(msg.assignment) is tuple and type(msg.cost_robots) is tuple
+            and type(msg.costs) is tuple and all(type(r) is tuple for r in msg.costs)
+            and type(msg.consumed) is tuple and all(type(c) is tuple for c in msg.consumed)
+            and type(msg.events) is tuple and all(type(e) is LatchedEvent for e in msg.events)
+            and (msg.progress is None or type(msg.progress) is RoleProgress))
 
 
 def _seed(data: bytes, key: bytes, shape: bytes, seq: int, cycle: int) -> None:

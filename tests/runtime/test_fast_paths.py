@@ -178,6 +178,58 @@ def test_a_teammates_next_frame_is_cached_when_encoded() -> None:
     assert (encode(nxt, b"another key!"), b"another key!") not in m._cache
 
 
+@settings(max_examples=300, deadline=None)
+@given(beacons, st.lists(st.tuples(ints, st.integers(-2**40, 2**40), st.integers(0, 3)),
+                         min_size=1, max_size=5))
+def test_a_senders_next_beacon_reusing_its_fields_encodes_as_json(
+        b: Beacon, steps: list[tuple[int, int, int]]) -> None:
+    """``encode`` reuses the text of a sender's last beacon when its fields are the
+    same objects (``messages._parts``): the frames still equal ``json.dumps``'s body
+    signed, whether the next beacon shares every field object, only equal values, or
+    other values."""
+    from stp.runtime import messages as m
+
+    key = b"property key"
+    m._parts_seen.clear()
+    prev = b
+    for seq, cycle, how in steps:
+        if how == 0:  # the same field objects
+            src = prev
+        elif how == 1:  # equal values, other objects
+            src = Beacon(prev.team, prev.sender, prev.epoch, 0, 0, str(prev.playbook), prev.vote,
+                         prev.play, tuple(list(prev.assignment)), prev.cost_robots, prev.costs,
+                         tuple(list(prev.events)), tuple(list(prev.consumed)), prev.progress)
+        elif how == 2:  # another assignment and vote
+            src = Beacon(prev.team, prev.sender, prev.epoch, 0, 0, prev.playbook, "Other",
+                         prev.play, (*prev.assignment, 7), prev.cost_robots, prev.costs,
+                         prev.events, prev.consumed, prev.progress)
+        else:  # another sender, same fields
+            src = Beacon(prev.team, (prev.sender + 1) % 256, prev.epoch, 0, 0, prev.playbook,
+                         prev.vote, prev.play, prev.assignment, prev.cost_robots, prev.costs,
+                         prev.events, prev.consumed, prev.progress)
+        nxt = Beacon(src.team, src.sender, src.epoch, seq, cycle, src.playbook, src.vote, src.play,
+                     src.assignment, src.cost_robots, src.costs, src.events, src.consumed,
+                     src.progress)
+        assert encode(nxt, key) == _signed(_body_json(nxt), key)
+        prev = nxt
+
+
+def test_a_beacon_with_mutable_fields_is_written_afresh() -> None:
+    """Lists in a beacon (not the schema's tuples) can change under the same identity:
+    their text is never reused."""
+    from stp.runtime import messages as m
+
+    key = b"property key"
+    m._parts_seen.clear()
+    consumed = [[1, 2, 3]]
+    b = Beacon(0, 4, 1, 1, 1, PB, "A", consumed=consumed)  # type: ignore[arg-type]
+    assert encode(b, key) == _signed(_body_json(b), key)
+    consumed[0][2] = 9
+    nxt = Beacon(0, 4, 1, 2, 1, PB, "A", consumed=consumed)  # type: ignore[arg-type]
+    assert encode(nxt, key) == _signed(_body_json(nxt), key)
+    assert b'"k":[[1,2,9]]' in encode(nxt, key)
+
+
 @pytest.mark.parametrize("second", [b'"\\u0071":9', b'"q" :9', b'"q": 9', b'"\\u0063":9',
                                     b'"c"\n:9'])
 def test_a_key_written_twice_in_another_spelling_is_parsed(second: bytes) -> None:
