@@ -251,6 +251,9 @@ class Agent:
         self._progress: dict[int, tuple[int, RoleState]] = {}
         """The running play's roles as teammates last reported them: role -> (cycle,
         state)."""
+        self._noted: dict[int, tuple[RoleProgress, RoleState]] = {}
+        """Role -> the report :meth:`_note_progress` last took a state from, and that
+        state."""
         self.runner: RoleRunner | None = None
         self._outside_play: r.Play | None = None
         for o in res.team.outside:
@@ -400,10 +403,12 @@ class Agent:
             else:
                 self._own_costs = None
         cur = self.current
-        for b in beacons:
-            if cur is not None and self._peer_play(b) == cur.name:
-                self.events.merge(b)
-                self._note_progress(b)
+        if cur is not None and beacons:
+            running, default = cur.name, self.pb.default_play
+            for b in beacons:
+                if (b.play if b.play is not None else default) == running:  # _peer_play
+                    self.events.merge(b)
+                    self._note_progress(b)
         tactic, state = self._execute(world, now, robots)
         extra: dict[str, Any] = {}
         cur = self.current
@@ -657,6 +662,13 @@ class Agent:
         if pr is None:
             return
         seen = self._progress.get(pr.role)
+        noted = self._noted.get(pr.role)
+        if seen is not None and noted is not None and noted[0] is pr and noted[1] is seen[1]:
+            # the state was noted from this very report (immutable values): only
+            # its cycle may be newer
+            if b.cycle > seen[0]:
+                self._progress[pr.role] = (b.cycle, seen[1])
+            return
         if seen is None or b.cycle >= seen[0]:
             # the time the role entered the state (the team's clock): a takeover
             # continues the state, so its `after` timers count from then
@@ -666,6 +678,7 @@ class Agent:
                     or st.entered_s != entered):
                 st = RoleState(pr.tactic, pr.state, entered)  # else: the same value, kept
             self._progress[pr.role] = (b.cycle, st)
+            self._noted[pr.role] = (pr, st)
 
     def _takeover(self, play: r.Play, role: int) -> RoleState | None:
         """The role's current state as its previous holder last reported it; none

@@ -338,3 +338,50 @@ def test_the_fast_context_is_the_context() -> None:
     assert a == b and a.now == 1.5
     c = make_context(w, None, None, {}, None, None)
     assert c == Context(w) and c.locals is not make_context(w, None, None, {}, None, None).locals
+
+
+def _note_progress_reference(progress: dict, b: Beacon) -> None:  # type: ignore[type-arg]
+    """``Agent._note_progress`` as it was before its fast path for a report noted
+    already."""
+    from stp.runtime.tactics import RoleState
+
+    pr = b.progress
+    if pr is None:
+        return
+    seen = progress.get(pr.role)
+    if seen is None or b.cycle >= seen[0]:
+        entered = pr.entered_ms / 1000
+        st = seen[1] if seen is not None else None
+        if (st is None or st.tactic != pr.tactic or st.state != pr.state
+                or st.entered_s != entered):
+            st = RoleState(pr.tactic, pr.state, entered)
+        progress[pr.role] = (b.cycle, st)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 2), st.integers(0, 6), st.integers(0, 3),
+                          st.booleans(), st.booleans()), max_size=30))
+def test_noting_a_teammates_progress_equals_the_reference(
+        steps: list[tuple[int, int, int, bool, bool]]) -> None:
+    """The agent's role progress after any run of teammates' reports (the same report
+    objects again, equal copies, other states, older cycles, an outside write of a
+    state) is the one the plain rule gives, state objects included."""
+    from types import SimpleNamespace
+
+    from stp.runtime.agent import Agent
+    from stp.runtime.tactics import RoleState
+
+    reports = [RoleProgress(r, 0, s, 100 * k) for r in range(3) for k, s in enumerate("ab")]
+    fast = SimpleNamespace(_progress={}, _noted={})
+    ref: dict = {}  # type: ignore[type-arg]
+    for role, cycle, which, copy, overwrite in steps:
+        pr = reports[2 * role + which % 2]
+        if copy:
+            pr = RoleProgress(pr.role, pr.tactic, pr.state, pr.entered_ms)
+        if overwrite and which >= 2:  # a test or a takeover writing the state
+            fast._progress[role] = ref[role] = (cycle, RoleState(0, "x", 0.0))
+            continue
+        b = Beacon(0, 1, 1, 1, cycle, PB, progress=pr)
+        Agent._note_progress(fast, b)  # type: ignore[arg-type]
+        _note_progress_reference(ref, b)
+        assert fast._progress == ref
