@@ -194,6 +194,8 @@ class Agent:
     """The role progress of the last beacon (reused while it is the same)."""
     _tick_ctx: tuple[Context, tuple[tuple[int, int], ...] | None] | None = None
     """This tick's condition context and the assignment's roles it was built on."""
+    _role_memo: tuple[Assignment, int | None] | None = None
+    """The last assignment :meth:`_my_role` read, and this robot's role in it."""
     _sent_assignment: tuple[Assignment, int, tuple[int, ...]] | None = None
     """The last beacon's assignment field and the (frozen) assignment and role count
     it was written from: the same tuple while the roles (robot ids, ints) and the
@@ -433,7 +435,7 @@ class Agent:
             extra["progress"] = pg
         extra.update(self.events.beacon_fields(cycle))
         self.transport.send(self.node.frame(**extra))
-        role = cur.assignment.role_of(self.robot_id) if cur and cur.assignment else None
+        role = self._my_role(cur.assignment) if cur and cur.assignment else None
         return _annotation(now, cycle, self.node.vote, self.node.reason._value_,
                            cur.name if cur is not None and cur.ended is None else None,
                            role, extra.get("assignment", ()), tactic, state, t,
@@ -629,7 +631,7 @@ class Agent:
                     self.robot.run_skill(NO_DEFAULT_FALLBACK, {})
                 return None, None
             play = self.plays[cur.name]
-            mine = cur.assignment.role_of(self.robot_id)
+            mine = self._my_role(cur.assignment)
             if mine is None:  # beyond the last role: no role, stand still (semantics)
                 if self.runner is not None:
                     self.robot.run_skill(NO_DEFAULT_FALLBACK, {})
@@ -652,6 +654,16 @@ class Agent:
             self._end("completed", now)
         call = play.roles[role].tactics[rn.tactic].tactic if play.roles[role].tactics else None
         return call, rn.state or None
+
+    def _my_role(self, assignment: Assignment) -> int | None:
+        """``assignment.role_of(self.robot_id)``, kept for the last (frozen)
+        assignment: the tick and the tactic ask for it every control tick."""
+        memo = self._role_memo
+        if memo is not None and memo[0] is assignment:
+            return memo[1]
+        role = assignment.role_of(self.robot_id)
+        self._role_memo = (assignment, role)
+        return role
 
     def _note_progress(self, b: Beacon) -> None:
         """Remember where a teammate's role of the running play stands (the newest

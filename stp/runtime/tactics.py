@@ -49,18 +49,40 @@ _OUTCOME = {ir.SkillOutcome.SUCCEEDED: SkillStatus.SUCCEEDED,
 
 
 _CONTEXT_SLOTS = Context.__slots__
+_new = object.__new__
 
 
-
-
-def _with_locals(ctx: Context, local: dict[str, Any]) -> Context:
+def _with_locals_by_slot(ctx: Context, local: dict[str, Any]) -> Context:
     """``dataclasses.replace(ctx, locals=local)`` without its per-call field
     introspection (every control tick)."""
-    c = object.__new__(Context)
+    c = _new(Context)
     for name in _CONTEXT_SLOTS:
         object.__setattr__(c, name, getattr(ctx, name))
     c.locals = local
     return c
+
+
+def _with_locals_fields(ctx: Context, local: dict[str, Any]) -> Context:
+    """:func:`_with_locals_by_slot` for the fields :class:`Context` has now, one
+    assignment each (no loop)."""
+    c = _new(Context)
+    c.world = ctx.world
+    c.holds = ctx.holds
+    c.settled = ctx.settled
+    c.locals = local
+    c.facts = ctx.facts
+    c.decide = ctx.decide
+    c.me = ctx.me
+    c.roles = ctx.roles
+    c.now_s = ctx.now_s
+    return c
+
+
+_with_locals = (_with_locals_fields if _CONTEXT_SLOTS == (
+    "world", "holds", "settled", "locals", "facts", "decide", "me", "roles", "now_s")
+    else _with_locals_by_slot)
+"""``dataclasses.replace(ctx, locals=local)``, built fast; if :class:`Context` gains
+a field, the copy by slot."""
 
 
 @dataclass(frozen=True, slots=True)

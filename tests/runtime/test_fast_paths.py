@@ -385,3 +385,30 @@ def test_noting_a_teammates_progress_equals_the_reference(
         Agent._note_progress(fast, b)  # type: ignore[arg-type]
         _note_progress_reference(ref, b)
         assert fast._progress == ref
+
+
+def test_a_context_with_locals_is_the_replaced_context() -> None:
+    """The tactic interpreter's context copy (``tactics._with_locals``) is
+    ``dataclasses.replace(ctx, locals=...)``, and the one-assignment-per-field copy is
+    in use while :class:`Context` has the fields it copies."""
+    import dataclasses
+
+    from stp.runtime import tactics
+    from stp.semantics.context import Context, HoldTimers
+    from stp.world import BallState, WorldState
+
+    assert tactics._with_locals is tactics._with_locals_fields
+    w = WorldState(1.0, BallState((1.0, 2.0)), (), ())
+
+    def decide(name: str, args: tuple[object, ...]) -> object:
+        return None
+
+    ctx = Context(w, holds=HoldTimers(), settled=True, locals={"a": 1}, facts={"f": True},
+                  decide=decide, me=3, roles={0: 3}, now_s=1.5)
+    local = {"b": 2}
+    for fn in (tactics._with_locals_fields, tactics._with_locals_by_slot):
+        c = fn(ctx, local)
+        ref = dataclasses.replace(ctx, locals=local)
+        assert type(c) is Context and c == ref and c.locals is local
+        assert all(getattr(c, f.name) is getattr(ref, f.name)
+                   for f in dataclasses.fields(Context))
