@@ -45,6 +45,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
+from stp.runtime import messages  # noqa: E402
 from stp.runtime.agreement import QuorumMode  # noqa: E402
 from stp.runtime.assignment import Assignment, RoleSpec, assign, cost_matrix  # noqa: E402
 from stp.runtime.messages import encode  # noqa: E402
@@ -101,6 +102,9 @@ def decision_cycle(n: int) -> dict[str, float]:
     rec = []
     for _ in range(2000):
         make_frames()
+        # encode() put these frames in this process's decode cache for its receivers
+        # (messages._seed); a robot in its own process checks them itself
+        messages._cache.clear()
         t0 = time.perf_counter_ns()
         receive()
         rec.append(time.perf_counter_ns() - t0)
