@@ -481,6 +481,145 @@ def _ample(model: Model, emit_future: list[tuple[int, ...]], pos: tuple[int, ...
 
 
 def _search(model: Model, reduce: bool, limit: int | None) -> Product | None:
+    """Breadth first from the initial states: states are numbered in the order they
+    are met (each state's successors role by role, move by move, send by send).
+    ``None`` when more than ``limit`` states are met. The same states, edges and
+    numbering as the plain search (:func:`_search_plain`, kept for the tests that
+    compare the two), faster: a state is looked up by one integer (its flags in the
+    low bits, each role's position in a field above them), its tuple built only
+    when it is new; each role's moves are tabled per position, the other roles'
+    kept (and may-set) flags computed once per joint position, and what the
+    explored moves send unioned once per move instead of once per step."""
+    roles = model.roles
+    nroles = range(len(roles))
+    keeps = [rm.keep for rm in roles]
+    allkeep = functools.reduce(int.__or__, (k for ks in keeps for k in ks), 0)
+    shifts: list[int] = []
+    at = allkeep.bit_length()  # the flags a state keeps lie below this bit
+    for rm in roles:
+        shifts.append(at)
+        at += max(1, (len(rm.moves) - 1).bit_length())
+    index: dict[int, int] = {}
+    states: list[State] = []
+    pcs: list[int] = []  # per state, its positions' code (flags excluded)
+    parent: list[tuple[int, int, Move | None, int]] = []
+    succ: list[list[int]] = []
+    sent = 0
+    pairs: set[tuple[str, int]] = set()
+    starts: dict[int, tuple[int, ...]] = {}
+    start_pos = tuple(rm.start for rm in roles)
+    pc0 = functools.reduce(int.__or__, (p << sh for p, sh in zip(start_pos, shifts, strict=True)), 0)
+    for combo in itertools.product(*(range(len(rm.start_emits)) for rm in roles)):
+        fl = 0
+        for rm, c in zip(roles, combo, strict=True):
+            fl |= rm.start_emits[c]
+        sent |= fl
+        st = (start_pos, _norm(model, start_pos, fl))
+        if pc0 | st[1] not in index:
+            index[pc0 | st[1]] = len(states)
+            starts[len(states)] = combo
+            states.append(st)
+            pcs.append(pc0)
+            parent.append((-1, -1, None, fl))
+            succ.append([])
+    for rm in roles:
+        for s in rm.start_sent:
+            pairs.update(s)
+    emit_future = [_may_emit(rm.moves) for rm in roles]
+    # per role and position: its moves as (need, target's code, target, target's keep,
+    # sends, move), and the OR of their needs and of their sends (for the ample set)
+    tables = [[tuple((m.need, m.target << sh, m.target, rm.keep[m.target], m.emits, m)
+                     for m in ms) for ms in rm.moves] for rm, sh in zip(roles, shifts, strict=True)]
+    ors = [[(functools.reduce(int.__or__, (m.need for m in ms), 0),
+             functools.reduce(int.__or__, (e for m in ms for e in m.emits), 0))
+            for ms in rm.moves] for rm in roles]
+    others: dict[tuple[int, ...], tuple[list[int], list[int]]] = {}
+    used: dict[int, Move] = {}  # every move some explored step takes, by identity
+    i = 0
+    while i < len(states):
+        if limit is not None and len(states) > limit:
+            return None
+        pos, fl = states[i]
+        pc = pcs[i]
+        oth = others.get(pos)
+        if oth is None:
+            oth = others[pos] = (_others([keeps[ri][pos[ri]] for ri in nroles]),
+                                 _others([emit_future[ri][pos[ri]] for ri in nroles]))
+        keep_other = oth[0]
+        out = succ[i]
+        if reduce:
+            # the ample set (:func:`_ample`)
+            cand: list[tuple[int, int, Move, int, int, int]] | None = None
+            emit_other = oth[1]
+            for ri in nroles:
+                p = pos[ri]
+                ms = tables[ri][p]
+                if not ms:
+                    continue
+                keep = keep_other[ri]
+                need_or, emit_or = ors[ri][p]
+                if need_or & emit_other[ri] or emit_or & keep:
+                    continue
+                amp: list[tuple[int, int, Move, int, int, int]] = []
+                rest = pc - (p << shifts[ri])
+                for need, tcode, target, tkeep, emits, m in ms:
+                    if need and not fl & need:
+                        continue
+                    base = fl & ~need
+                    mask = keep | tkeep
+                    for k, em in enumerate(emits):
+                        amp.append((ri, target, m, k, rest | tcode, (base | em) & mask))
+                if amp and all(x[4] | x[5] not in index for x in amp):
+                    cand = amp
+                    break
+            if cand is not None:
+                for ri, target, m, k, npc, f2 in cand:
+                    used[id(m)] = m
+                    j = index.get(npc | f2)
+                    if j is None:
+                        j = index[npc | f2] = len(states)
+                        states.append(((*pos[:ri], target, *pos[ri + 1:]), f2))
+                        pcs.append(npc)
+                        parent.append((i, ri, m, k))
+                        succ.append([])
+                    out.append(j)
+                i += 1
+                continue
+        for ri in nroles:
+            p = pos[ri]
+            ms = tables[ri][p]
+            if not ms:
+                continue
+            keep = keep_other[ri]
+            rest = pc - (p << shifts[ri])
+            for need, tcode, target, tkeep, emits, m in ms:
+                if need and not fl & need:
+                    continue
+                used[id(m)] = m
+                base = fl & ~need
+                npc = rest | tcode
+                mask = keep | tkeep  # _norm(model, the new positions, .)
+                for k, em in enumerate(emits):
+                    f2 = (base | em) & mask
+                    j = index.get(npc | f2)
+                    if j is None:
+                        j = index[npc | f2] = len(states)
+                        states.append(((*pos[:ri], target, *pos[ri + 1:]), f2))
+                        pcs.append(npc)
+                        parent.append((i, ri, m, k))
+                        succ.append([])
+                    out.append(j)
+        i += 1
+    for m in used.values():
+        for k, em in enumerate(m.emits):
+            sent |= em
+            pairs.update(m.sent[k])
+    return Product(model, states, parent, succ, sent, frozenset(pairs), reduce, starts)
+
+
+def _search_plain(model: Model, reduce: bool, limit: int | None) -> Product | None:
+    """The search as first written (every step's sends unioned as it is taken): the
+    reference :func:`_search` is tested against."""
     roles = model.roles
     index: dict[State, int] = {}
     states: list[State] = []
@@ -571,8 +710,11 @@ def _stuck(prod: Product) -> list[dict[int, bool]]:
     for a, outs in enumerate(prod.succ):
         for b in outs:
             pred[b].append(a)
-    out = []
+    out: list[dict[int, bool]] = []
     for ri, rm in enumerate(model.roles):
+        if not rm.waiting:
+            out.append({})  # a role that never waits (most of a big team)
+            continue
         good: set[int] = set()
         todo: deque[int] = deque()
         waits: dict[int, bool] = {}
