@@ -266,7 +266,7 @@ class _Run:
         choice only: the finding is the same either way."""
         v = self.views
         names = ["spots", "calm", "two_voters", "placeable"]
-        groups = [v.spots(), [v.lit("calm", v.calm())], [v.two_voters()], [v.placeable()]]
+        groups = [v.spots(), [v.calm_lit()], [v.two_voters()], [v.placeable()]]
         lost: set[str] = set()
         for _ in range(len(groups) + 8):
             lits = [need] + [x for g in groups for x in g]

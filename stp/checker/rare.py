@@ -12,7 +12,6 @@ reproducible; each sample is a settled state evaluated by the fast evaluator.
 
 from __future__ import annotations
 
-import contextlib
 import random
 from collections.abc import Mapping
 from fractions import Fraction
@@ -172,10 +171,13 @@ def play_shares(res: Resolved, plays: list[r.Play], n: int = SAMPLES) -> dict[st
     for i, p in enumerate(plays):
         f = compile_expr(p.precondition)
         hits = 0
+        lo, hi = p.min_robots, p.max_robots
         for j in where[i]:
-            if p.min_robots <= nplay[j] <= p.max_robots:
-                with contextlib.suppress(EvalError):
+            if lo <= nplay[j] <= hi:
+                try:  # a sample the precondition cannot be evaluated in is no hit
                     hits += bool(f(ctxs[j]))
+                except EvalError:
+                    continue
         out[p.name] = hits / len(ctxs) if ctxs else 0.0
     return out
 

@@ -308,6 +308,12 @@ class Views:
             out += [s1.x == s2.x, s1.y == s2.y]
         return z3.And(out) if out else z3.BoolVal(True)
 
+    def calm_lit(self) -> z3.BoolRef:
+        """The literal of :meth:`calm`, its term built once (a rebuilt term is the
+        same z3 term while the first is asserted, so this changes no z3 state)."""
+        hit = self._lits.get("calm")
+        return hit if hit is not None else self.lit("calm", self.calm())
+
     # -- witnesses that a simulator set-up can show --------------------------------
     def placeable(self) -> z3.BoolRef:
         """A literal for "the set-up of the pair can be placed as the model says":
@@ -374,6 +380,9 @@ class Views:
         a set-up would have to switch on, changing the robot count both views see
         (and with it, often, what they select). Witness choice only, like
         :meth:`placeable`."""
+        hit = self._lits.get("two_voters")
+        if hit is not None:
+            return hit
         own = self.e[0].own
         if len(own) < 2:
             return self.lit("two_voters", z3.BoolVal(False))
@@ -389,9 +398,12 @@ class Views:
         out: list[z3.BoolRef] = []
         for side, slots in (("own", self.e[0].own), ("opp", self.e[0].opponents)):
             for s in slots:
-                sx, sy = default_spot(side, s.index)
-                out.append(self.lit(("spot", side, s.index),
-                                    z3.And(s.x == q(_fr(sx)), s.y == q(_fr(sy)))))
+                hit = self._lits.get(("spot", side, s.index))
+                if hit is None:  # the term is built once (as in :meth:`calm_lit`)
+                    sx, sy = default_spot(side, s.index)
+                    hit = self.lit(("spot", side, s.index),
+                                   z3.And(s.x == q(_fr(sx)), s.y == q(_fr(sy))))
+                out.append(hit)
         return out
 
     def robust_domain(self) -> list[Any]:
