@@ -33,7 +33,7 @@ from stp.lang.ir import resolved as r
 from stp.semantics.context import Context, EvalError
 from stp.semantics.fast import compile_expr
 from stp.semantics.plays import play_robots
-from stp.world import GameState, Possession, RobotState, WorldState
+from stp.world import BallState, GameState, Possession, RobotState, WorldState
 
 from .boxes import BallFilter
 from .context import Analysis
@@ -196,10 +196,14 @@ class _Gap:
         self.filter = BallFilter([p.precondition for p in plays])
         self.cov = compile_expr(coverage) if coverage is not None else None
         self.cons = [compile_expr(c.expr) for c in an.res.constraints]
+        self._decide: tuple[Witness, Any] | None = None
 
     def __call__(self, w: Witness, world: WorldState) -> bool:
+        last = self._decide
+        if last is None or last[0] is not w:  # the witness's decisions, once per witness
+            last = self._decide = (w, w.context().decide)
         ctx = Context(world, settled=True, facts=dict(w.facts), locals=dict(w.locals),
-                      decide=w.context().decide)
+                      decide=last[1])
         try:
             if not all(c(ctx) for c in self.cons):
                 return False
@@ -214,8 +218,23 @@ class _Gap:
             return False
 
 
+WORLD_FIELDS = ("t_s", "ball", "own", "opponents", "possession", "game")
+BALL_FIELDS = ("pos", "vel", "age_s")
+"""The fields of :class:`~stp.world.WorldState` and :class:`~stp.world.BallState`
+that :func:`_ball_at` copies (a test checks they are all of them)."""
+
+
 def _with_ball(world: WorldState, x: Fraction, y: Fraction) -> WorldState:
-    return replace(world, ball=replace(world.ball, pos=(float(x), float(y))))
+    return _ball_at(world, float(x), float(y))
+
+
+def _ball_at(world: WorldState, x: float, y: float) -> WorldState:
+    """``replace(world, ball=replace(world.ball, pos=(x, y)))`` by the constructors:
+    ``dataclasses.replace`` took most of the cell maps' time (a map evaluates the gap
+    at every cell's centre, for the witness and for each atom value tried)."""
+    b = world.ball
+    return WorldState(world.t_s, BallState((x, y), b.vel, b.age_s), world.own,
+                      world.opponents, world.possession, world.game)
 
 
 def _with_active(world: WorldState, n: int) -> WorldState:
@@ -227,10 +246,10 @@ def _cell_map(gap: _Gap, w: Witness, world: WorldState, xs: list[Fraction],
               ys: list[Fraction]) -> frozenset[tuple[int, int]]:
     out = set()
     for j in range(len(ys) - 1):
-        cy = (ys[j] + ys[j + 1]) / 2
+        cy = float((ys[j] + ys[j + 1]) / 2)
         for i in range(len(xs) - 1):
-            cx = (xs[i] + xs[i + 1]) / 2
-            if gap(w, _with_ball(world, cx, cy)):
+            cx = float((xs[i] + xs[i + 1]) / 2)
+            if gap(w, _ball_at(world, cx, cy)):
                 out.add((i, j))
     return frozenset(out)
 
@@ -394,13 +413,12 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any], bounds: Any,
     # cells on the base map's edges first: a change shows there soonest
     centres.sort(key=lambda c: (c[0] in base_cells) == ((c[0][0] + 1, c[0][1]) in base_cells))
 
+    fcentres = [(cell in base_cells, float(cx), float(cy)) for cell, cx, cy in centres]
+
     def same(w2: Witness, world2: WorldState) -> bool:
         if bounds is None:
             return gapf(w2, world2)
-        for cell, cx, cy in centres:
-            if gapf(w2, _with_ball(world2, cx, cy)) != (cell in base_cells):
-                return False
-        return True
+        return all(gapf(w2, _ball_at(world2, cx, cy)) == in_base for in_base, cx, cy in fcentres)
 
     merged = _merge(base_cells, xs, ys) if bounds is not None and ball is not None else []
     raw = merged[:8]
