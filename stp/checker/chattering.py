@@ -27,6 +27,7 @@ from .consensus import describe_pair
 from .findings import Finding, make
 from .show import num
 from .views import Views
+from .z3fast import And
 
 __all__ = ["chattering", "BISECTIONS"]
 
@@ -38,10 +39,10 @@ def _applies(views: Views, v: int, play: r.Play, robust: bool, positive: bool = 
              ) -> z3.BoolRef:
     enc = views.e[v]
     n = enc.n_play_robots()
-    count = z3.And(n >= play.min_robots, n <= play.max_robots)
+    count = And(n >= play.min_robots, n <= play.max_robots)
     if not robust:
-        return z3.And(count, enc.expr(play.precondition))
-    return z3.And(count, enc.robust(play.precondition, positive=positive))
+        return And(count, enc.expr(play.precondition))
+    return And(count, enc.robust(play.precondition, positive=positive))
 
 
 def chattering(views: Views, res: Resolved, plays: list[r.Play]) -> tuple[
@@ -80,7 +81,7 @@ def chattering(views: Views, res: Resolved, plays: list[r.Play]) -> tuple[
                 lo = mid
             else:
                 hi = mid
-        robust = z3.And(views.noise, _applies(views, 0, play, True),
+        robust = And(views.noise, _applies(views, 0, play, True),
                         views.e[1].robust(play.invariant, positive=False),
                         *views.robust_domain())
         m = views.model(robust, views.calm()) or views.model(robust)

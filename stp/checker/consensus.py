@@ -39,6 +39,7 @@ from .selection_terms import SelectionTerms
 from .show import num
 from .views import Views
 from .witness import Witness, describe_world
+from .z3fast import And, Or
 
 __all__ = ["consensus_fragility", "MAX_PAIRS", "CELL_BUDGET", "field_rect", "ball_box",
            "describe_pair", "Rect"]
@@ -213,8 +214,8 @@ class _Run:
         cur = z3.Int(f"__current_{self.pb.name}")
         keeper = z3.Bool(f"__keeper_{self.pb.name}")
         other = z3.If(keeper, sel.sel(1), sel.sel(0))
-        keeps = v.lit(("keeps", self.pb.name), z3.And(z3.Or(
-            [z3.And(cur == i + 1, z3.If(keeper, self._keep(i, 0), self._keep(i, 1)))
+        keeps = v.lit(("keeps", self.pb.name), And(Or(
+            [And(cur == i + 1, z3.If(keeper, self._keep(i, 0), self._keep(i, 1)))
              for i in sel.live]), other != cur))
         guard = z3.Bool(f"__block_keep_{self.pb.name}")
         n_keep = 0
@@ -232,11 +233,11 @@ class _Run:
             orient = (name, sel.name(o)) if kv == 0 else (sel.name(o), name)
             out.append((_Pair(name, name, sel.name(o), orient, kv), m))
             n_keep += 1
-            v.s.add(z3.Implies(guard, z3.Not(z3.And(cur == c, other == o))))
+            v.s.add(z3.Implies(guard, z3.Not(And(cur == c, other == o))))
         return out, capped
 
     def _keep(self, i: int, keeper: int) -> z3.BoolRef:
-        return z3.And(self.inv[keeper][i], z3.Not(self.inv[1 - keeper][i]))
+        return And(self.inv[keeper][i], z3.Not(self.inv[1 - keeper][i]))
 
     def _model(self, *conds: Any, lits: tuple[Any, ...] = ()) -> z3.ModelRef | None:
         v = self.views
@@ -295,18 +296,18 @@ class _Run:
 
     def _pair_cond(self, a: int, b: int) -> z3.BoolRef:
         s0, s1 = self.sel.sel(0), self.sel.sel(1)
-        both = z3.Or(z3.And(s0 == a, s1 == b), z3.And(s0 == b, s1 == a))
-        return both if self.sel.priority else z3.And(both, self.sel.sets_differ())
+        both = Or(And(s0 == a, s1 == b), And(s0 == b, s1 == a))
+        return both if self.sel.priority else And(both, self.sel.sets_differ())
 
     def cond(self, p: _Pair) -> z3.BoolRef:
         """The exact condition of the pair (either orientation)."""
         if p.when is None:
-            return z3.And(self.views.skew, self._pair_cond(self._num(p.a), self._num(p.b)))
+            return And(self.views.skew, self._pair_cond(self._num(p.a), self._num(p.b)))
         i = self._num(p.when) - 1
         o = self._num(p.b)
-        return z3.And(self.views.skew, z3.Or(
-            z3.And(self._keep(i, 0), self.sel.sel(1) == o),
-            z3.And(self._keep(i, 1), self.sel.sel(0) == o)))
+        return And(self.views.skew, Or(
+            And(self._keep(i, 0), self.sel.sel(1) == o),
+            And(self._keep(i, 1), self.sel.sel(0) == o)))
 
     def oriented(self, p: _Pair) -> z3.BoolRef:
         """The exact condition of the pair in its witness's orientation (view 1 votes
@@ -314,14 +315,14 @@ class _Run:
         sel = self.sel
         n1, n2 = self._num(p.orient[0]), self._num(p.orient[1])
         if p.when is None:
-            both = z3.And(sel.sel(0) == n1, sel.sel(1) == n2)
+            both = And(sel.sel(0) == n1, sel.sel(1) == n2)
             if not sel.priority:
-                both = z3.And(both, sel.sets_differ())
-            return z3.And(self.views.skew, both)
+                both = And(both, sel.sets_differ())
+            return And(self.views.skew, both)
         i = self._num(p.when) - 1
         kv = p.keeper
         other = n2 if kv == 0 else n1
-        return z3.And(self.views.skew, self._keep(i, kv), sel.sel(1 - kv) == other)
+        return And(self.views.skew, self._keep(i, kv), sel.sel(1 - kv) == other)
 
     def near(self, m: z3.ModelRef) -> tuple[frozenset[int] | None, list[Any]]:
         """The plays that can apply within :data:`NEAR_M` of the model's two ball
@@ -355,13 +356,13 @@ class _Run:
             parts = [sel.robust_sel(0, n1, near), sel.robust_sel(1, n2, near)]
             if not sel.priority:
                 parts.append(sel.robust_sets_differ(near))
-            return z3.And(self.views.skew, *parts, *self.views.robust_domain())
+            return And(self.views.skew, *parts, *self.views.robust_domain())
         i = self._num(p.when) - 1
         kv = p.keeper
         play = sel.plays[i]
         encs = self.views.e
         other = n2 if kv == 0 else n1
-        return z3.And(self.views.skew, encs[kv].robust(play.invariant),
+        return And(self.views.skew, encs[kv].robust(play.invariant),
                       encs[1 - kv].robust(play.invariant, positive=False),
                       sel.robust_sel(1 - kv, other, near), *self.views.robust_domain())
 
@@ -479,7 +480,7 @@ def consensus_fragility(views: Views, res: Resolved, pb: r.Playbook) -> tuple[
                                               run._num(pm[0].a) or 10 ** 6,
                                               run._num(pm[0].b) or 10 ** 6)):
         near, around = run.near(m)
-        robust = views.lit(("robust", pb.name, p), z3.And(run.robust(p, near), *around))
+        robust = views.lit(("robust", pb.name, p), And(run.robust(p, near), *around))
         rm, lost = run.witness_model(robust)
         if rm is not None and lost:
             # the margin was asked for near the first pair only: a placeable pair at the

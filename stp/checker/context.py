@@ -17,6 +17,7 @@ from . import boxform
 from .encode import Encoding
 from .findings import Finding, make
 from .solver import DEFAULT_TIMEOUT_MS, Solver, SolverUnknown
+from .z3fast import And, Or
 
 __all__ = ["Analysis", "conjuncts", "reads"]
 
@@ -59,7 +60,7 @@ class Analysis:
         key = ("count", play.min_robots, play.max_robots)
         if key not in self._terms:
             n = self.enc.n_play_robots()
-            self._terms[key] = z3.And(n >= play.min_robots, n <= play.max_robots)
+            self._terms[key] = And(n >= play.min_robots, n <= play.max_robots)
         out: z3.BoolRef = self._terms[key]
         return out
 
@@ -67,7 +68,7 @@ class Analysis:
         """The play applies (settled, exact)."""
         key = ("applies", play.name)
         if key not in self._terms:
-            self._terms[key] = z3.And(self.play_count(play), self.enc.expr(play.precondition))
+            self._terms[key] = And(self.play_count(play), self.enc.expr(play.precondition))
         out: z3.BoolRef = self._terms[key]
         return out
 
@@ -76,9 +77,9 @@ class Analysis:
         key = ("robust", play.name, positive)
         if key not in self._terms:
             if positive:
-                t = z3.And(self.play_count(play), self.enc.robust(play.precondition))
+                t = And(self.play_count(play), self.enc.robust(play.precondition))
             else:
-                t = z3.Or(z3.Not(self.play_count(play)),
+                t = Or(z3.Not(self.play_count(play)),
                           self.enc.robust(play.precondition, positive=False))
             self._terms[key] = t
         out: z3.BoolRef = self._terms[key]

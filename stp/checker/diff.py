@@ -41,6 +41,7 @@ from .context import Analysis
 from .regions import _ball_var, _cuts, _field_bounds, _merge, _with_ball
 from .show import num
 from .witness import Witness, describe_world
+from .z3fast import And, Or
 
 __all__ = ["Change", "diff_resolved", "MAX_CHANGES", "selected", "confirm_change",
            "kept_values"]
@@ -173,11 +174,11 @@ def _painted(res: Resolved, pb: r.Playbook, forms: list[boxform.Form | None], ct
 
 
 def _and(terms: list[Any]) -> Any:
-    """``z3.And(*terms)`` of z3 Boolean terms, made by one call of z3's C interface:
+    """``And(*terms)`` of z3 Boolean terms, made by one call of z3's C interface:
     the same term, without z3's Python coercion of every argument (a priority
     playbook's selection terms have a quadratic number of them)."""
     if not terms:
-        return z3.And(*terms)
+        return And(*terms)
     ctx = terms[0].ctx
     arr = (z3.Ast * len(terms))(*[t.as_ast() for t in terms])
     return z3.BoolRef(z3.Z3_mk_and(ctx.ref(), len(terms), arr), ctx)
@@ -189,7 +190,7 @@ def _sel_terms(an: Analysis, res: Resolved, pb: r.Playbook) -> dict[str, Any]:
     none_before: list[Any] = []
     for name, _w in pb.plays:
         p = res.plays[name]
-        app = z3.And(an.play_count(p), an.enc.expr(p.precondition))
+        app = And(an.play_count(p), an.enc.expr(p.precondition))
         if pb.selection == ir.SelectionMode.PRIORITY:
             out[name] = _and([app, *none_before])
         else:
@@ -237,7 +238,7 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
     cuts = _cuts(exprs, bounds[0], bounds[1]) if bounds is not None else None
     more = False
     while True:
-        ans = an.solver.find(z3.And(differ, *blocks), None)
+        ans = an.solver.find(And(differ, *blocks), None)
         if not ans.sat or ans.witness is None:
             break
         if len(changes) == MAX_CHANGES:
@@ -248,9 +249,9 @@ def diff_resolved(old: Resolved, new: Resolved, timeout_ms: int = 2000) -> tuple
         was, now = selected(old, pa, ctx, flt_old), selected(new, pb, ctx, flt_new)
         if was == now:  # cannot happen when z3 and the reference agree
             raise AssertionError(f"diff witness shows no change: {was}")
-        pair = z3.And(_label_term(pa, sel_old, was), _label_term(pb, sel_new, now))
-        robust = z3.And(_label_robust(an_old, old, pa, was), _label_robust(an, new, pb, now))
-        again = an.solver.find(z3.And(pair, *blocks), z3.And(robust, pair, *blocks))
+        pair = And(_label_term(pa, sel_old, was), _label_term(pb, sel_new, now))
+        robust = And(_label_robust(an_old, old, pa, was), _label_robust(an, new, pb, now))
+        again = an.solver.find(And(pair, *blocks), And(robust, pair, *blocks))
         w = again.witness if again.sat and again.witness is not None else ans.witness
         wctx = w.context()
         if (selected(old, pa, wctx, flt_old), selected(new, pb, wctx, flt_new)) != (was, now):
@@ -304,7 +305,7 @@ def _label_term(pb: r.Playbook, sel: dict[str, Any], label: str) -> Any:
     if pb.selection == ir.SelectionMode.PRIORITY:
         return sel[label]
     names = set(label.split(" | "))
-    return z3.And(*[sel[n] if n in names else z3.Not(sel[n]) for n, _w in pb.plays])
+    return And(*[sel[n] if n in names else z3.Not(sel[n]) for n, _w in pb.plays])
 
 
 def _differ(pa: r.Playbook, pb: r.Playbook, so: dict[str, Any], sn: dict[str, Any]) -> Any:
@@ -312,10 +313,10 @@ def _differ(pa: r.Playbook, pb: r.Playbook, so: dict[str, Any], sn: dict[str, An
     the same label."""
     if pa.selection == pb.selection == ir.SelectionMode.PRIORITY:
         labels = sorted(set(so) | set(sn))  # sorted: the term, and so the witness, is canonical
-        same = [z3.And(so[k], sn[k]) for k in labels if k in so and k in sn]
-        return z3.Not(z3.Or(same)) if same else z3.BoolVal(True)
+        same = [And(so[k], sn[k]) for k in labels if k in so and k in sn]
+        return z3.Not(Or(same)) if same else z3.BoolVal(True)
     names = sorted({n for n, _ in pa.plays} | {n for n, _ in pb.plays})
     diffs = [so[n] != sn[n] for n in names if n in so and n in sn]
     diffs += [so[n] for n in names if n in so and n not in sn]
     diffs += [sn[n] for n in names if n in sn and n not in so]
-    return z3.Or(diffs) if diffs else z3.BoolVal(False)
+    return Or(diffs) if diffs else z3.BoolVal(False)

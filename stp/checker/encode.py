@@ -45,6 +45,8 @@ from stp.lang.ir import resolved as r
 from stp.lang.ir.resolve import Resolved
 from stp.lang.typecheck._types import BOOL, INT, POINT, REAL, ROBOT, ROLE, Ty
 
+from .z3fast import And, Or
+
 __all__ = ["Encoding", "Unsupported", "RobotSlot", "DEFAULT_MARGIN_M", "q", "EDGE_NAMES"]
 
 DEFAULT_MARGIN_M = Fraction(5, 100)
@@ -172,9 +174,9 @@ class Encoding:
                     if sv.hi is not None:
                         out.append(v <= q(sv.hi))
         if self.own:
-            out.append(z3.Or([s.active for s in self.own]))
+            out.append(Or([s.active for s in self.own]))
         out += self.side_constraints()
-        return z3.And(out) if out else z3.BoolVal(True)
+        return And(out) if out else z3.BoolVal(True)
 
     def side_constraints(self) -> list[z3.BoolRef]:
         """Constraints the encoding itself added (enum ranges of free variables)."""
@@ -197,7 +199,7 @@ class Encoding:
         f = self._rb(e, {}, margin, positive)
         extra = self._rside[start:]
         del self._rside[start:]
-        out = z3.And(f, *extra) if extra else f
+        out = And(f, *extra) if extra else f
         self._rcache[key] = out
         self._keep.append(e)
         return out
@@ -249,7 +251,7 @@ class Encoding:
             return z3.Not(self._ev(e.operand, robots, None))
         if isinstance(e, r.BoolOp):
             ops = [self._ev(o, robots, None) for o in e.operands]
-            return z3.And(ops) if e.op == ir.BoolOperator.AND else z3.Or(ops)
+            return And(ops) if e.op == ir.BoolOperator.AND else Or(ops)
         if isinstance(e, r.Compare):
             return _cmp(e.op, self._ev(e.left, robots, None), self._ev(e.right, robots, None))
         if isinstance(e, r.DistCompare):
@@ -320,24 +322,24 @@ class Encoding:
         op = e.op if positive else _NEG[e.op]
         if m is None:
             if op == ir.CmpOp.LT:
-                return z3.And(k > 0, d2 < k * k)
+                return And(k > 0, d2 < k * k)
             if op == ir.CmpOp.LE:
-                return z3.And(k >= 0, d2 <= k * k)
+                return And(k >= 0, d2 <= k * k)
             if op == ir.CmpOp.GT:
-                return z3.Or(k < 0, d2 > k * k)
+                return Or(k < 0, d2 > k * k)
             if op == ir.CmpOp.GE:
-                return z3.Or(k <= 0, d2 >= k * k)
-            eq = z3.And(k >= 0, d2 == k * k)
+                return Or(k <= 0, d2 >= k * k)
+            eq = And(k >= 0, d2 == k * k)
             return eq if op == ir.CmpOp.EQ else z3.Not(eq)
         mm = q(m)
         if op in (ir.CmpOp.LT, ir.CmpOp.LE):
-            return z3.And(k >= mm, d2 <= (k - mm) * (k - mm))
+            return And(k >= mm, d2 <= (k - mm) * (k - mm))
         if op in (ir.CmpOp.GT, ir.CmpOp.GE):
-            return z3.Or(k <= -mm, z3.And(k >= 0, d2 >= (k + mm) * (k + mm)))
+            return Or(k <= -mm, And(k >= 0, d2 >= (k + mm) * (k + mm)))
         if op == ir.CmpOp.EQ:
-            return z3.And(k >= 0, d2 == k * k)
-        return z3.Or(k <= -mm, z3.And(k >= 0, d2 >= (k + mm) * (k + mm)),
-                     z3.And(k >= mm, d2 <= (k - mm) * (k - mm)))
+            return And(k >= 0, d2 == k * k)
+        return Or(k <= -mm, And(k >= 0, d2 >= (k + mm) * (k + mm)),
+                     And(k >= mm, d2 <= (k - mm) * (k - mm)))
 
     def zone_parts(self, z: r.Zone, robots: dict[str, RobotSlot]) -> Any:
         """The z3 form of a zone: ``("polygon", [(x, y)...], area2)`` or ``("disc", c, r)``."""
@@ -360,12 +362,12 @@ class Encoding:
             (cx, cy), rad = a, b
             d2 = (p[0] - cx) * (p[0] - cx) + (p[1] - cy) * (p[1] - cy)
             if m is None:
-                inside = z3.And(rad >= 0, d2 <= rad * rad)
+                inside = And(rad >= 0, d2 <= rad * rad)
                 return inside if positive else z3.Not(inside)
             mm = q(m)
             if positive:
-                return z3.And(rad >= mm, d2 <= (rad - mm) * (rad - mm))
-            return z3.Or(rad < 0, d2 >= (rad + mm) * (rad + mm))
+                return And(rad >= mm, d2 <= (rad - mm) * (rad - mm))
+            return Or(rad < 0, d2 >= (rad + mm) * (rad + mm))
         vs = a
         assert isinstance(z, r.Polygon)
         n = len(vs)
@@ -386,23 +388,23 @@ class Encoding:
                 lengths.append(Fraction(1))
         if const:
             if m is None:
-                inside = z3.And([c >= 0 for c in crosses])
+                inside = And([c >= 0 for c in crosses])
                 return inside if positive else z3.Not(inside)
             if positive:
-                return z3.And([c >= q(m * ln) for c, ln in zip(crosses, lengths, strict=True)])
-            return z3.Or([c <= q(-m * ln) for c, ln in zip(crosses, lengths, strict=True)])
+                return And([c >= q(m * ln) for c, ln in zip(crosses, lengths, strict=True)])
+            return Or([c <= q(-m * ln) for c, ln in zip(crosses, lengths, strict=True)])
         area2 = z3.Sum([vs[i][0] * vs[(i + 1) % n][1] - vs[(i + 1) % n][0] * vs[i][1]
                         for i in range(n)])
         mm = q(m) if m is not None else q(0)
-        ccw_in = z3.And([c >= mm for c in crosses])
-        cw_in = z3.And([c <= -mm for c in crosses])
+        ccw_in = And([c >= mm for c in crosses])
+        cw_in = And([c <= -mm for c in crosses])
         if m is None:
             inside = z3.If(area2 < 0, cw_in, ccw_in)
             return inside if positive else z3.Not(inside)
         if positive:
             return z3.If(area2 < 0, cw_in, ccw_in)
-        return z3.If(area2 < 0, z3.Or([c >= mm for c in crosses]),
-                     z3.Or([c <= -mm for c in crosses]))
+        return z3.If(area2 < 0, Or([c >= mm for c in crosses]),
+                     Or([c <= -mm for c in crosses]))
 
     def _const_crosses(self, z: r.Polygon, p: Any, robots: dict[str, RobotSlot]
                        ) -> tuple[list[Any], list[Fraction]]:
@@ -452,9 +454,9 @@ class Encoding:
             else:
                 cond = self._rb(e.condition, inner, m, True)
                 # each robot is clearly in or clearly out
-                self._rside.append(z3.Implies(slot.active, z3.Or(
+                self._rside.append(z3.Implies(slot.active, Or(
                     cond, self._rb(e.condition, inner, m, False))))
-            terms.append(z3.If(z3.And(slot.active, cond), 1, 0))
+            terms.append(z3.If(And(slot.active, cond), 1, 0))
         return z3.Sum(terms) if terms else z3.IntVal(0)
 
     def _num(self, e: Any, robots: dict[str, RobotSlot], m: Fraction) -> Any:
@@ -471,14 +473,14 @@ class Encoding:
                 return b if positive else z3.Not(b)
             if self.transient and e.hold_s:
                 h = self._held(e, robots)
-                return z3.And(h, self._rb(e.body, robots, m, True)) if positive else z3.Not(h)
+                return And(h, self._rb(e.body, robots, m, True)) if positive else z3.Not(h)
             return self._rb(e.body, robots, m, positive)
         if isinstance(e, r.Not):
             return self._rb(e.operand, robots, m, not positive)
         if isinstance(e, r.BoolOp):
             ops = [self._rb(o, robots, m, positive) for o in e.operands]
             conj = (e.op == ir.BoolOperator.AND) == positive
-            return z3.And(ops) if conj else z3.Or(ops)
+            return And(ops) if conj else Or(ops)
         if isinstance(e, r.InZone):
             return self._in_zone(e, robots, m, positive)
         if isinstance(e, r.DistCompare):
@@ -488,8 +490,8 @@ class Encoding:
             if lt == BOOL:
                 a_t, a_f = self._rb(e.left, robots, m, True), self._rb(e.left, robots, m, False)
                 b_t, b_f = self._rb(e.right, robots, m, True), self._rb(e.right, robots, m, False)
-                same = z3.Or(z3.And(a_t, b_t), z3.And(a_f, b_f))
-                diff = z3.Or(z3.And(a_t, b_f), z3.And(a_f, b_t))
+                same = Or(And(a_t, b_t), And(a_f, b_f))
+                diff = Or(And(a_t, b_f), And(a_f, b_t))
                 want_same = (e.op == ir.CmpOp.EQ) == positive
                 return same if want_same else diff
             a, b = self._num(e.left, robots, m), self._num(e.right, robots, m)
@@ -504,7 +506,7 @@ class Encoding:
                 return a >= b + mm
             if op == ir.CmpOp.EQ:
                 return a == b
-            return z3.Or(a + mm <= b, a >= b + mm)
+            return Or(a + mm <= b, a >= b + mm)
         v = self._ev(e, robots, None)
         return v if positive else z3.Not(v)
 
@@ -545,7 +547,7 @@ def _robot_attr(s: RobotSlot, attr: str) -> Any:
 
 def _cmp(op: ir.CmpOp, a: Any, b: Any) -> z3.BoolRef:
     if isinstance(a, tuple):
-        eq = z3.And(a[0] == b[0], a[1] == b[1])
+        eq = And(a[0] == b[0], a[1] == b[1])
         if op == ir.CmpOp.EQ:
             return eq
         if op == ir.CmpOp.NE:

@@ -17,8 +17,6 @@ import functools
 from dataclasses import dataclass
 from typing import Any
 
-import z3
-
 from stp.diagnostics import Related
 from stp.lang import ir
 from stp.lang.ir import resolved as r
@@ -28,6 +26,7 @@ from . import boxform
 from .context import Analysis
 from .digraph import DiGraph, descendants, shortest_path
 from .findings import Finding, make
+from .z3fast import And
 
 __all__ = ["check_tactics", "tactic_graph", "dead_transitions", "is_hold", "emitted_events",
            "trigger_text", "team_sizes", "size_witness", "Dead"]
@@ -214,8 +213,8 @@ def size_witness(an: Analysis, play: r.Play, n: int) -> Any:
     if dom is not None and form is not None:
         # decided exactly off the box form (stp.checker.boxform), without a z3 search
         an.solver.remember((app, size), boxform.applies_with(dom, form, frozenset({n})))
-    cond = z3.And(app, size)
+    cond = And(app, size)
     ans = an.guarded("a team-size witness", play.span, (play.name,),
-                     lambda: an.solver.find(cond, z3.And(an.applies_robust(play),
+                     lambda: an.solver.find(cond, And(an.applies_robust(play),
                                                          an.enc.n_play_robots() == n)))
     return ans.witness if ans is not None and ans.sat else None

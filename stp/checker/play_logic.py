@@ -27,6 +27,7 @@ from .regions import gap_regions
 from .show import show
 from .transient import transient_gaps
 from .witness import Witness
+from .z3fast import And
 
 __all__ = ["check_plays", "check_playbook", "OVERLAP_CAP"]
 
@@ -102,8 +103,8 @@ def _per_play(an: Analysis, play: r.Play) -> list[Finding]:
     out += _role_count(an, play)
     app = an.applies(play)
     if not unsat_inv and s.sat(app):
-        bad = z3.And(app, z3.Not(enc.expr(play.invariant)))
-        ans = s.find(bad, z3.And(an.applies_robust(play),
+        bad = And(app, z3.Not(enc.expr(play.invariant)))
+        ans = s.find(bad, And(an.applies_robust(play),
                                  enc.robust(play.invariant, positive=False)))
         if ans.sat:
             assert ans.witness is not None
@@ -246,7 +247,7 @@ def _abstract(an: Analysis, play: r.Play) -> dict[str, frozenset[int]]:
             # (as many queries as values, plus one; not one per member)
             found: set[int] = set()
             while True:
-                m = an.solver.model(z3.And(app, *[v != i for i in sorted(found)]))
+                m = an.solver.model(And(app, *[v != i for i in sorted(found)]))
                 if m is None:
                     break
                 val = m.eval(v, model_completion=True)
@@ -307,12 +308,12 @@ def _overlaps(an: Analysis, pb: r.Playbook, plays: list[r.Play],
         edge = [(a, w) for a, w in lst if w == "edge"]
         if real and not isinstance(real[0][1], Witness):
             a0 = real[0][0]
-            ans = an.solver.find(z3.And(an.applies(a0), an.applies(b)),
-                                 z3.And(an.applies_robust(a0), an.applies_robust(b)))
+            ans = an.solver.find(And(an.applies(a0), an.applies(b)),
+                                 And(an.applies_robust(a0), an.applies_robust(b)))
             real[0] = (a0, ans.witness)
         if edge:
             a0 = edge[0][0]
-            ans = an.solver.find(z3.And(an.applies(a0), an.applies(b)), None)
+            ans = an.solver.find(And(an.applies(a0), an.applies(b)), None)
             assert ans.witness is not None
             edge[0] = (a0, replace(ans.witness, boundary_only=True))
         for group, check in ((real, "precondition-overlap"), (edge, "boundary-only")):
@@ -432,7 +433,7 @@ def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
             continue
         ok = boxed = _free_box(an, b, higher)
         if ok is None:  # not all in box form: z3 decides
-            free = z3.And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
+            free = And(an.applies(b), *[z3.Not(an.applies(a)) for a in higher])
             ok = an.guarded(f"whether `{b.name}` is shadowed", b.span, (b.name,),
                             functools.partial(an.solver.sat, free))
         if ok is None or ok:
@@ -447,8 +448,8 @@ def _shadowed(an: Analysis, live: list[r.Play], plays: list[r.Play],
         # is taken everywhere, so some taker applies at any witness; the finding
         # names the first)
         t0 = an.res.plays[takers[0]]
-        ans = an.solver.find(z3.And(an.applies(b), an.applies(t0)),
-                             z3.And(an.applies_robust(b), an.applies_robust(t0)))
+        ans = an.solver.find(And(an.applies(b), an.applies(t0)),
+                             And(an.applies_robust(b), an.applies_robust(t0)))
         assert ans.witness is not None
         out.append(make(
             "shadowed-play", b.span,

@@ -41,6 +41,7 @@ from .encode import q
 from .findings import Finding, make
 from .show import num
 from .witness import Witness, describe_world
+from .z3fast import And, Or
 
 __all__ = ["gap_regions", "Region", "Box", "MAX_REGIONS", "MAX_CUTS"]
 
@@ -323,13 +324,13 @@ def _atom_cond(an: Analysis, name: str, labels: tuple[str, ...]) -> z3.BoolRef:
             if isinstance(sv, r.StateVar) and sv.binding == name:
                 v = enc.state_var(sv)
                 idx = enc.enum_index[sv.ty.enum or ""]
-                return z3.Or([v == idx[m] for m in labels])
+                return Or([v == idx[m] for m in labels])
     if name == "robots active":
         n = enc.active_count(ir.Collection.OWN)
-        return z3.Or([n == int(k) for k in labels])
+        return Or([n == int(k) for k in labels])
     for key, var in enc.free_items():
         if key[0] == "pred" and key[1].name == name:
-            return z3.Or([var if lab == "true" else z3.Not(var) for lab in labels])
+            return Or([var if lab == "true" else z3.Not(var) for lab in labels])
     return z3.BoolVal(True)
 
 
@@ -337,9 +338,9 @@ def gap_regions(an: Analysis, pb: r.Playbook, plays: list[r.Play]) -> list[Findi
     """The ``coverage-gap`` (and ``boundary-only``) findings of a playbook."""
     enc, s = an.enc, an.solver
     cov = pb.coverage
-    gap = z3.And(*[z3.Not(an.applies(p)) for p in plays],
+    gap = And(*[z3.Not(an.applies(p)) for p in plays],
                  *([enc.expr(cov)] if cov is not None else []))
-    robust = z3.And(*[an.applies_robust(p, positive=False) for p in plays],
+    robust = And(*[an.applies_robust(p, positive=False) for p in plays],
                     *([enc.robust(cov)] if cov is not None else []))
     if cov is not None:
         severity, why = Severity.ERROR, "the playbook's `coverage` requirement holds and "
@@ -356,7 +357,7 @@ def gap_regions(an: Analysis, pb: r.Playbook, plays: list[r.Play]) -> list[Findi
     regions: list[tuple[Region, Witness]] = []
     more = False
     while True:
-        ans = s.find(z3.And(gap, *blocks), z3.And(robust, *blocks))
+        ans = s.find(And(gap, *blocks), And(robust, *blocks))
         if not ans.sat:
             break
         if len(regions) == MAX_REGIONS:
@@ -372,11 +373,11 @@ def gap_regions(an: Analysis, pb: r.Playbook, plays: list[r.Play]) -> list[Findi
         exact = [b for b in region.boxes if b.exact]
         if exact and ball is not None:
             bx, by = an.enc.state_var(ball)
-            atom_conds.append(z3.Or([z3.And(bx >= q(b.x0), bx <= q(b.x1), by >= q(b.y0),
+            atom_conds.append(Or([And(bx >= q(b.x0), bx <= q(b.x1), by >= q(b.y0),
                                             by <= q(b.y1)) for b in exact]))
         if not atom_conds:
             break
-        blocks.append(z3.Not(z3.And(atom_conds)))
+        blocks.append(z3.Not(And(atom_conds)))
     for k, (region, w) in enumerate(regions):
         check = "boundary-only" if w.boundary_only else "coverage-gap"
         sev = Severity.NOTE if w.boundary_only else severity
@@ -422,7 +423,7 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any], bounds: Any,
 
     merged = _merge(base_cells, xs, ys) if bounds is not None and ball is not None else []
     raw = merged[:8]
-    some_play = z3.Or(*[an.applies(p) for p, _f in gapf.plays],
+    some_play = Or(*[an.applies(p) for p, _f in gapf.plays],
                       *([] if cov is None else [z3.Not(an.enc.expr(cov))]))
     atom_list = _atoms(an, w)
     fixed = [_atom_cond(an, n, (cur,)) for n, _o, cur in atom_list]
@@ -433,7 +434,7 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any], bounds: Any,
         bx, by = an.enc.state_var(ball)
         for i0, i1, j0, j1 in raw:
             box = (xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1])
-            inside = z3.And(bx > q(box[0]), bx < q(box[1]), by > q(box[2]), by < q(box[3]))
+            inside = And(bx > q(box[0]), bx < q(box[1]), by > q(box[2]), by < q(box[3]))
             exact = _proved(an, inside, *fixed, some_play)
             boxes.append(Box(*box, exact=exact))
             if exact:
@@ -444,7 +445,7 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any], bounds: Any,
         # value already kept of the earlier atoms and the witness's values of the
         # later ones, no play applies anywhere in the exact boxes (for any value of
         # the other variables)
-        where = z3.Or(interiors) if interiors else z3.BoolVal(True)
+        where = Or(interiors) if interiors else z3.BoolVal(True)
         kept_conds: list[Any] = []
         for k, (name, options, current) in enumerate(atom_list):
             keep = [current]
@@ -469,15 +470,15 @@ def _region(an: Analysis, w: Witness, gapf: _Gap, exprs: list[Any], bounds: Any,
         assert ball is not None
         bx, by = an.enc.state_var(ball)
         rest = [(xs[i0], xs[i1 + 1], ys[j0], ys[j1 + 1]) for i0, i1, j0, j1 in merged[len(raw):]]
-        inside_rest = z3.Or([z3.And(bx > q(b[0]), bx < q(b[1]), by > q(b[2]), by < q(b[3]))
+        inside_rest = Or([And(bx > q(b[0]), bx < q(b[1]), by > q(b[2]), by < q(b[3]))
                              for b in rest])
-        closed = z3.Or([z3.And(bx >= q(b[0]), bx <= q(b[1]), by >= q(b[2]), by <= q(b[3]))
+        closed = Or([And(bx >= q(b[0]), bx <= q(b[1]), by >= q(b[2]), by <= q(b[3]))
                         for b in rest])
         wide = [_atom_cond(an, n, v) for n, v in atoms if v is not None]
         if _proved(an, inside_rest, *wide, some_play):  # for the region's values
-            extra = z3.And(*wide, closed)
+            extra = And(*wide, closed)
         elif _proved(an, inside_rest, *fixed, some_play):  # for the witness's values
-            extra = z3.And(*fixed, closed)
+            extra = And(*fixed, closed)
     return Region(tuple(boxes), tuple(atoms)), extra
 
 

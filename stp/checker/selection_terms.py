@@ -23,6 +23,7 @@ from stp.lang import ir
 from stp.lang.ir import resolved as r
 
 from .views import Views
+from .z3fast import And, Or
 
 __all__ = ["SelectionTerms"]
 
@@ -52,8 +53,8 @@ class SelectionTerms:
             else:
                 c = z3.Int(f"__choice{v}_{pb.name}")
                 allowed = [c == 0] + [c == i + 1 for i in self.live]
-                views.s.add(z3.Or(allowed))
-                views.s.add(z3.Implies(c == 0, z3.And([z3.Not(self.app[v][i])
+                views.s.add(Or(allowed))
+                views.s.add(z3.Implies(c == 0, And([z3.Not(self.app[v][i])
                                                        for i in self.live])))
                 for i in self.live:
                     views.s.add(z3.Implies(c == i + 1, self.app[v][i]))
@@ -62,7 +63,7 @@ class SelectionTerms:
     def _app(self, v: int, p: r.Play) -> z3.BoolRef:
         enc = self.views.e[v]
         n = enc.n_play_robots()
-        return z3.And(n >= p.min_robots, n <= p.max_robots, enc.expr(p.precondition))
+        return And(n >= p.min_robots, n <= p.max_robots, enc.expr(p.precondition))
 
     def sel(self, v: int) -> Any:
         """The number of the play view ``v`` selects (fresh, not keeping)."""
@@ -70,13 +71,13 @@ class SelectionTerms:
 
     def sets_differ(self) -> z3.BoolRef:
         """The two views' candidate sets differ."""
-        return z3.Or([self.app[0][i] != self.app[1][i] for i in self.live]) if self.live \
+        return Or([self.app[0][i] != self.app[1][i] for i in self.live]) if self.live \
             else z3.BoolVal(False)
 
     def differ(self) -> z3.BoolRef:
         """The two robots can vote differently when both select afresh."""
         d = self.sel(0) != self.sel(1)
-        return d if self.priority else z3.And(d, self.sets_differ())
+        return d if self.priority else And(d, self.sets_differ())
 
     def name(self, i: int) -> str | None:
         """The play of number ``i`` (``None`` for 0)."""
@@ -94,10 +95,10 @@ class SelectionTerms:
         enc = self.views.e[v]
         p = self.plays[i]
         n = enc.n_play_robots()
-        count = z3.And(n >= p.min_robots, n <= p.max_robots)
+        count = And(n >= p.min_robots, n <= p.max_robots)
         if positive:
-            return z3.And(count, enc.robust(p.precondition))
-        return z3.Or(z3.Not(count), enc.robust(p.precondition, positive=False))
+            return And(count, enc.robust(p.precondition))
+        return Or(z3.Not(count), enc.robust(p.precondition, positive=False))
 
     def robust_sel(self, v: int, num: int, near: frozenset[int] | None = None) -> z3.BoolRef:
         """View ``v`` selects play ``num`` (priority) or may select it (weights), with
@@ -110,10 +111,10 @@ class SelectionTerms:
             parts = [self._rapp(v, i, False) for i in before]
             if num:
                 parts.append(self._rapp(v, num - 1, True))
-            return z3.And(parts) if parts else z3.BoolVal(True)
+            return And(parts) if parts else z3.BoolVal(True)
         if num == 0:
             live = [i for i in self.live if near is None or i in near]
-            return z3.And([self._rapp(v, i, False) for i in live]) if live \
+            return And([self._rapp(v, i, False) for i in live]) if live \
                 else z3.BoolVal(True)
         return self._rapp(v, num - 1, True)
 
@@ -122,6 +123,6 @@ class SelectionTerms:
         live = [i for i in self.live if near is None or i in near]
         if not live:
             return z3.BoolVal(False)
-        return z3.Or([z3.Or(z3.And(self._rapp(0, i, True), self._rapp(1, i, False)),
-                            z3.And(self._rapp(0, i, False), self._rapp(1, i, True)))
+        return Or([Or(And(self._rapp(0, i, True), self._rapp(1, i, False)),
+                            And(self._rapp(0, i, False), self._rapp(1, i, True)))
                       for i in live])

@@ -20,6 +20,7 @@ import z3
 
 from .encode import Encoding, q
 from .witness import Witness, from_model
+from .z3fast import And
 
 __all__ = ["Solver", "Answer", "DEFAULT_TIMEOUT_MS", "SolverUnknown"]
 
@@ -197,8 +198,8 @@ class Solver:
         nothing."""
         self._sync()
         if self._domt is None or self._domt[0] != len(self.enc.side):
-            self._domt = (len(self.enc.side), z3.And(*self._dom, *self.enc.side))
-        t = z3.And(self._domt[1], *conds)
+            self._domt = (len(self.enc.side), And(*self._dom, *self.enc.side))
+        t = And(self._domt[1], *conds)
         if not z3.is_true(model.eval(t, model_completion=True)):
             return False
         self._memo[self._key(list(conds))] = True

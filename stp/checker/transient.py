@@ -18,6 +18,7 @@ from .encode import Encoding
 from .findings import Finding, make
 from .solver import Solver
 from .witness import describe_world
+from .z3fast import And, Or
 
 __all__ = ["transient_gaps"]
 
@@ -32,17 +33,17 @@ def transient_gaps(an: Analysis, pb: r.Playbook, plays: list[r.Play]) -> list[Fi
     n = enc.n_play_robots()
 
     def count(p: r.Play) -> z3.BoolRef:
-        return z3.And(n >= p.min_robots, n <= p.max_robots)
+        return And(n >= p.min_robots, n <= p.max_robots)
 
-    none_t = [z3.Not(z3.And(count(p), enc.expr(p.precondition))) for p in plays]
-    some_s = z3.Or([an.applies(p) for p in plays])
+    none_t = [z3.Not(And(count(p), enc.expr(p.precondition))) for p in plays]
+    some_s = Or([an.applies(p) for p in plays])
     cov = [an.enc.expr(pb.coverage)] if pb.coverage is not None else []
-    robust = z3.And(*[z3.Or(z3.Not(count(p)), enc.robust(p.precondition, positive=False))
+    robust = And(*[Or(z3.Not(count(p)), enc.robust(p.precondition, positive=False))
                       for p in plays],
-                    z3.Or([an.applies_robust(p) for p in plays]),
+                    Or([an.applies_robust(p) for p in plays]),
                     *([an.enc.robust(pb.coverage)] if pb.coverage is not None else []))
     ans = an.guarded(f"the transient states of `{pb.name}`", pb.span, (pb.name,),
-                     lambda: s.find(z3.And(*none_t, some_s, *cov), robust))
+                     lambda: s.find(And(*none_t, some_s, *cov), robust))
     an.solver.queries += s.queries
     an.solver.seconds += s.seconds
     if ans is None or not ans.sat or ans.witness is None:

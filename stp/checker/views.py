@@ -38,6 +38,7 @@ from stp.lang.typecheck._types import INT, POINT, REAL
 
 from .encode import Encoding, RobotSlot, q
 from .witness import Witness, from_model
+from .z3fast import And, Or
 
 __all__ = ["ConsensusSettings", "Views", "DEFAULT_K", "DEFAULT_CLOCK_SKEW_S",
            "DEFAULT_BALL_SPEED_MPS", "DEFAULT_ROBOT_SPEED_MPS", "DEFAULT_WARN_SHARE",
@@ -124,7 +125,7 @@ def parse_settings(table: Any, where: str) -> ConsensusSettings:
 
 
 def _abs_le(a: Any, b: Any, bound: Any) -> z3.BoolRef:
-    return z3.And(a - b <= bound, b - a <= bound)
+    return And(a - b <= bound, b - a <= bound)
 
 
 class Views:
@@ -220,10 +221,10 @@ class Views:
                         tx, ty = z3.Real("__truth.ball.x"), z3.Real("__truth.ball.y")
                         self.truth = (tx, ty)
                         for i, t in enumerate((tx, ty)):
-                            self.s.add(z3.Implies(self.skew, z3.And(
+                            self.s.add(z3.Implies(self.skew, And(
                                 _abs_le(a[i], t, q(k * err)),
                                 _abs_le(b[i], t, q(k * err + st.ball_travel_m)))))
-                            self.s.add(z3.Implies(self.noise, z3.And(
+                            self.s.add(z3.Implies(self.noise, And(
                                 _abs_le(a[i], t, q(k * err)), _abs_le(b[i], t, q(k * err)))))
                     else:
                         for i in range(2):
@@ -268,9 +269,9 @@ class Views:
         k = self.settings.k
         if integer:
             steps = 2 * math.floor(k * err)
-            self.s.add(z3.Implies(z3.Or(self.skew, self.noise), _abs_le(a, b, q(steps))))
+            self.s.add(z3.Implies(Or(self.skew, self.noise), _abs_le(a, b, q(steps))))
         else:
-            self.s.add(z3.Implies(z3.Or(self.skew, self.noise), _abs_le(a, b, q(2 * k * err))))
+            self.s.add(z3.Implies(Or(self.skew, self.noise), _abs_le(a, b, q(2 * k * err))))
 
     def ball_at(self) -> tuple[z3.ArithRef, z3.ArithRef] | None:
         """Where the ball really is: the truth when the ball is sensed, else the
@@ -306,7 +307,7 @@ class Views:
                 out += _eq(e1.state_var(sv), e2.state_var(sv))
         for s1, s2 in zip(e1.opponents, e2.opponents, strict=True):
             out += [s1.x == s2.x, s1.y == s2.y]
-        return z3.And(out) if out else z3.BoolVal(True)
+        return And(out) if out else z3.BoolVal(True)
 
     def calm_lit(self) -> z3.BoolRef:
         """The literal of :meth:`calm`, its term built once (a rebuilt term is the
@@ -349,19 +350,19 @@ class Views:
         if at is not None:
             bx, by = at
             out += [bx <= q(_fr(b.ball_x)), bx >= -q(_fr(b.ball_x)),
-                    z3.Or(_abs_le(by, 0, q(_fr(b.ball_y))),
-                          z3.And(_abs_le(by, 0, q(_fr(b.ball_y_line))),
-                                 z3.Or(bx >= q(_fr(b.goal_clear_x)),
+                    Or(_abs_le(by, 0, q(_fr(b.ball_y))),
+                          And(_abs_le(by, 0, q(_fr(b.ball_y_line))),
+                                 Or(bx >= q(_fr(b.goal_clear_x)),
                                        bx <= -q(_fr(b.goal_clear_x)))))]
             bgap = q(_fr(b.ball_gap_m) + Fraction(1, 100))
             reach = q(_fr(b.holder_reach_m))
             for s in slots:
-                out.append(z3.Or(s.has_ball, _apart(s.x, s.y, bx, by, bgap)))
+                out.append(Or(s.has_ball, _apart(s.x, s.y, bx, by, bgap)))
                 # a holder faces the ball along an axis, the ball in its mouth (the
                 # set-up starts a held ball there)
-                out.append(z3.Implies(s.has_ball, z3.Or(
-                    z3.And(s.x == bx - reach, s.y == by), z3.And(s.x == bx + reach, s.y == by),
-                    z3.And(s.y == by - reach, s.x == bx), z3.And(s.y == by + reach, s.x == bx))))
+                out.append(z3.Implies(s.has_ball, Or(
+                    And(s.x == bx - reach, s.y == by), And(s.x == bx + reach, s.y == by),
+                    And(s.y == by - reach, s.x == bx), And(s.y == by + reach, s.x == bx))))
         # a team holding the ball has it (the set-up reader refuses a holder whose team
         # does not; a vocabulary without `possession` gives the witness none)
         poss = next((sv for sv in _unique(self.res) if sv.binding == "possession"), None)
@@ -371,7 +372,7 @@ class Views:
             has = (pv == names.index(team)) if pv is not None and team in names else None
             for s in side:
                 out.append(z3.Implies(s.has_ball, has) if has is not None else z3.Not(s.has_ball))
-        return self.lit("placeable", z3.And(out) if out else z3.BoolVal(True))
+        return self.lit("placeable", And(out) if out else z3.BoolVal(True))
 
     def two_voters(self) -> z3.BoolRef:
         """A literal for "at least two robots of ours are active": the two robots of a
@@ -402,7 +403,7 @@ class Views:
                 if hit is None:  # the term is built once (as in :meth:`calm_lit`)
                     sx, sy = default_spot(side, s.index)
                     hit = self.lit(("spot", side, s.index),
-                                   z3.And(s.x == q(_fr(sx)), s.y == q(_fr(sy))))
+                                   And(s.x == q(_fr(sx)), s.y == q(_fr(sy))))
                 out.append(hit)
         return out
 
@@ -459,7 +460,7 @@ class Views:
 
     def scaled(self, m: Fraction) -> z3.BoolRef:
         """The ``scaled`` ties with ``m`` standard errors (a condition for :meth:`check`)."""
-        return z3.And(self.scaled_lit, self.m == q(m))
+        return And(self.scaled_lit, self.m == q(m))
 
 
 def _unique(res: Resolved) -> list[r.StateVar]:
@@ -478,7 +479,7 @@ def _fr(v: float) -> Fraction:
 
 
 def _apart(x1: Any, y1: Any, x2: Any, y2: Any, gap: Any) -> z3.BoolRef:
-    return z3.Or(x1 - x2 >= gap, x2 - x1 >= gap, y1 - y2 >= gap, y2 - y1 >= gap)
+    return Or(x1 - x2 >= gap, x2 - x1 >= gap, y1 - y2 >= gap, y2 - y1 >= gap)
 
 
 def _eq(a: Any, b: Any) -> list[z3.BoolRef]:
