@@ -23,6 +23,9 @@ def _load(name: str):  # type: ignore[no-untyped-def]
     if spec is None or spec.loader is None:
         raise ImportError(path)
     mod = importlib.util.module_from_spec(spec)
+    # registered before it runs, as an import would: dataclasses look their module up
+    # in sys.modules
+    sys.modules[name] = mod
     spec.loader.exec_module(mod)
     return mod
 
